@@ -1,0 +1,48 @@
+"""What runs on the flight-control board: vehicle model, effectiveness, controllers, allocators.
+
+Pure computation on numpy: no I/O, no threads, no sockets.
+"""
+
+from .allocators import (
+    ALLOCATORS,
+    Allocation,
+    AllocationFlags,
+    AllocationInput,
+    Allocator,
+    make_allocator,
+)
+from .controller import NominalController, WrenchCommand
+from .effectiveness import UNIT_COUNT, Effectiveness, unit_thrust_and_tilt
+from .flight_core import FlightCore, FlightOutput
+from .profile import AXES, ProfilePhase, TrapezoidProfile
+from .state import Setpoint, VehicleEstimate
+from .unit_controller import MotorCommands, UnitControllers
+from .vehicle import KGF_N, Vehicle, VehicleFileError, default_vehicle_path, load_vehicle
+
+__all__ = [
+    "ALLOCATORS",
+    "AXES",
+    "KGF_N",
+    "UNIT_COUNT",
+    "Allocation",
+    "AllocationFlags",
+    "AllocationInput",
+    "Allocator",
+    "Effectiveness",
+    "FlightCore",
+    "FlightOutput",
+    "MotorCommands",
+    "NominalController",
+    "ProfilePhase",
+    "Setpoint",
+    "TrapezoidProfile",
+    "UnitControllers",
+    "Vehicle",
+    "VehicleEstimate",
+    "VehicleFileError",
+    "WrenchCommand",
+    "default_vehicle_path",
+    "load_vehicle",
+    "make_allocator",
+    "unit_thrust_and_tilt",
+]

@@ -1,0 +1,32 @@
+"""Allocation methods behind one interface, chosen by name (one registry line each)."""
+
+from __future__ import annotations
+
+from ..effectiveness import Effectiveness
+from ..vehicle import Vehicle
+from .base import Allocation, AllocationFlags, AllocationInput, Allocator
+from .fd import ForceDecomposition
+
+__all__ = [
+    "ALLOCATORS",
+    "Allocation",
+    "AllocationFlags",
+    "AllocationInput",
+    "Allocator",
+    "ForceDecomposition",
+    "make_allocator",
+]
+
+ALLOCATORS: dict[str, type[Allocator]] = {
+    ForceDecomposition.name: ForceDecomposition,
+}
+
+
+def make_allocator(name: str, effectiveness: Effectiveness, vehicle: Vehicle) -> Allocator:
+    """Instantiate the allocator registered under `name`."""
+    try:
+        cls = ALLOCATORS[name]
+    except KeyError:
+        known = ", ".join(sorted(ALLOCATORS))
+        raise ValueError(f"unknown allocator {name!r}; available: {known}") from None
+    return cls(effectiveness, vehicle)

@@ -1,0 +1,92 @@
+"""The one allocator interface: u_d (and the measured unit state) in, unit thrust and tilt out."""
+
+from __future__ import annotations
+
+import enum
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ..effectiveness import Effectiveness, unit_thrust_and_tilt
+from ..rotation import Vec
+from ..vehicle import Vehicle
+
+__all__ = ["Allocation", "AllocationFlags", "AllocationInput", "Allocator"]
+
+_MIN_DEFINED_THRUST_N = 1e-3
+"""Below this unit thrust the tilt atan2(Fs, Fc) is undefined: the unit keeps its tilt."""
+
+
+class AllocationFlags(enum.IntFlag):
+    """Conditions an allocator reports; the FC forwards them to the ground station."""
+
+    NONE = 0
+    UNIT_SATURATED = 1  # some unit's thrust exceeds twice the per-motor limit
+    INFEASIBLE = 2  # no allocation within the limits meets u_d; the best one was returned
+    DEGENERATE = 4  # some unit's thrust ≈ 0: its tilt was held at the measured value
+    FALLBACK = 8  # the allocator's own method failed or was rejected; a fallback answered
+    NOT_CONVERGED = 16  # an iterative solver stopped before its tolerance
+    INVALID_INPUT = 32  # u_d was not finite: the last finite u_d was used
+
+
+@dataclass(frozen=True)
+class AllocationInput:
+    """What an allocator may read besides u_d: time, measured tilts and last unit thrusts."""
+
+    time_s: float
+    tilt_rad: Vec  # α_i measured by the unit sub-controllers
+    thrust_n: Vec  # T_i last commanded (the linearisation point of eqs. 27–29)
+    unit_limit_n: float  # largest thrust one unit can give: twice the per-motor limit
+
+
+@dataclass(frozen=True)
+class Allocation:
+    """An allocator's answer: F = W⁺u_d + N_W Z, and each unit's thrust T_i and tilt α_i."""
+
+    F: Vec  # [Fs1, Fc1, …, Fs4, Fc4], N
+    Z: Vec  # nullspace coordinates, N
+    thrust_n: Vec  # T_i
+    tilt_rad: Vec  # α_i
+    flags: AllocationFlags
+
+
+class Allocator(ABC):
+    """Base of every allocation method: validates u_d and turns F into unit setpoints."""
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+
+    def __init__(self, effectiveness: Effectiveness, vehicle: Vehicle) -> None:
+        self.eff = effectiveness
+        self.vehicle = vehicle
+        self._last_u_d = np.zeros(6)
+
+    def allocate(self, u_d: Vec, inp: AllocationInput) -> Allocation:
+        """Share the wrench u_d = [F_B; M_B] out among the four units."""
+        flags = AllocationFlags.NONE
+        if np.all(np.isfinite(u_d)):
+            self._last_u_d = np.array(u_d, dtype=float)
+        else:
+            flags |= AllocationFlags.INVALID_INPUT
+        F, Z, solve_flags = self._solve(self._last_u_d, inp)
+        return self._finish(F, Z, inp, flags | solve_flags)
+
+    def reset(self) -> None:
+        """Forget internal state (warm starts, slow-rate terms) before a new flight."""
+        self._last_u_d = np.zeros(6)
+
+    @abstractmethod
+    def _solve(self, u_d: Vec, inp: AllocationInput) -> tuple[Vec, Vec, AllocationFlags]:
+        """Return F, Z and any flags for a finite u_d."""
+
+    def _finish(self, F: Vec, Z: Vec, inp: AllocationInput, flags: AllocationFlags) -> Allocation:
+        thrust, tilt = unit_thrust_and_tilt(F)
+        undefined = thrust < _MIN_DEFINED_THRUST_N
+        if np.any(undefined):
+            tilt = np.where(undefined, inp.tilt_rad, tilt)
+            flags |= AllocationFlags.DEGENERATE
+        if np.any(thrust > inp.unit_limit_n):
+            flags |= AllocationFlags.UNIT_SATURATED
+        return Allocation(F=F, Z=Z, thrust_n=thrust, tilt_rad=tilt, flags=flags)

@@ -1,0 +1,78 @@
+"""Geometry and control effectiveness: r_i (eq. 6), Q, E, Q̄ (eqs. 11–12), W, W⁺, N_W (eqs. 24–26).
+
+Conventions (docs/physics.md): body FRD; unit i's arm points along a_i = [cos(πi/2), sin(πi/2), 0];
+its static joint frame F_i^a has y along the arm, z along z_B and x = y × z; the unit tilts by α_i
+right-handed about its arm, so its thrust direction in the body is d_i = sin α_i s_i − cos α_i e_z
+with s_i = e_z × a_i. Then f_i^B = Fs_i s_i − Fc_i e_z with Fs_i = T_i sin α_i, Fc_i = T_i cos α_i.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .rotation import Vec, hat
+from .vehicle import GeometryParams
+
+__all__ = ["UNIT_COUNT", "Effectiveness", "unit_thrust_and_tilt"]
+
+UNIT_COUNT = 4
+_E_Z = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class Effectiveness:
+    """Constant allocation matrices of one geometry, computed once."""
+
+    joint_pos_m: Vec  # 4×3, r_i of eq. 6 in the body frame
+    arm_axis: Vec  # 4×3, a_i: unit arm (hinge) axis in the body frame
+    lateral_axis: Vec  # 4×3, s_i = e_z × a_i: direction of Fs_i
+    joint_rot: Vec  # 4×3×3, R_i^Ba: static joint frame F_i^a → body
+    Q: Vec  # 6×12, eq. 11
+    E: Vec  # 12×8, the dimensionality reduction of eq. 12
+    W: Vec  # 6×8, Q̄ = Q E (eqs. 12 and 24)
+    W_pinv: Vec  # 8×6, W⁺ = Wᵀ(WWᵀ)⁻¹ (eq. 25)
+    N_W: Vec  # 8×2, orthonormal basis of the nullspace of W (eq. 26)
+
+    @classmethod
+    def from_geometry(cls, geometry: GeometryParams) -> Effectiveness:
+        """Build every matrix from L and h."""
+        L, h = geometry.arm_length_m, geometry.joint_height_m
+        angles = [math.pi / 2.0 * i for i in range(1, UNIT_COUNT + 1)]
+        arm = np.array([[math.cos(a), math.sin(a), 0.0] for a in angles])
+        arm[np.abs(arm) < 1e-15] = 0.0
+        joint_pos = L * arm + h * _E_Z
+        lateral = np.cross(_E_Z, arm)
+        joint_rot = np.stack(
+            [np.column_stack([np.cross(a, _E_Z), a, _E_Z]) for a in arm]
+        )
+        Q = np.zeros((6, 3 * UNIT_COUNT))
+        E = np.zeros((3 * UNIT_COUNT, 2 * UNIT_COUNT))
+        for i in range(UNIT_COUNT):
+            Q[:3, 3 * i : 3 * i + 3] = np.eye(3)
+            Q[3:, 3 * i : 3 * i + 3] = hat(joint_pos[i])
+            E[3 * i : 3 * i + 3, 2 * i] = lateral[i]
+            E[3 * i : 3 * i + 3, 2 * i + 1] = -_E_Z
+        W = Q @ E
+        W_pinv = W.T @ np.linalg.inv(W @ W.T)
+        _, singular, vt = np.linalg.svd(W)
+        if singular[-1] < 1e-9 * singular[0]:
+            raise ValueError("the geometry's effectiveness matrix W is rank deficient")
+        N_W = vt[6:].T.copy()
+        return cls(joint_pos, arm, lateral, joint_rot, Q, E, W, W_pinv, N_W)
+
+    def wrench(self, F: Vec) -> Vec:
+        """u_d = W F: body force and moment of the stacked [Fs_i, Fc_i] (eq. 24)."""
+        return self.W @ F
+
+    def unit_force_body(self, F: Vec) -> Vec:
+        """4×3 unit thrust vectors f_i^B = E F, reshaped per unit (eq. 12)."""
+        return (self.E @ F).reshape(UNIT_COUNT, 3)
+
+
+def unit_thrust_and_tilt(F: Vec) -> tuple[Vec, Vec]:
+    """T_i = hypot(Fs_i, Fc_i) and α_i = atan2(Fs_i, Fc_i) (eq. 25)."""
+    fs, fc = F[0::2], F[1::2]
+    return np.hypot(fs, fc), np.arctan2(fs, fc)

@@ -1,0 +1,82 @@
+"""One FC control step: nominal controller → allocator → unit sub-controllers → motor commands."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .allocators import Allocation, AllocationInput, Allocator, make_allocator
+from .controller import NominalController, WrenchCommand
+from .effectiveness import Effectiveness
+from .state import Setpoint, VehicleEstimate
+from .unit_controller import MotorCommands, UnitControllers
+from .vehicle import Vehicle
+
+__all__ = ["FlightCore", "FlightOutput"]
+
+
+@dataclass(frozen=True)
+class FlightOutput:
+    """Everything one control step produced, for the actuators and for telemetry."""
+
+    wrench: WrenchCommand
+    allocation: Allocation
+    motors: MotorCommands
+    alloc_time_us: float
+
+
+class FlightCore:
+    """What runs on the flight-control board each control period; the allocator is swappable."""
+
+    def __init__(self, vehicle: Vehicle, allocator: str = "fd") -> None:
+        self.vehicle = vehicle
+        self.eff = Effectiveness.from_geometry(vehicle.geometry)
+        self.controller = NominalController(vehicle)
+        self.units = UnitControllers(vehicle, self.eff)
+        self.allocator: Allocator = make_allocator(allocator, self.eff, vehicle)
+        self._last_thrust_n = self._hover_unit_thrust_n()
+
+    @property
+    def dt_s(self) -> float:
+        """Control period."""
+        return 1.0 / self.vehicle.rates.control_hz
+
+    def set_allocator(self, name: str) -> None:
+        """Switch allocation method in flight; the controller's state carries over."""
+        self.allocator = make_allocator(name, self.eff, self.vehicle)
+
+    def step(self, time_s: float, est: VehicleEstimate, sp: Setpoint) -> FlightOutput:
+        """Compute the eight rotor commands for one control period."""
+        wrench = self.controller.update(est, sp, self.dt_s)
+        inp = AllocationInput(
+            time_s=time_s,
+            tilt_rad=est.unit_tilt_rad,
+            thrust_n=self._last_thrust_n,
+            unit_limit_n=2.0 * self.vehicle.motor_limit_n,
+        )
+        start_ns = time.perf_counter_ns()
+        allocation = self.allocator.allocate(wrench.u_d, inp)
+        alloc_time_us = (time.perf_counter_ns() - start_ns) / 1000.0
+        self._last_thrust_n = allocation.thrust_n
+        motors = self.units.update(
+            self.eff.unit_force_body(allocation.F),
+            est.R_wb,
+            est.rates_body_rps,
+            est.unit_tilt_rad,
+            est.unit_rate_rps,
+            self.dt_s,
+        )
+        return FlightOutput(wrench, allocation, motors, alloc_time_us)
+
+    def reset(self) -> None:
+        """Start a new flight: integrators, allocator state, thrust estimate."""
+        self.controller.reset()
+        self.units.reset()
+        self.allocator.reset()
+        self._last_thrust_n = self._hover_unit_thrust_n()
+
+    def _hover_unit_thrust_n(self) -> np.ndarray:
+        body = self.vehicle.body
+        return np.full(4, body.mass_kg * body.gravity_mps2 / 4.0)

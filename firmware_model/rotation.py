@@ -1,0 +1,114 @@
+"""Rotation helpers on SO(3): hat/vee maps, quaternions [w, x, y, z], Euler ZYX, Rodrigues."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "Vec",
+    "euler_to_rot",
+    "hat",
+    "quat_to_rot",
+    "rodrigues_align",
+    "rot_to_euler",
+    "rot_to_quat",
+    "rot_y",
+    "vee",
+]
+
+Vec = NDArray[np.float64]
+
+
+def hat(v: Vec) -> Vec:
+    """Skew-symmetric matrix v^ with v^ w = v x w (the paper's ∧ operator)."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def vee(m: Vec) -> Vec:
+    """Inverse of hat (the paper's ∨ operator), read from the skew part's lower triangle."""
+    return np.array([m[2, 1], m[0, 2], m[1, 0]])
+
+
+def quat_to_rot(q: Vec) -> Vec:
+    """Rotation matrix R_wb of the unit quaternion q = [w, x, y, z] (body to world)."""
+    w, x, y, z = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def rot_to_quat(R: Vec) -> Vec:
+    """Unit quaternion [w, x, y, z] with w >= 0 of a rotation matrix (Shepperd's method)."""
+    trace = R[0, 0] + R[1, 1] + R[2, 2]
+    if trace > 0.0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = np.array(
+            [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
+        )
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
+        q = np.array(
+            [(R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s]
+        )
+    elif R[1, 1] > R[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
+        q = np.array(
+            [(R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s]
+        )
+    else:
+        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
+        q = np.array(
+            [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
+        )
+    q /= np.linalg.norm(q)
+    return q if q[0] >= 0.0 else -q
+
+
+def euler_to_rot(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Vec:
+    """R_wb from aerospace ZYX Euler angles (yaw, then pitch, then roll)."""
+    cr, sr = math.cos(roll_rad), math.sin(roll_rad)
+    cp, sp = math.cos(pitch_rad), math.sin(pitch_rad)
+    cy, sy = math.cos(yaw_rad), math.sin(yaw_rad)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def rot_to_euler(R: Vec) -> Vec:
+    """Aerospace ZYX Euler angles [roll, pitch, yaw] of R_wb, in radians."""
+    pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
+    roll = math.atan2(R[2, 1], R[2, 2])
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    return np.array([roll, pitch, yaw])
+
+
+def rot_y(angle_rad: float) -> Vec:
+    """Right-handed rotation about the y axis (a unit's tilt about its arm, frame F_i^a → F_i)."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rodrigues_align(direction: Vec) -> Vec:
+    """Rotation taking e_z onto the unit vector `direction` (eq. 13: I + a^ + a^2 (1 - c) / b^2).
+
+    a = e_z x direction, b = |a|, c = e_z . direction. When direction is ±e_z the axis is
+    undefined: +e_z gives I, −e_z a half turn about y (the unit's hinge axis).
+    """
+    a = np.array([-direction[1], direction[0], 0.0])
+    b2 = a[0] * a[0] + a[1] * a[1]
+    c = float(direction[2])
+    if b2 < 1e-18:
+        return np.eye(3) if c > 0.0 else np.diag([-1.0, 1.0, -1.0])
+    a_hat = hat(a)
+    return np.eye(3) + a_hat + a_hat @ a_hat * ((1.0 - c) / b2)

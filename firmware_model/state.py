@@ -1,0 +1,41 @@
+"""What the FC knows of the vehicle (its estimate) and what it is asked to hold (its setpoint)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .rotation import Vec, quat_to_rot
+
+__all__ = ["Setpoint", "VehicleEstimate"]
+
+
+@dataclass(frozen=True)
+class VehicleEstimate:
+    """Body and unit state as the FC's estimator and unit sub-controllers report it."""
+
+    pos_ned_m: Vec
+    vel_ned_mps: Vec
+    q_wb: Vec  # [w, x, y, z], body FRD → world NED
+    rates_body_rps: Vec  # body-frame angular velocity ω
+    unit_tilt_rad: Vec  # α_i, from each unit's IMU
+    unit_rate_rps: Vec  # ω_iy: each unit IMU's inertial rate about its arm
+
+    @property
+    def R_wb(self) -> Vec:
+        """Attitude as a rotation matrix."""
+        return quat_to_rot(self.q_wb)
+
+
+@dataclass(frozen=True)
+class Setpoint:
+    """Desired position P_d and attitude R_d (eq. 10); attitude and position are decoupled."""
+
+    pos_ned_m: Vec
+    R_wb: Vec
+
+    @classmethod
+    def level(cls, pos_ned_m: Vec) -> Setpoint:
+        """Hold a position with the body level and heading north."""
+        return cls(pos_ned_m=np.asarray(pos_ned_m, dtype=float), R_wb=np.eye(3))

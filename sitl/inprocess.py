@@ -1,0 +1,102 @@
+"""Physics + FC + allocator in one process, stepped as fast as the CPU allows (no sockets)."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from firmware_model import (
+    KGF_N,
+    FlightCore,
+    FlightOutput,
+    ProfilePhase,
+    Setpoint,
+    Vehicle,
+    VehicleEstimate,
+)
+
+from .metrics import FlightMetrics
+from .physics import OctoPhysics, PhysicsTruth
+from .scenarios import Scenario
+
+__all__ = ["INITIAL_ATT_SIGMA_RAD", "INITIAL_POS_SIGMA_M", "Sample", "ideal_estimate", "run"]
+
+INITIAL_POS_SIGMA_M = 0.02
+"""1-sigma of the seeded initial position offset from the hover point (an assumption)."""
+INITIAL_ATT_SIGMA_RAD = math.radians(0.5)
+"""1-sigma of the seeded initial attitude offset, per axis (an assumption)."""
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One control step, as an observer (live display, recorder) sees it."""
+
+    truth: PhysicsTruth
+    setpoint: Setpoint
+    output: FlightOutput
+    phase: ProfilePhase | None
+
+
+def ideal_estimate(truth: PhysicsTruth) -> VehicleEstimate:
+    """The FC's state estimate taken straight from the truth (an ideal estimator)."""
+    return VehicleEstimate(
+        pos_ned_m=truth.pos_ned_m,
+        vel_ned_mps=truth.vel_ned_mps,
+        q_wb=truth.q_wb,
+        rates_body_rps=truth.rates_body_rps,
+        unit_tilt_rad=truth.tilt_rad,
+        unit_rate_rps=truth.unit_rate_rps,
+    )
+
+
+def run(
+    scenario: Scenario,
+    vehicle: Vehicle,
+    allocator: str,
+    seed: int = 0,
+    observer: Callable[[Sample], None] | None = None,
+) -> dict[str, Any]:
+    """Fly `scenario` and return the scores of `octo scenario --json`."""
+    if scenario.motor_cap_kgf is not None:
+        vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
+    core = FlightCore(vehicle, allocator)
+    physics = OctoPhysics(vehicle, seed)
+    hold_pos = np.array(scenario.hold_pos_ned_m)
+    physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
+    control_dt = core.dt_s
+    substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
+    metrics = FlightMetrics(vehicle.motor_limit_n, control_dt, scenario.score_from_s)
+    profile = scenario.profile
+    steps = round(scenario.duration_s * vehicle.rates.control_hz)
+    wall_start = time.perf_counter()
+    for k in range(steps):
+        time_s = k * control_dt
+        truth = physics.truth()
+        R_d = profile.attitude(time_s) if profile is not None else np.eye(3)
+        setpoint = Setpoint(hold_pos, R_d)
+        output = core.step(time_s, ideal_estimate(truth), setpoint)
+        phase = profile.phase(time_s) if profile is not None else None
+        in_hold = phase is ProfilePhase.HOLD if profile is not None else True
+        if observer is not None:
+            observer(Sample(truth, setpoint, output, phase))
+        if not metrics.add(truth, setpoint.pos_ned_m, R_d, output, in_hold):
+            break
+        for _ in range(substeps):
+            physics.step(output.motors.throttle)
+    wall_time_s = time.perf_counter() - wall_start
+    return {
+        "scenario": scenario.name,
+        "allocator": allocator,
+        "seed": seed,
+        "sim_time_s": round(metrics.last_time_s + control_dt, 4),
+        "wall_time_s": round(wall_time_s, 3),
+        **metrics.result(),
+        "vehicle": vehicle.source,
+        "vehicle_sha256": vehicle.sha256,
+        "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),
+    }

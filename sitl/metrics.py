@@ -1,0 +1,125 @@
+"""Scores of one flight, accumulated at the control rate: the `--json` keys of `octo scenario`."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from firmware_model import KGF_N, FlightOutput
+from firmware_model.rotation import Vec, quat_to_rot, rot_to_euler
+
+from .physics import PhysicsTruth
+
+__all__ = ["DIVERGED_ATT_DEG", "DIVERGED_POS_M", "FlightMetrics"]
+
+DIVERGED_POS_M = 1.0
+DIVERGED_ATT_DEG = 30.0
+_LOST_POS_M = 10.0
+_LOST_ATT_DEG = 90.0
+
+
+def _wrap_deg(angle_deg: Vec) -> Vec:
+    wrapped: Vec = (angle_deg + 180.0) % 360.0 - 180.0
+    return wrapped
+
+
+class FlightMetrics:
+    """Accumulates errors, thrusts, tilts, saturation and allocator timing over a flight."""
+
+    def __init__(self, motor_limit_n: float, dt_s: float, score_from_s: float) -> None:
+        self.motor_limit_n = motor_limit_n
+        self.dt_s = dt_s
+        self.score_from_s = score_from_s
+        self.pos_sq = np.zeros(3)
+        self.att_sq = np.zeros(3)
+        self.att_max = np.zeros(3)
+        self.samples = 0
+        self.max_unit_thrust_n = np.zeros(4)
+        self.max_motor_thrust_n = np.zeros(8)
+        self.motor_saturated_s = np.zeros(8)
+        self.max_tilt_rad = np.zeros(4)
+        self.hold_thrust_sum_n = np.zeros(4)
+        self.hold_samples = 0
+        self.alloc_us: list[float] = []
+        self.diverged_at_s: float | None = None
+        self.end_reason = "completed"
+        self.last_time_s = 0.0
+
+    def add(
+        self,
+        truth: PhysicsTruth,
+        pos_sp_ned_m: Vec,
+        R_sp: Vec,
+        output: FlightOutput,
+        in_hold: bool,
+    ) -> bool:
+        """Record one control step; returns False once the vehicle is lost and the run must end."""
+        time_s = truth.time_s
+        self.last_time_s = time_s
+        self.alloc_us.append(output.alloc_time_us)
+        if not truth.finite:
+            self._diverge(time_s)
+            self.end_reason = "non-finite state"
+            return False
+        R = quat_to_rot(truth.q_wb)
+        pos_err = truth.pos_ned_m - pos_sp_ned_m
+        att_err_deg = _wrap_deg(np.degrees(rot_to_euler(R) - rot_to_euler(R_sp)))
+        cos_angle = (np.trace(R_sp.T @ R) - 1.0) / 2.0
+        att_err_total_deg = math.degrees(math.acos(max(-1.0, min(1.0, cos_angle))))
+        pos_err_norm = float(np.linalg.norm(pos_err))
+        if pos_err_norm > DIVERGED_POS_M or att_err_total_deg > DIVERGED_ATT_DEG:
+            self._diverge(time_s)
+        if time_s >= self.score_from_s:
+            self.samples += 1
+            self.pos_sq += pos_err**2
+            self.att_sq += att_err_deg**2
+            self.att_max = np.maximum(self.att_max, np.abs(att_err_deg))
+            self.max_unit_thrust_n = np.maximum(self.max_unit_thrust_n, truth.unit_thrust_n)
+            self.max_motor_thrust_n = np.maximum(self.max_motor_thrust_n, truth.motor_thrust_n)
+            self.max_tilt_rad = np.maximum(self.max_tilt_rad, np.abs(truth.tilt_rad))
+            self.motor_saturated_s += self.dt_s * output.motors.saturated
+            if in_hold:
+                self.hold_thrust_sum_n += truth.unit_thrust_n
+                self.hold_samples += 1
+        if pos_err_norm > _LOST_POS_M or att_err_total_deg > _LOST_ATT_DEG:
+            self.end_reason = "lost control"
+            return False
+        return True
+
+    def _diverge(self, time_s: float) -> None:
+        if self.diverged_at_s is None:
+            self.diverged_at_s = time_s
+
+    def result(self) -> dict[str, Any]:
+        """The scores, in the units and key names `octo scenario --json` documents."""
+        n = max(self.samples, 1)
+        alloc = np.array(self.alloc_us) if self.alloc_us else np.zeros(1)
+        hold = self.hold_thrust_sum_n / self.hold_samples if self.hold_samples else None
+        return {
+            "diverged": self.diverged_at_s is not None,
+            "diverged_at_s": _round(self.diverged_at_s),
+            "end_reason": self.end_reason,
+            "pos_rmse_m": _list(np.sqrt(self.pos_sq / n), 5),
+            "att_rmse_deg": _list(np.sqrt(self.att_sq / n), 4),
+            "att_max_err_deg": _list(self.att_max, 4),
+            "max_unit_thrust_kgf": _list(self.max_unit_thrust_n / KGF_N, 4),
+            "hold_unit_thrust_kgf": None if hold is None else _list(hold / KGF_N, 4),
+            "max_motor_thrust_kgf": _list(self.max_motor_thrust_n / KGF_N, 4),
+            "motor_limit_kgf": round(self.motor_limit_n / KGF_N, 4),
+            "motor_saturated_s": _list(self.motor_saturated_s, 3),
+            "max_tilt_deg": _list(np.degrees(self.max_tilt_rad), 2),
+            "alloc_us": {
+                "mean": round(float(alloc.mean()), 2),
+                "p99": round(float(np.percentile(alloc, 99)), 2),
+            },
+        }
+
+
+def _list(values: Vec, digits: int) -> list[float]:
+    return [round(float(v), digits) for v in values]
+
+
+def _round(value: float | None) -> float | None:
+    return None if value is None else round(value, 3)
