@@ -38,7 +38,9 @@ class NominalController:
             np.array(pos.vel_kp), np.array(pos.vel_ki), np.array(pos.vel_kd), pos.vel_i_limit_mps2
         )
         self.rate_pid = VectorPID(
-            np.array(att.rate_kp), np.array(att.rate_ki), np.array(att.rate_kd),
+            np.array(att.rate_kp),
+            np.array(att.rate_ki),
+            np.array(att.rate_kd),
             att.rate_i_limit_rps2,
         )
 

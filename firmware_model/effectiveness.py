@@ -45,9 +45,7 @@ class Effectiveness:
         arm[np.abs(arm) < 1e-15] = 0.0
         joint_pos = L * arm + h * _E_Z
         lateral = np.cross(_E_Z, arm)
-        joint_rot = np.stack(
-            [np.column_stack([np.cross(a, _E_Z), a, _E_Z]) for a in arm]
-        )
+        joint_rot = np.stack([np.column_stack([np.cross(a, _E_Z), a, _E_Z]) for a in arm])
         Q = np.zeros((6, 3 * UNIT_COUNT))
         E = np.zeros((3 * UNIT_COUNT, 2 * UNIT_COUNT))
         for i in range(UNIT_COUNT):

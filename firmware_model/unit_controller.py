@@ -1,4 +1,4 @@
-"""Unit sub-controllers (eqs. 13–18): desired unit attitude, tilt-rate PID, rotor split, throttle."""
+"""Unit sub-controllers (eqs. 13–18): unit attitude, tilt-rate PID, rotor split, throttle."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ class MotorCommands:
 
 
 class UnitControllers:
-    """The four sub-controllers: each tilts its unit towards f_i^B and splits T_i over two rotors."""
+    """The four sub-controllers: each tilts its unit to f_i^B and splits T_i over two rotors."""
 
     def __init__(self, vehicle: Vehicle, effectiveness: Effectiveness) -> None:
         gains = vehicle.gains.unit
@@ -90,4 +90,3 @@ class UnitControllers:
     def reset(self) -> None:
         """Zero the tilt-rate integrators."""
         self.rate_pid.reset()
-

@@ -285,9 +285,7 @@ def _check_consistency(vehicle: Vehicle, file: Path) -> None:
             f"exceeds the design limit {vehicle.rotor.max_thrust_kgf} kgf"
         )
     if vehicle.rates.physics_hz % vehicle.rates.control_hz != 0.0:
-        raise VehicleFileError(
-            f"{file}: [rates] physics_hz must be a whole multiple of control_hz"
-        )
+        raise VehicleFileError(f"{file}: [rates] physics_hz must be a whole multiple of control_hz")
     hover_share = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 8.0
     if hover_share >= vehicle.motor_limit_n:
         raise VehicleFileError(

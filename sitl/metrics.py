@@ -39,6 +39,7 @@ class FlightMetrics:
         self.max_unit_thrust_n = np.zeros(4)
         self.max_motor_thrust_n = np.zeros(8)
         self.motor_saturated_s = np.zeros(8)
+        self.motor_first_saturated_at_s: list[float | None] = [None] * 8
         self.max_tilt_rad = np.zeros(4)
         self.hold_thrust_sum_n = np.zeros(4)
         self.hold_samples = 0
@@ -80,6 +81,9 @@ class FlightMetrics:
             self.max_motor_thrust_n = np.maximum(self.max_motor_thrust_n, truth.motor_thrust_n)
             self.max_tilt_rad = np.maximum(self.max_tilt_rad, np.abs(truth.tilt_rad))
             self.motor_saturated_s += self.dt_s * output.motors.saturated
+            for motor in np.flatnonzero(output.motors.saturated):
+                if self.motor_first_saturated_at_s[motor] is None:
+                    self.motor_first_saturated_at_s[motor] = time_s
             if in_hold:
                 self.hold_thrust_sum_n += truth.unit_thrust_n
                 self.hold_samples += 1
@@ -109,6 +113,7 @@ class FlightMetrics:
             "max_motor_thrust_kgf": _list(self.max_motor_thrust_n / KGF_N, 4),
             "motor_limit_kgf": round(self.motor_limit_n / KGF_N, 4),
             "motor_saturated_s": _list(self.motor_saturated_s, 3),
+            "motor_first_saturated_at_s": [_round(t) for t in self.motor_first_saturated_at_s],
             "max_tilt_deg": _list(np.degrees(self.max_tilt_rad), 2),
             "alloc_us": {
                 "mean": round(float(alloc.mean()), 2),

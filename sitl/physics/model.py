@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from firmware_model import UNIT_COUNT, Effectiveness, Vehicle
-from firmware_model.rotation import Vec, quat_to_rot
+from firmware_model.rotation import Vec
 
 __all__ = ["STATE_SIZE", "OctoPhysics", "PhysicsTruth"]
 
@@ -63,22 +63,28 @@ class OctoPhysics:
         self.mass_kg = body.mass_kg
         self.gravity_mps2 = body.gravity_mps2
         self.k_thrust = rotor.thrust_coefficient_n_s2 * spread[0]
-        self.k_drag_signed = rotor.drag_coefficient_nm_s2 * spread[1] * np.array(rotor.spin)
         self.max_speed_rps = rotor.max_speed_rps
-        self.rotor_time_constant_s = rotor.time_constant_s
-        self.lever_m = vehicle.geometry.lever_half_length_m
-        self.hinge_inertia = unit.hinge_inertia_kgm2
-        self.hinge_friction = unit.hinge_friction_nms
         self.arm = eff.arm_axis
-        self.lateral = eff.lateral_axis
-        self.r_cross_s = np.cross(eff.joint_pos_m, eff.lateral_axis)  # r_i × s_i
-        self.r_cross_z = np.cross(eff.joint_pos_m, _E_Z)  # r_i × e_z
-        self.J = np.diag(body.inertia_kgm2)
+        self.hinge_inertia = unit.hinge_inertia_kgm2
         # The body alone, without the units' inertia about their own hinges.
-        J_body = self.J - self.hinge_inertia * self.arm.T @ self.arm
+        J_body = np.diag(body.inertia_kgm2) - self.hinge_inertia * self.arm.T @ self.arm
         if np.any(np.linalg.eigvalsh(J_body) <= 0.0):
             raise ValueError("inertia must exceed the units' hinge inertia about every axis")
-        self.J_body_inv = np.linalg.inv(J_body)
+        # Plain floats for the derivative's inner loop: numpy's per-call cost dominates there.
+        self._k_thrust = self.k_thrust.tolist()
+        self._k_drag = (rotor.drag_coefficient_nm_s2 * spread[1] * np.array(rotor.spin)).tolist()
+        self._lateral = [tuple(v) for v in eff.lateral_axis.tolist()]
+        self._arm = [tuple(v) for v in self.arm.tolist()]
+        self._r_cross_s = [tuple(v) for v in np.cross(eff.joint_pos_m, eff.lateral_axis).tolist()]
+        self._r_cross_z = [tuple(v) for v in np.cross(eff.joint_pos_m, _E_Z).tolist()]
+        self._J_diag = [float(v) for v in body.inertia_kgm2]
+        self._J_body_inv = [tuple(row) for row in np.linalg.inv(J_body).tolist()]
+        self._inv_mass = 1.0 / body.mass_kg
+        self._inv_hinge_inertia = 1.0 / self.hinge_inertia
+        self._inv_tau = 1.0 / rotor.time_constant_s
+        self._max_speed = rotor.max_speed_rps
+        self._hinge_friction = unit.hinge_friction_nms
+        self._lever_m = vehicle.geometry.lever_half_length_m
         self.initial_perturbation = rng.standard_normal(6)
         self.time_s = 0.0
         self.state = np.zeros(STATE_SIZE)
@@ -104,17 +110,24 @@ class OctoPhysics:
 
     def step(self, throttle: Vec) -> None:
         """Advance one physics period with the throttles held (zero-order hold)."""
-        u = np.clip(np.nan_to_num(np.asarray(throttle, dtype=float)), 0.0, 1.0)
-        x, dt = self.state, self.dt_s
+        u = [min(1.0, max(0.0, v)) if v == v else 0.0 for v in np.asarray(throttle).tolist()]
+        x, dt = self.state.tolist(), self.dt_s
+        half = 0.5 * dt
         k1 = self._derivative(x, u)
-        k2 = self._derivative(x + 0.5 * dt * k1, u)
-        k3 = self._derivative(x + 0.5 * dt * k2, u)
-        k4 = self._derivative(x + dt * k3, u)
-        x = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        norm = math.sqrt(float(x[_Q] @ x[_Q]))
+        k2 = self._derivative([a + half * b for a, b in zip(x, k1, strict=True)], u)
+        k3 = self._derivative([a + half * b for a, b in zip(x, k2, strict=True)], u)
+        k4 = self._derivative([a + dt * b for a, b in zip(x, k3, strict=True)], u)
+        sixth = dt / 6.0
+        new = np.array(
+            [
+                a + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+                for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)
+            ]
+        )
+        norm = math.sqrt(float(new[_Q] @ new[_Q]))
         if norm > 0.0:
-            x[_Q] /= norm
-        self.state = x
+            new[_Q] /= norm
+        self.state = new
         self.time_s += dt
 
     def truth(self) -> PhysicsTruth:
@@ -134,46 +147,91 @@ class OctoPhysics:
             unit_thrust_n=motor_thrust[0::2] + motor_thrust[1::2],
         )
 
-    def _derivative(self, x: Vec, throttle: Vec) -> Vec:
-        q, omega = x[_Q], x[_W]
-        tilt, tilt_rate, speed = x[_A], x[_AD], x[_OM]
-        sin_a, cos_a = np.sin(tilt), np.cos(tilt)
-        thrust = self.k_thrust * speed * speed
-        drag = self.k_drag_signed * speed * speed
-        unit_thrust = thrust[0::2] + thrust[1::2]
-        unit_drag = drag[0::2] + drag[1::2]
-        # Unit thrust direction d_i = sin α_i s_i − cos α_i e_z (body frame).
-        lateral_thrust, vertical_thrust = unit_thrust * sin_a, unit_thrust * cos_a
-        force_b = lateral_thrust @ self.lateral - vertical_thrust.sum() * _E_Z
-        moment_b = (
-            lateral_thrust @ self.r_cross_s
-            - vertical_thrust @ self.r_cross_z
-            + (unit_drag * sin_a) @ self.lateral
-            - (unit_drag * cos_a).sum() * _E_Z
-        )
-        friction = self.hinge_friction * tilt_rate
-        hinge_torque = self.lever_m * (thrust[0::2] - thrust[1::2]) - friction
-        momentum = self.J @ omega + self.hinge_inertia * (tilt_rate @ self.arm)
-        omega_dot = self.J_body_inv @ (
-            moment_b + friction @ self.arm - np.cross(omega, momentum)
-        )
-        tilt_acc = hinge_torque / self.hinge_inertia - self.arm @ omega_dot
-        w, qx, qy, qz = q
-        ox, oy, oz = omega
-        q_dot = 0.5 * np.array(
-            [
-                -qx * ox - qy * oy - qz * oz,
-                w * ox + qy * oz - qz * oy,
-                w * oy - qx * oz + qz * ox,
-                w * oz + qx * oy - qy * ox,
-            ]
-        )
-        dx = np.empty(STATE_SIZE)
-        dx[_P] = x[_V]
-        dx[_V] = quat_to_rot(q) @ force_b / self.mass_kg + self.gravity_mps2 * _E_Z
-        dx[_Q] = q_dot
-        dx[_W] = omega_dot
-        dx[_A] = tilt_rate
-        dx[_AD] = tilt_acc
-        dx[_OM] = (throttle * self.max_speed_rps - speed) / self.rotor_time_constant_s
-        return dx
+    def _derivative(self, x: list[float], throttle: list[float]) -> list[float]:
+        """ẋ for the state layout above; plain floats, as numpy's per-call cost dominates here."""
+        w, qx, qy, qz = x[6], x[7], x[8], x[9]
+        ox, oy, oz = x[10], x[11], x[12]
+        fx = fy = fz = mx = my = mz = 0.0
+        fric_x = fric_y = fric_z = 0.0
+        hx, hy, hz = self._J_diag[0] * ox, self._J_diag[1] * oy, self._J_diag[2] * oz
+        hinge_torque = [0.0] * UNIT_COUNT
+        speed_dot = [0.0] * ROTOR_COUNT
+        for i in range(UNIT_COUNT):
+            tilt, tilt_rate = x[13 + i], x[17 + i]
+            s1, s2 = x[21 + 2 * i], x[22 + 2 * i]
+            t1 = self._k_thrust[2 * i] * s1 * s1
+            t2 = self._k_thrust[2 * i + 1] * s2 * s2
+            drag = self._k_drag[2 * i] * s1 * s1 + self._k_drag[2 * i + 1] * s2 * s2
+            sin_a, cos_a = math.sin(tilt), math.cos(tilt)
+            thrust = t1 + t2
+            lat, vert = thrust * sin_a, thrust * cos_a
+            lx, ly, lz = self._lateral[i]
+            rsx, rsy, rsz = self._r_cross_s[i]
+            rzx, rzy, rzz = self._r_cross_z[i]
+            # f_i = lat·s_i − vert·e_z; r_i × f_i; drag torque along d_i = sin α s_i − cos α e_z.
+            fx += lat * lx
+            fy += lat * ly
+            fz += lat * lz - vert
+            mx += lat * rsx - vert * rzx + drag * sin_a * lx
+            my += lat * rsy - vert * rzy + drag * sin_a * ly
+            mz += lat * rsz - vert * rzz + drag * (sin_a * lz - cos_a)
+            friction = self._hinge_friction * tilt_rate
+            hinge_torque[i] = self._lever_m * (t1 - t2) - friction
+            ax, ay, az = self._arm[i]
+            fric_x += friction * ax
+            fric_y += friction * ay
+            fric_z += friction * az
+            spin_momentum = self.hinge_inertia * tilt_rate
+            hx += spin_momentum * ax
+            hy += spin_momentum * ay
+            hz += spin_momentum * az
+            speed_dot[2 * i] = (throttle[2 * i] * self._max_speed - s1) * self._inv_tau
+            speed_dot[2 * i + 1] = (throttle[2 * i + 1] * self._max_speed - s2) * self._inv_tau
+        # J_body ω̇ = Σ r_i × f_i + drag + friction reaction − ω × H
+        bx = mx + fric_x - (oy * hz - oz * hy)
+        by = my + fric_y - (oz * hx - ox * hz)
+        bz = mz + fric_z - (ox * hy - oy * hx)
+        (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = self._J_body_inv
+        wdx = j00 * bx + j01 * by + j02 * bz
+        wdy = j10 * bx + j11 * by + j12 * bz
+        wdz = j20 * bx + j21 * by + j22 * bz
+        tilt_acc = [
+            hinge_torque[i] * self._inv_hinge_inertia
+            - (self._arm[i][0] * wdx + self._arm[i][1] * wdy + self._arm[i][2] * wdz)
+            for i in range(UNIT_COUNT)
+        ]
+        # Acceleration: R f / m + g e_z, with R from q.
+        inv_m = self._inv_mass
+        ax_w = (
+            (1 - 2 * (qy * qy + qz * qz)) * fx
+            + 2 * (qx * qy - w * qz) * fy
+            + 2 * (qx * qz + w * qy) * fz
+        ) * inv_m
+        ay_w = (
+            2 * (qx * qy + w * qz) * fx
+            + (1 - 2 * (qx * qx + qz * qz)) * fy
+            + 2 * (qy * qz - w * qx) * fz
+        ) * inv_m
+        az_w = (
+            2 * (qx * qz - w * qy) * fx
+            + 2 * (qy * qz + w * qx) * fy
+            + (1 - 2 * (qx * qx + qy * qy)) * fz
+        ) * inv_m + self.gravity_mps2
+        return [
+            x[3],
+            x[4],
+            x[5],
+            ax_w,
+            ay_w,
+            az_w,
+            0.5 * (-qx * ox - qy * oy - qz * oz),
+            0.5 * (w * ox + qy * oz - qz * oy),
+            0.5 * (w * oy - qx * oz + qz * ox),
+            0.5 * (w * oz + qx * oy - qy * ox),
+            wdx,
+            wdy,
+            wdz,
+            *x[17:21],
+            *tilt_acc,
+            *speed_dot,
+        ]
