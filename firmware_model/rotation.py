@@ -111,4 +111,5 @@ def rodrigues_align(direction: Vec) -> Vec:
     if b2 < 1e-18:
         return np.eye(3) if c > 0.0 else np.diag([-1.0, 1.0, -1.0])
     a_hat = hat(a)
-    return np.eye(3) + a_hat + a_hat @ a_hat * ((1.0 - c) / b2)
+    rotation: Vec = np.eye(3) + a_hat + a_hat @ a_hat * ((1.0 - c) / b2)
+    return rotation

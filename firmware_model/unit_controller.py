@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ._pid import VectorPID
 from .effectiveness import UNIT_COUNT, Effectiveness
@@ -20,7 +21,7 @@ class MotorCommands:
 
     thrust_n: Vec  # after clipping to [0, limit]
     throttle: Vec  # 0..1, through the inverse thrust curve
-    saturated: Vec  # bool: the demanded thrust reached the limit
+    saturated: NDArray[np.bool_]  # the demanded thrust reached the limit
     unit_torque_nm: Vec  # τ_iy of eq. 16, before clipping
 
 

@@ -1,0 +1,5 @@
+"""`python -m sitl` is `octo`."""
+
+from .cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,17 @@
+"""Shared fixtures: the shipped vehicle and its effectiveness."""
+
+from __future__ import annotations
+
+import pytest
+
+from firmware_model import Effectiveness, Vehicle, load_vehicle
+
+
+@pytest.fixture(scope="session")
+def vehicle() -> Vehicle:
+    return load_vehicle()
+
+
+@pytest.fixture(scope="session")
+def eff(vehicle: Vehicle) -> Effectiveness:
+    return Effectiveness.from_geometry(vehicle.geometry)

@@ -1,0 +1,98 @@
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from firmware_model import KGF_N, Effectiveness, unit_thrust_and_tilt
+from firmware_model.rotation import euler_to_rot
+
+rng = np.random.default_rng(11)
+
+
+def _direct_wrench(eff, F):
+    """Σ f_i and Σ r_i × f_i, built from eq. 6's r_i and the unit's thrust direction."""
+    force, moment = np.zeros(3), np.zeros(3)
+    for i in range(4):
+        theta = math.pi / 2 * (i + 1)
+        arm = np.array([math.cos(theta), math.sin(theta), 0.0])
+        r = eff.joint_pos_m[i]
+        lateral = np.cross([0.0, 0.0, 1.0], arm)
+        f = F[2 * i] * lateral - F[2 * i + 1] * np.array([0.0, 0.0, 1.0])
+        assert abs(f @ arm) < 1e-12  # thrust stays perpendicular to the arm
+        force += f
+        moment += np.cross(r, f)
+    return np.concatenate([force, moment])
+
+
+def _static_hover_wrench(vehicle, roll_deg, pitch_deg):
+    """u_d that holds the vehicle still at an attitude: F_B = −m Rᵀg, M_B = 0."""
+    R = euler_to_rot(math.radians(roll_deg), math.radians(pitch_deg), 0.0)
+    g = np.array([0.0, 0.0, vehicle.body.gravity_mps2])
+    return np.concatenate([-vehicle.body.mass_kg * R.T @ g, np.zeros(3)])
+
+
+def test_joint_positions_follow_eq_6(eff, vehicle):
+    L, h = vehicle.geometry.arm_length_m, vehicle.geometry.joint_height_m
+    np.testing.assert_allclose(
+        eff.joint_pos_m, [[0, L, h], [-L, 0, h], [0, -L, h], [L, 0, h]], atol=1e-15
+    )
+
+
+def test_W_reproduces_the_wrench_of_random_unit_forces(eff):
+    for _ in range(100):
+        F = rng.standard_normal(8) * 20.0
+        np.testing.assert_allclose(eff.W @ F, _direct_wrench(eff, F), atol=1e-12)
+
+
+def test_W_is_Q_times_E_and_W_pinv_is_its_right_inverse(eff):
+    np.testing.assert_allclose(eff.W, eff.Q @ eff.E)
+    np.testing.assert_allclose(eff.W @ eff.W_pinv, np.eye(6), atol=1e-12)
+    assert eff.Q.shape == (6, 12) and eff.E.shape == (12, 8) and eff.W.shape == (6, 8)
+
+
+def test_nullspace_basis_is_orthonormal_and_annihilated_by_W(eff):
+    assert eff.N_W.shape == (8, 2)
+    np.testing.assert_allclose(eff.W @ eff.N_W, np.zeros((6, 2)), atol=1e-14)
+    np.testing.assert_allclose(eff.N_W.T @ eff.N_W, np.eye(2), atol=1e-14)
+    np.testing.assert_allclose(eff.W_pinv.T @ eff.N_W, np.zeros((6, 2)), atol=1e-14)
+
+
+def test_nullspace_blocks_are_scaled_orthogonal_for_the_plus_cross(eff):
+    """Each unit's 2×2 block B_i has B_iᵀB_i = c²I, so ‖F_i‖ = c‖Z − q_i‖ (docs/vehicle.md)."""
+    for i in range(4):
+        block = eff.N_W[2 * i : 2 * i + 2]
+        np.testing.assert_allclose(block.T @ block, 0.25 * np.eye(2), atol=1e-14)
+
+
+def test_fd_at_45deg_pitch_reference_geometry(vehicle):
+    """DESIGN.md's check (L = 0.35 m, h = 0.05 m): ≈0.395 mg on units 1, 3 at ≈63° tilt."""
+    geometry = dataclasses.replace(vehicle.geometry, arm_length_m=0.35, joint_height_m=0.05)
+    eff = Effectiveness.from_geometry(geometry)
+    thrust, tilt = unit_thrust_and_tilt(eff.W_pinv @ _static_hover_wrench(vehicle, 0, 45))
+    mg = vehicle.body.mass_kg * vehicle.body.gravity_mps2
+    np.testing.assert_allclose(thrust[[0, 2]] / mg, 0.395, atol=5e-4)
+    np.testing.assert_allclose(np.degrees(np.abs(tilt[[0, 2]])), 63.4, atol=0.1)
+    assert thrust[1] < thrust[0] and thrust[3] < thrust[0]
+
+
+def test_default_vehicle_fd_saturates_at_45deg_pitch_not_at_20(vehicle, eff):
+    """docs/vehicle.md §2: FD's static demand on units 1 and 3 crosses 2 × 1.7 kgf near 42°."""
+    unit_limit_kgf = 2 * 1.7
+
+    def peak_kgf(pitch_deg):
+        thrust, _ = unit_thrust_and_tilt(eff.W_pinv @ _static_hover_wrench(vehicle, 0, pitch_deg))
+        assert np.argmax(thrust) in (0, 2)
+        return thrust.max() / KGF_N
+
+    assert peak_kgf(45) == pytest.approx(3.479, abs=2e-3)
+    assert peak_kgf(45) > unit_limit_kgf
+    assert peak_kgf(20) < 0.8 * unit_limit_kgf
+
+
+def test_default_vehicle_fd_loads_units_2_and_4_at_35deg_roll_beyond_the_cap(vehicle, eff):
+    thrust, tilt = unit_thrust_and_tilt(eff.W_pinv @ _static_hover_wrench(vehicle, 35, 0))
+    assert thrust[1] / KGF_N == pytest.approx(3.101, abs=2e-3)
+    assert thrust[1] / KGF_N > 2 * 1.4 and thrust[3] / KGF_N > 2 * 1.4
+    assert max(thrust[0], thrust[2]) < thrust[1]
+    np.testing.assert_allclose(np.degrees(np.abs(tilt[[1, 3]])), 54.5, atol=0.1)
