@@ -6,6 +6,7 @@ from ..effectiveness import Effectiveness
 from ..vehicle import Vehicle
 from .base import Allocation, AllocationFlags, AllocationInput, Allocator
 from .fd import ForceDecomposition
+from .mmx import ExactMinMax
 
 __all__ = [
     "ALLOCATORS",
@@ -13,12 +14,14 @@ __all__ = [
     "AllocationFlags",
     "AllocationInput",
     "Allocator",
+    "ExactMinMax",
     "ForceDecomposition",
     "make_allocator",
 ]
 
 ALLOCATORS: dict[str, type[Allocator]] = {
     ForceDecomposition.name: ForceDecomposition,
+    ExactMinMax.name: ExactMinMax,
 }
 
 
