@@ -13,6 +13,7 @@ from typing import Any
 
 __all__ = [
     "KGF_N",
+    "AllocationParams",
     "AttitudeGains",
     "BodyParams",
     "GeometryParams",
@@ -102,6 +103,23 @@ class RateParams:
 
 
 @dataclass(frozen=True)
+class AllocationParams:
+    """Settings of the optimising allocators: solve rate, bounds, weights, trust region."""
+
+    slow_rate_hz: float
+    nullspace_limit_n: float
+    min_unit_thrust_kgf: float
+    ns_tilt_limit_deg: float
+    ns_thrust_margin_frac: float
+    ns_tilt_weight: float
+    ns_thrust_weight: float
+    ns_slack_weight: float
+    ns_nullspace_weight: float
+    mm_trust_region_max_n: float
+    mm_trust_region_min_n: float
+
+
+@dataclass(frozen=True)
 class PositionGains:
     """Position P and velocity PID of eq. 10, in acceleration units."""
 
@@ -153,6 +171,7 @@ class Vehicle:
     rotor: RotorParams
     limits: LimitParams
     rates: RateParams
+    allocation: AllocationParams
     gains: Gains
     source: str
     sha256: str
@@ -184,6 +203,11 @@ _POSITIVE = {
     "physics_hz",
     "control_hz",
     "inertia_kgm2",
+    "slow_rate_hz",
+    "nullspace_limit_n",
+    "ns_tilt_limit_deg",
+    "mm_trust_region_max_n",
+    "mm_trust_region_min_n",
 }
 _SIGNED = {"joint_height_m", "spin"}
 _T = typing.TypeVar("_T")
@@ -213,6 +237,7 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
         rotor=_build(RotorParams, table, "rotor", file),
         limits=_build(LimitParams, table, "limits", file),
         rates=_build(RateParams, table, "rates", file),
+        allocation=_build(AllocationParams, table, "allocation", file),
         gains=Gains(
             position=_build(PositionGains, gains, "position", file, "gains."),
             attitude=_build(AttitudeGains, gains, "attitude", file, "gains."),
@@ -221,7 +246,8 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
         source=str(file),
         sha256=hashlib.sha256(raw).hexdigest(),
     )
-    unknown = set(table) - {"body", "geometry", "unit", "rotor", "limits", "rates", "gains"}
+    sections = {"body", "geometry", "unit", "rotor", "limits", "rates", "allocation", "gains"}
+    unknown = set(table) - sections
     if unknown:
         raise VehicleFileError(f"{file}: unknown section(s) {sorted(unknown)}")
     _check_consistency(vehicle, file)

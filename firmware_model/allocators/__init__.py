@@ -6,7 +6,9 @@ from ..effectiveness import Effectiveness
 from ..vehicle import Vehicle
 from .base import Allocation, AllocationFlags, AllocationInput, Allocator
 from .fd import ForceDecomposition
+from .mm import MinMaxChangeLP, MinMaxLP
 from .mmx import ExactMinMax
+from .ns import NullspaceQP
 
 __all__ = [
     "ALLOCATORS",
@@ -16,12 +18,18 @@ __all__ = [
     "Allocator",
     "ExactMinMax",
     "ForceDecomposition",
+    "MinMaxChangeLP",
+    "MinMaxLP",
+    "NullspaceQP",
     "make_allocator",
 ]
 
 ALLOCATORS: dict[str, type[Allocator]] = {
     ForceDecomposition.name: ForceDecomposition,
+    NullspaceQP.name: NullspaceQP,
+    MinMaxLP.name: MinMaxLP,
     ExactMinMax.name: ExactMinMax,
+    MinMaxChangeLP.name: MinMaxChangeLP,
 }
 
 
