@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-from functools import cache
 
 import pytest
+
+from .octo_cli import octo, scenario
 
 REQUIRED_KEYS = {
     "scenario": str,
@@ -27,19 +26,6 @@ REQUIRED_KEYS = {
     "max_tilt_deg": 4,
     "alloc_us": dict,
 }
-
-
-def _octo(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "sitl", *args], capture_output=True, text=True, timeout=300
-    )
-
-
-@cache
-def scenario(*args: str) -> dict:
-    done = _octo("scenario", *args, "--json")
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
 
 
 def test_json_has_every_documented_key():
@@ -97,7 +83,7 @@ def test_fd_saturates_units_2_and_4_at_35deg_roll_under_the_1_4kgf_cap():
 
 
 def test_same_seed_gives_the_same_flight():
-    a, b = (_octo("scenario", "hover", "--seed", "5", "--json") for _ in range(2))
+    a, b = (octo("scenario", "hover", "--seed", "5", "--json") for _ in range(2))
     drop = {"wall_time_s", "alloc_us"}
     first, second = json.loads(a.stdout), json.loads(b.stdout)
     assert {k: v for k, v in first.items() if k not in drop} == {
@@ -119,7 +105,7 @@ def test_same_seed_gives_the_same_flight():
     ],
 )
 def test_bad_flags_get_one_readable_line(args, message):
-    done = _octo(*args)
+    done = octo(*args)
     assert done.returncode == 2
     assert message in done.stderr
     assert "Traceback" not in done.stderr
@@ -128,12 +114,12 @@ def test_bad_flags_get_one_readable_line(args, message):
 
 def test_unknown_scenario_and_allocator_are_refused_by_the_parser():
     for args in (["scenario", "loop"], ["scenario", "hover", "--allocator", "pid"]):
-        done = _octo(*args)
+        done = octo(*args)
         assert done.returncode == 2 and "invalid choice" in done.stderr
 
 
 def test_sim_flies_and_prints_live_lines():
-    done = _octo("sim", "--scenario", "hover", "--speed", "max")
+    done = octo("sim", "--scenario", "hover", "--speed", "max")
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert "in-process" in lines[0]
