@@ -39,44 +39,57 @@ class MinMaxLP(SlowNullspaceAllocator):
         self.trust_max_n = params.mm_trust_region_max_n
         self.trust_min_n = params.mm_trust_region_min_n
         self.trust_n = self.trust_max_n
+        self._A, self._slope_rows = self._template()
 
     def reset(self) -> None:
         """Forget the trust region too."""
         super().reset()
         self.trust_n = self.trust_max_n
 
+    def _template(self) -> tuple[Vec, list[tuple[int, float]]]:
+        """The LP's constant rows, and where (row offset, sign) the unit thrust slopes go.
+
+        Rows over x = [Z1, Z2, t, elastic], in blocks of four units:
+        mm:   T_i ≤ t;            T_i ≥ T_min (elastic);
+        mmdt: ΔT_i ≤ t; −ΔT_i ≤ t; T_i ≤ T_max (elastic); T_i ≥ T_min (elastic);
+        then |Z| ≤ Z_max, |Z − Z_prev| ≤ r and elastic ≥ 0.
+        """
+        thrust_blocks: list[tuple[int, int]] = (  # (sign of the slope, column of the −1)
+            [(1, 2), (-1, 2), (1, 3), (-1, 3)] if self.bounds_change else [(1, 2), (-1, 3)]
+        )
+        A = np.zeros((4 * len(thrust_blocks) + 9, 4))
+        slope_rows = []
+        for k, (sign, column) in enumerate(thrust_blocks):
+            A[4 * k : 4 * k + 4, column] = -1.0
+            slope_rows.append((4 * k, float(sign)))
+        z_rows = 4 * len(thrust_blocks)
+        for j, z_sign in enumerate((1.0, -1.0, 1.0, -1.0)):
+            A[z_rows + 2 * j, 0] = A[z_rows + 2 * j + 1, 1] = z_sign
+        A[-1, 3] = -1.0
+        return A, slope_rows
+
     def lp(self, p: Vec, point: Linearisation, unit_limit_n: float) -> tuple[Vec, Vec, Vec, Vec]:
         """The LP as (c, A, b, x0) over x = [Z1, Z2, t, elastic], with a feasible start x0."""
-        d = point.d
         # Linearised unit thrust: T_i(Z) = d_iᵀp_i + (B_iᵀd_i)ᵀ Z.
-        base = np.einsum("ij,ij->i", d, p.reshape(-1, 2))
-        slope = np.einsum("kji,kj->ki", self.blocks, d)
-        minus_one, zero = -np.ones((4, 1)), np.zeros((4, 1))
-        rows: list[Vec] = []
-        rhs: list[Vec] = []
+        base = np.einsum("ij,ij->i", point.d, p.reshape(-1, 2))
+        slope = np.einsum("kji,kj->ki", self.blocks, point.d)
+        A = self._A.copy()
+        for row, sign in self._slope_rows:
+            A[row : row + 4, :2] = sign * slope
         if self.bounds_change:
             change = base - point.thrust_n
-            rows += [np.hstack([slope, minus_one, zero]), np.hstack([-slope, minus_one, zero])]
-            rhs += [-change, change]
-            rows.append(np.hstack([slope, zero, minus_one]))  # T_i ≤ T_max, elastic
-            rhs.append(unit_limit_n - base)
+            thrust_rhs = [-change, change, unit_limit_n - base, base - self.min_thrust_n]
         else:
-            rows.append(np.hstack([slope, minus_one, zero]))  # T_i ≤ t
-            rhs.append(-base)
-        rows.append(np.hstack([-slope, zero, minus_one]))  # T_i ≥ T_min, elastic
-        rhs.append(base - self.min_thrust_n)
+            thrust_rhs = [-base, base - self.min_thrust_n]
         limit = np.full(2, self.nullspace_limit_n)
         Z_prev = np.clip(self.Z, -limit, limit)
-        on_z = np.hstack([np.eye(2), np.zeros((2, 2))])
-        rows += [on_z, -on_z, on_z, -on_z]  # |Z| ≤ Z_max, |Z − Z_prev| ≤ r
-        rhs += [limit, limit, Z_prev + self.trust_n, self.trust_n - Z_prev]
-        rows.append(np.array([[0.0, 0.0, 0.0, -1.0]]))  # elastic ≥ 0
-        rhs.append(np.zeros(1))
-        A, b = np.vstack(rows), np.concatenate(rhs)
+        b = np.concatenate(
+            [*thrust_rhs, limit, limit, Z_prev + self.trust_n, self.trust_n - Z_prev, [0.0]]
+        )
         x0 = np.array([Z_prev[0], Z_prev[1], 0.0, 0.0])
         t_rows = A[:, 2] < 0.0
-        x0[2] = max(0.0, float((A @ x0 - b)[t_rows].max())) + 1.0
-        x0[3] = max(0.0, float((A @ x0 - b).max())) + 1.0
+        x0[2] = max(0.0, float((A @ x0 - b)[t_rows].max()))
+        x0[3] = max(0.0, float((A @ x0 - b).max()))
         return np.array([0.0, 0.0, 1.0, _ELASTIC_COST]), A, b, x0
 
     def _solve_nullspace(
