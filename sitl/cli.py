@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
+import time
 from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
@@ -13,10 +15,22 @@ from typing import Any
 from firmware_model import ALLOCATORS, VehicleFileError, load_vehicle
 
 from . import inprocess
+from .bench_sitl import bench_sitl, format_bench
+from .fc import FcConfig, FlightController
+from .fc.params import default_allocator
+from .launcher import SitlProcesses
+from .link import Endpoint, parse_endpoint
 from .live import LiveView
+from .mavlink_run import run_mavlink
+from .physics.process import PhysicsConfig, PhysicsServer
 from .scenarios import SCENARIOS, Scenario, get_scenario
 
-__all__ = ["main"]
+__all__ = ["DEFAULT_GCS_OUT", "DEFAULT_SIM_PORT", "main"]
+
+DEFAULT_SIM_PORT = 4560
+DEFAULT_SIM_LISTEN = f"tcpin:127.0.0.1:{DEFAULT_SIM_PORT}"
+DEFAULT_SIM_CONNECT = f"tcp:127.0.0.1:{DEFAULT_SIM_PORT}"
+DEFAULT_GCS_OUT = ("127.0.0.1:14550", "127.0.0.1:14540")
 
 
 class CliError(Exception):
@@ -32,7 +46,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (CliError, VehicleFileError, ValueError) as exc:
         print(f"octo: error: {exc}", file=sys.stderr)
         return 2
+    except (RuntimeError, TimeoutError) as exc:
+        print(f"octo: error: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
+        if args.command in ("physics", "fc", "sim"):
+            return 0  # the normal way to stop a server
         print("octo: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
@@ -48,8 +67,11 @@ def _parser() -> argparse.ArgumentParser:
 
     scenario = sub.add_parser(
         "scenario",
-        help="fly a named scenario in one process, as fast as the CPU allows",
-        description="Fly a named scenario (physics + FC + allocator in one process).",
+        help="fly a named scenario, in one process or through the MAVLink processes",
+        description=(
+            "Fly a named scenario: physics + FC + allocator in one process, as fast as the CPU "
+            "allows, or with --mavlink through `octo physics` and `octo fc` in lockstep."
+        ),
     )
     scenario.add_argument(
         "name", choices=sorted(SCENARIOS), metavar="NAME", help=f"one of: {', '.join(SCENARIOS)}"
@@ -67,33 +89,142 @@ def _parser() -> argparse.ArgumentParser:
         metavar="KGF",
         help="per-motor thrust cap in kgf (replaces the scenario's)",
     )
+    scenario.add_argument(
+        "--mavlink",
+        action="store_true",
+        help="fly it through the physics and FC processes over MAVLink (lockstep)",
+    )
     scenario.add_argument("--json", action="store_true", help="print one JSON object")
     scenario.set_defaults(handler=_cmd_scenario)
 
     sim = sub.add_parser(
         "sim",
-        help="watch a flight live (in-process until the MAVLink SITL lands)",
+        help="start the physics and FC processes (a vehicle ground stations can fly)",
         description=(
-            "Fly a scenario in one process, paced to wall time, printing the vehicle's state. "
-            "The MAVLink processes and the ground station arrive with their own issues; until "
-            "then this is the in-process simulator."
+            "Start `octo physics` and `octo fc` on loopback. The TUI arrives with the ground-"
+            "station issue; until then run with --headless and connect QGroundControl, "
+            "MAVProxy or MAVSDK. With --scenario NAME, watch that scenario in one process "
+            "instead (the pre-MAVLink live view)."
         ),
     )
     sim.add_argument(
+        "--headless", action="store_true", help="no TUI: print where to connect and run"
+    )
+    sim.add_argument(
+        "--duration", type=float, metavar="S", help="stop after S seconds of wall time"
+    )
+    sim.add_argument(
         "--scenario",
-        default="pitch45",
         choices=sorted(SCENARIOS),
-        help="scenario to fly (default: pitch45, where FD fails as in the paper)",
+        help="watch this scenario in one process instead of starting the processes",
     )
     _add_flight_options(sim)
-    sim.add_argument(
-        "--speed",
-        default="1",
-        metavar="N|max",
-        help="sim time per wall time: 1 (default), any N > 0, or max",
-    )
+    _add_speed(sim)
+    _add_link_options(sim)
     sim.set_defaults(handler=_cmd_sim)
+
+    physics = sub.add_parser(
+        "physics",
+        help="the simulator process: listens for the FC (PX4 simulator API, lockstep)",
+        description="Run the physics process; the FC connects to it (as PX4 does).",
+    )
+    physics.add_argument(
+        "--listen",
+        default=DEFAULT_SIM_LISTEN,
+        metavar="tcpin:HOST:PORT",
+        help=f"where to listen (default {DEFAULT_SIM_LISTEN}; port 0 picks a free one)",
+    )
+    physics.add_argument("--seed", type=int, default=0, metavar="N", help="rotor spread seed")
+    physics.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
+    _add_speed(physics, default="max")
+    physics.add_argument(
+        "--airborne",
+        action="store_true",
+        help="start in trimmed hover at --start (held there until the FC arms)",
+    )
+    physics.add_argument(
+        "--start", default="0,0,0", metavar="N,E,D", help="start position, local NED m"
+    )
+    physics.add_argument(
+        "--pos-sigma", type=float, default=0.0, metavar="M", help="seeded start offset, 1-sigma"
+    )
+    physics.add_argument(
+        "--att-sigma",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="seeded start attitude offset per axis, 1-sigma",
+    )
+    physics.add_argument(
+        "--sensor-hz", type=float, metavar="HZ", help="HIL_SENSOR rate (default: control rate)"
+    )
+    physics.add_argument(
+        "--reply-timeout", type=float, default=1.0, metavar="S", help="resend a frame after S s"
+    )
+    physics.add_argument(
+        "--runs", type=int, metavar="N", help="exit after N FC connections (default: never)"
+    )
+    physics.set_defaults(handler=_cmd_physics)
+
+    fc = sub.add_parser(
+        "fc",
+        help="the flight-controller process: connects to physics, serves ground stations",
+        description="Run the FC process (system 1, component 1, MAVLink 2).",
+    )
+    fc.add_argument(
+        "--sim",
+        default=DEFAULT_SIM_CONNECT,
+        metavar="tcp:HOST:PORT",
+        help=f"simulator to connect to (default {DEFAULT_SIM_CONNECT})",
+    )
+    fc.add_argument(
+        "--allocator",
+        choices=sorted(ALLOCATORS),
+        help=f"initial CA_METHOD (default: {default_allocator()}, the best one built)",
+    )
+    fc.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
+    fc.add_argument("--duration", type=float, metavar="S", help="exit after S seconds of wall time")
+    _add_link_options(fc)
+    fc.set_defaults(handler=_cmd_fc)
+
+    bench = sub.add_parser("bench", help="benchmarks", description="Benchmarks.")
+    bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCH")
+    bench_sitl = bench_sub.add_parser(
+        "sitl",
+        help="real-time factor of pitch45: MAVLink lockstep vs in-process, in one run",
+        description="Fly pitch45 in-process and through the MAVLink processes; compare speed.",
+    )
+    bench_sitl.add_argument("--json", action="store_true", help="print one JSON object")
+    bench_sitl.add_argument(
+        "--allocator", default="fd", choices=sorted(ALLOCATORS), help="allocator (default fd)"
+    )
+    bench_sitl.set_defaults(handler=_cmd_bench_sitl)
     return parser
+
+
+def _add_speed(parser: argparse.ArgumentParser, default: str = "1") -> None:
+    parser.add_argument(
+        "--speed",
+        default=default,
+        metavar="N|max",
+        help=f"sim time per wall time: any N > 0, or max (default {default})",
+    )
+
+
+def _add_link_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--udp-out",
+        action="append",
+        metavar="HOST:PORT",
+        help="stream to this UDP address (repeatable; without --udp-out/--udp-in: "
+        f"{DEFAULT_GCS_OUT[0]} and {DEFAULT_GCS_OUT[1]})",
+    )
+    parser.add_argument(
+        "--udp-in",
+        action="append",
+        metavar="HOST:PORT",
+        help="also listen on this UDP address and answer whoever sends (repeatable)",
+    )
 
 
 def _add_flight_options(parser: argparse.ArgumentParser) -> None:
@@ -132,7 +263,11 @@ def _scenario_from_args(args: argparse.Namespace) -> Scenario:
 
 def _cmd_scenario(args: argparse.Namespace) -> int:
     scenario = _scenario_from_args(args)
-    result = inprocess.run(scenario, load_vehicle(args.vehicle), args.allocator, args.seed)
+    vehicle = load_vehicle(args.vehicle)
+    if args.mavlink:
+        result = run_mavlink(scenario, vehicle, args.allocator, args.seed)
+    else:
+        result = inprocess.run(scenario, vehicle, args.allocator, args.seed)
     if args.json:
         print(json.dumps(result))
     else:
@@ -141,13 +276,43 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
-    scenario = _scenario_from_args(args)
     speed = _parse_speed(args.speed)
+    if args.scenario is not None:
+        return _watch_in_process(args, speed)
+    _check_duration(args.duration)
+    outputs, inputs = _links(args)
+    load_vehicle(args.vehicle)  # a bad file fails here, in one line, not in a child
+    vehicle_args = ["--vehicle", args.vehicle] if args.vehicle else []
+    physics_args = [*vehicle_args, "--seed", str(args.seed), "--speed", args.speed]
+    fc_args = [*vehicle_args, "--allocator", args.allocator]
+    for endpoint in outputs:
+        fc_args += ["--udp-out", f"{endpoint.host}:{endpoint.port}"]
+    for endpoint in inputs:
+        fc_args += ["--udp-in", f"{endpoint.host}:{endpoint.port}"]
+    if not args.headless:
+        print("octo sim: the TUI comes with the ground-station issue; running headless.")
+    processes = SitlProcesses(physics_args, fc_args, sim_port=DEFAULT_SIM_PORT)
+    with processes:
+        streams = ", ".join(f"udp {e.host}:{e.port}" for e in outputs) or "none"
+        listens = "".join(f"; listening on udp {e.host}:{e.port}" for e in inputs)
+        print(
+            f"octo sim: physics on tcp 127.0.0.1:{processes.sim_port}, FC system 1 "
+            f"streaming to {streams}{listens}.\n"
+            f"  QGroundControl: UDP 14550 (its default).  MAVProxy: mavproxy.py "
+            f"--master=udpin:127.0.0.1:14550.  MAVSDK: System().connect('udp://:14540')\n"
+            f"  Ctrl-C stops both.",
+            flush=True,
+        )
+        _wait(processes, args.duration)
+    return 0
+
+
+def _watch_in_process(args: argparse.Namespace, speed: float) -> int:
+    scenario = _scenario_from_args(args)
     vehicle = load_vehicle(args.vehicle)
     print(
         f"octo sim: in-process {scenario.name} with {args.allocator} "
-        f"({scenario.description}); speed {args.speed}. "
-        "The MAVLink SITL and the TUI come with the MAVLink and ground-station issues.",
+        f"({scenario.description}); speed {args.speed}.",
         flush=True,
     )
     result = inprocess.run(
@@ -155,6 +320,101 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     )
     print(_summary(result))
     return 0
+
+
+def _wait(processes: SitlProcesses, duration_s: float | None) -> None:
+    end = None if duration_s is None else time.monotonic() + duration_s
+    while end is None or time.monotonic() < end:
+        for name, proc in processes.procs.items():
+            if proc.poll() is not None:
+                raise CliError(f"octo {name} exited with code {proc.returncode}")
+        time.sleep(0.2)
+
+
+def _cmd_physics(args: argparse.Namespace) -> int:
+    if args.seed < 0:
+        raise CliError(f"--seed must be >= 0, got {args.seed}")
+    _positive("--reply-timeout", args.reply_timeout)
+    if args.runs is not None and args.runs < 1:
+        raise CliError(f"--runs must be >= 1, got {args.runs}")
+    for flag, value in (("--pos-sigma", args.pos_sigma), ("--att-sigma", args.att_sigma)):
+        if not math.isfinite(value) or value < 0.0:
+            raise CliError(f"{flag} must be a finite number >= 0, got {value}")
+    if args.sensor_hz is not None:
+        _positive("--sensor-hz", args.sensor_hz)
+    config = PhysicsConfig(
+        vehicle=load_vehicle(args.vehicle),
+        listen=parse_endpoint(args.listen, ("tcpin",)),
+        seed=args.seed,
+        speed=_parse_speed(args.speed),
+        start_pos_ned_m=_parse_ned(args.start),
+        airborne=args.airborne,
+        pos_sigma_m=args.pos_sigma,
+        att_sigma_rad=math.radians(args.att_sigma),
+        sensor_hz=args.sensor_hz,
+        reply_timeout_s=args.reply_timeout,
+        runs=args.runs,
+    )
+    _stop_on_sigterm()
+    PhysicsServer(config, sys.stderr).serve()
+    return 0
+
+
+def _cmd_fc(args: argparse.Namespace) -> int:
+    _check_duration(args.duration)
+    outputs, inputs = _links(args)
+    config = FcConfig(
+        vehicle=load_vehicle(args.vehicle),
+        sim=parse_endpoint(args.sim, ("tcp",)),
+        outputs=outputs,
+        inputs=inputs,
+        allocator=args.allocator,
+    )
+    _stop_on_sigterm()
+    FlightController(config, sys.stderr).run(args.duration)
+    return 0
+
+
+def _cmd_bench_sitl(args: argparse.Namespace) -> int:
+    report = bench_sitl(args.allocator)
+    print(json.dumps(report) if args.json else format_bench(report))
+    return 0
+
+
+def _links(args: argparse.Namespace) -> tuple[tuple[Endpoint, ...], tuple[Endpoint, ...]]:
+    outs = args.udp_out if args.udp_out or args.udp_in else list(DEFAULT_GCS_OUT)
+    outputs = tuple(parse_endpoint(f"udpout:{text}", ("udpout",)) for text in outs or [])
+    inputs = tuple(parse_endpoint(f"udpin:{text}", ("udpin",)) for text in args.udp_in or [])
+    return outputs, inputs
+
+
+def _parse_ned(text: str) -> tuple[float, float, float]:
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise CliError(f"--start must be three numbers N,E,D in metres, got {text!r}")
+    return values[0], values[1], values[2]
+
+
+def _positive(flag: str, value: float) -> None:
+    if not math.isfinite(value) or value <= 0.0:
+        raise CliError(f"{flag} must be a number > 0, got {value}")
+
+
+def _check_duration(duration_s: float | None) -> None:
+    if duration_s is not None:
+        _positive("--duration", duration_s)
+
+
+def _stop_on_sigterm() -> None:
+    """SIGTERM ends the process through the same cleanup as Ctrl-C."""
+
+    def stop(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
 
 
 def _parse_speed(text: str) -> float:

@@ -1,0 +1,69 @@
+<?xml version="1.0"?>
+<!-- OctoGCS dialect: common.xml plus only what no standard message carries.
+     Both the FC (sitl) and the ground station (octogcs) import the one module generated from
+     this file (octogcs/dialect/octo.py; regenerate with `make dialect`). docs/mavlink.md
+     describes every message and how the standard ones are used. -->
+<mavlink>
+  <include>common.xml</include>
+  <version>1</version>
+  <dialect>0</dialect>
+  <enums>
+    <enum name="OCTO_ALLOCATOR">
+      <description>Control-allocation method (the FC parameter CA_METHOD).</description>
+      <entry value="0" name="OCTO_ALLOCATOR_FD"><description>Force decomposition, F = W+ u_d (paper 4.1).</description></entry>
+      <entry value="1" name="OCTO_ALLOCATOR_NS"><description>Nullspace QP (paper 4.2).</description></entry>
+      <entry value="2" name="OCTO_ALLOCATOR_MM"><description>Linearised min-max LP (paper 5.1).</description></entry>
+      <entry value="3" name="OCTO_ALLOCATOR_MMX"><description>Exact min-max second-order cone problem (this project).</description></entry>
+      <entry value="4" name="OCTO_ALLOCATOR_MN"><description>Min-max neural network, MLP 6-20-10-2 (paper 5.2).</description></entry>
+    </enum>
+    <enum name="OCTO_ALLOCATION_FLAGS" bitmask="true">
+      <description>Conditions the allocator reports (firmware_model AllocationFlags).</description>
+      <entry value="1" name="OCTO_ALLOCATION_UNIT_SATURATED"><description>Some unit's thrust exceeds twice the per-motor limit.</description></entry>
+      <entry value="2" name="OCTO_ALLOCATION_INFEASIBLE"><description>No allocation within the limits meets u_d.</description></entry>
+      <entry value="4" name="OCTO_ALLOCATION_DEGENERATE"><description>Some unit's thrust is about zero; its tilt was held.</description></entry>
+      <entry value="8" name="OCTO_ALLOCATION_FALLBACK"><description>The method failed or was rejected; a fallback answered.</description></entry>
+      <entry value="16" name="OCTO_ALLOCATION_NOT_CONVERGED"><description>An iterative solver stopped before its tolerance.</description></entry>
+      <entry value="32" name="OCTO_ALLOCATION_INVALID_INPUT"><description>u_d was not finite; the last finite u_d was used.</description></entry>
+    </enum>
+    <enum name="OCTO_PROFILE_PHASE">
+      <description>Phase of the trapezoid attitude profile (MAV_CMD_USER_1).</description>
+      <entry value="0" name="OCTO_PROFILE_BEFORE"><description>Waiting for the start delay.</description></entry>
+      <entry value="1" name="OCTO_PROFILE_RAMP_UP"><description>Ramping to the amplitude.</description></entry>
+      <entry value="2" name="OCTO_PROFILE_HOLD"><description>Holding the amplitude.</description></entry>
+      <entry value="3" name="OCTO_PROFILE_RAMP_DOWN"><description>Ramping back to level.</description></entry>
+      <entry value="4" name="OCTO_PROFILE_DONE"><description>Finished.</description></entry>
+      <entry value="255" name="OCTO_PROFILE_NONE"><description>No profile running.</description></entry>
+    </enum>
+  </enums>
+  <messages>
+    <message id="52500" name="OCTO_UNIT_STATE">
+      <description>Simulator to FC, with every HIL_SENSOR id 0: the four hinged units (what their IMUs measure), the eight rotor thrusts (ESC telemetry stand-in), and the local position and velocity at float precision (HIL_STATE_QUATERNION quantises them to 1e-7 deg and 1 cm/s).</description>
+      <field type="uint64_t" name="time_usec" units="us">Simulation time, equal to the HIL_SENSOR it goes with.</field>
+      <field type="float[4]" name="tilt" units="rad">Unit tilt alpha_i about its arm, relative to the body.</field>
+      <field type="float[4]" name="tilt_rate" units="rad/s">Unit tilt rate relative to the body.</field>
+      <field type="float[4]" name="unit_rate" units="rad/s">Unit inertial rate about its arm (unit gyro): a_i . omega + tilt rate.</field>
+      <field type="float[8]" name="motor_thrust" units="N">Rotor thrusts, unit-major.</field>
+      <field type="float[3]" name="pos_ned" units="m">Position in the local NED frame of the home point.</field>
+      <field type="float[3]" name="vel_ned" units="m/s">Velocity in NED.</field>
+    </message>
+    <message id="52501" name="OCTO_CONTROL_STEP">
+      <description>FC to ground station, once per control step: estimate, setpoint, wrench u_d, the allocation and the unit states, for live plots, logs and scoring.</description>
+      <field type="uint64_t" name="time_usec" units="us">Simulation time of the step.</field>
+      <field type="float[4]" name="q">Estimated attitude quaternion w, x, y, z (body FRD to NED).</field>
+      <field type="float[3]" name="pos_ned" units="m">Estimated position, local NED.</field>
+      <field type="float[4]" name="q_sp">Attitude setpoint quaternion w, x, y, z.</field>
+      <field type="float[3]" name="pos_sp_ned" units="m">Position setpoint, local NED.</field>
+      <field type="float[6]" name="u_d">Desired wrench: body force (N) and moment (N.m), paper eq. 8.</field>
+      <field type="float[2]" name="z" units="N">Nullspace coordinates Z.</field>
+      <field type="float[4]" name="thrust_sp" units="N">Allocated unit thrust T_i.</field>
+      <field type="float[4]" name="tilt_sp" units="rad">Allocated unit tilt alpha_i.</field>
+      <field type="float[4]" name="tilt" units="rad">Measured unit tilt.</field>
+      <field type="float[8]" name="motor_thrust" units="N">Measured rotor thrusts, unit-major.</field>
+      <field type="float" name="alloc_time" units="us">Allocator compute time of this step.</field>
+      <field type="uint16_t" name="flags" enum="OCTO_ALLOCATION_FLAGS" display="bitmask">Allocator flags.</field>
+      <field type="uint8_t" name="motor_saturated" display="bitmask">Bit m set: rotor m+1's demanded thrust reached the cap.</field>
+      <field type="uint8_t" name="allocator" enum="OCTO_ALLOCATOR">Allocator in use.</field>
+      <field type="uint8_t" name="profile_phase" enum="OCTO_PROFILE_PHASE">Trapezoid profile phase.</field>
+    </message>
+  </messages>
+</mavlink>

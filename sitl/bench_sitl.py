@@ -1,0 +1,59 @@
+"""`octo bench sitl`: pitch45 in-process and through MAVLink lockstep, timed in one run."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from firmware_model import load_vehicle
+
+from . import inprocess
+from .mavlink_run import run_mavlink
+from .scenarios import get_scenario
+
+__all__ = ["MIN_MAVLINK_RTF", "MIN_SPEED_RATIO", "bench_sitl", "format_bench"]
+
+MIN_MAVLINK_RTF = 10.0
+"""Target: sim seconds per wall second through MAVLink lockstep."""
+MIN_SPEED_RATIO = 0.6
+"""Target: the MAVLink run's speed as a fraction of the in-process run's."""
+
+
+def bench_sitl(allocator: str = "fd", scenario_name: str = "pitch45") -> dict[str, Any]:
+    """Both runs of the scenario with the same seed; real-time factors and targets."""
+    scenario, vehicle = get_scenario(scenario_name), load_vehicle()
+    local = inprocess.run(scenario, vehicle, allocator, seed=0)
+    remote = run_mavlink(scenario, vehicle, allocator, seed=0)
+    local_rtf = local["sim_time_s"] / local["wall_time_s"]
+    remote_rtf = remote["sim_time_s"] / remote["wall_time_s"]
+    ratio = remote_rtf / local_rtf
+    return {
+        "scenario": scenario_name,
+        "allocator": allocator,
+        "sim_time_s": local["sim_time_s"],
+        "inprocess_wall_s": local["wall_time_s"],
+        "mavlink_wall_s": remote["wall_time_s"],
+        "mavlink_sim_time_s": remote["sim_time_s"],
+        "inprocess_rtf": round(local_rtf, 2),
+        "mavlink_rtf": round(remote_rtf, 2),
+        "speed_ratio": round(ratio, 3),
+        "target_mavlink_rtf": MIN_MAVLINK_RTF,
+        "target_speed_ratio": MIN_SPEED_RATIO,
+        "meets_targets": remote_rtf >= MIN_MAVLINK_RTF and ratio >= MIN_SPEED_RATIO,
+    }
+
+
+def format_bench(report: dict[str, Any]) -> str:
+    """The human-readable lines of a bench report."""
+    verdict = "meets" if report["meets_targets"] else "MISSES"
+    return "\n".join(
+        [
+            f"{report['scenario']} / {report['allocator']}: {report['sim_time_s']} s simulated",
+            f"  in-process  {report['inprocess_wall_s']:8.3f} s wall  "
+            f"{report['inprocess_rtf']:6.2f}x real time",
+            f"  MAVLink     {report['mavlink_wall_s']:8.3f} s wall  "
+            f"{report['mavlink_rtf']:6.2f}x real time  "
+            f"({report['speed_ratio']:.2f} of in-process)",
+            f"  {verdict} the targets: >= {report['target_mavlink_rtf']:g}x through MAVLink, "
+            f">= {report['target_speed_ratio']:g} of in-process",
+        ]
+    )

@@ -1,0 +1,165 @@
+"""COMMAND_LONG / COMMAND_INT: each answered by one COMMAND_ACK (UNSUPPORTED for the rest)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from firmware_model import AXES, TrapezoidProfile
+
+from ..link import mavlink
+from .commander import Commander
+from .modes import mode_from_custom
+from .telemetry import Telemetry
+
+__all__ = ["CommandResult", "handle_command"]
+
+M = mavlink
+_FORCE_MAGIC = 21196
+_MOTORS = 8
+
+
+@dataclass(frozen=True)
+class CommandResult:
+    """MAV_RESULT plus, when refused, why (sent as STATUSTEXT)."""
+
+    result: int
+    reason: str | None = None
+    reply: tuple[Any, ...] = ()  # messages to send after the ACK (REQUEST_MESSAGE)
+
+
+def _from(reason: str | None) -> CommandResult:
+    if reason is None:
+        return CommandResult(M.MAV_RESULT_ACCEPTED)
+    return CommandResult(M.MAV_RESULT_DENIED, reason)
+
+
+def _arm(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    if p[0] == 1.0:
+        reason = cmd.arm()
+        return (
+            CommandResult(M.MAV_RESULT_ACCEPTED)
+            if reason is None
+            else _denied(f"Arming denied: {reason}")
+        )
+    if p[0] == 0.0:
+        return _from(cmd.disarm(force=int(p[1]) == _FORCE_MAGIC))
+    return _denied(f"ARM_DISARM param1 must be 0 or 1, got {p[0]:g}")
+
+
+def _denied(reason: str) -> CommandResult:
+    return CommandResult(M.MAV_RESULT_DENIED, reason)
+
+
+def _takeoff(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    # param7 is AMSL in PX4; MAVProxy sends a height. Above home's altitude it is AMSL.
+    height = None
+    home_alt = tel.status.home.alt_m if tel.status.home is not None else 0.0
+    if math.isfinite(p[6]):
+        height = p[6] - home_alt if p[6] > home_alt else p[6]
+        if height <= 0.0:
+            height = None
+    return _from(cmd.takeoff(height))
+
+
+def _land(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    return _from(cmd.land())
+
+
+def _set_mode(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    if not int(p[0]) & M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+        return _denied("DO_SET_MODE needs MAV_MODE_FLAG_CUSTOM_MODE_ENABLED (PX4 modes)")
+    mode = mode_from_custom(int(p[1]), int(p[2]))
+    if mode is None:
+        return _denied(f"mode main {int(p[1])} sub {int(p[2])} is not flown by this FC")
+    return _from(cmd.set_mode(mode, wall))
+
+
+def _request_message(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    builder = tel.builders.get(int(p[0]))
+    if builder is None:
+        return _denied(f"message {int(p[0])} is not available")
+    msg = builder()
+    if msg is None:
+        return CommandResult(M.MAV_RESULT_TEMPORARILY_REJECTED, "no data for it yet")
+    return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(msg,))
+
+
+def _message_interval(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    if not tel.set_interval(int(p[0]), p[1]):
+        return _denied(f"message {int(p[0])} cannot be streamed")
+    return CommandResult(M.MAV_RESULT_ACCEPTED)
+
+
+def _profile(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    axis_index = int(p[0]) if math.isfinite(p[0]) else -1
+    if not 0 <= axis_index < len(AXES) or p[0] != axis_index:
+        return _denied(f"profile axis must be 0 roll, 1 pitch or 2 yaw, got {p[0]:g}")
+    delay = p[5] if math.isfinite(p[5]) else 0.0
+    if delay < 0.0:
+        return _denied(f"profile start delay must be >= 0 s, got {delay:g}")
+    try:
+        profile = TrapezoidProfile(AXES[axis_index], math.radians(p[1]), p[2], p[3], p[4])
+    except ValueError as exc:
+        return _denied(f"profile refused: {exc}")
+    reason = cmd.queue_profile(profile, delay)
+    if reason is not None:
+        return _denied(f"profile refused: {reason}")
+    return CommandResult(M.MAV_RESULT_IN_PROGRESS)
+
+
+def _inject_failure(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    unit, kind, instance = int(p[0]), int(p[1]), int(p[2])
+    if unit != M.FAILURE_UNIT_SYSTEM_MOTOR:
+        return CommandResult(M.MAV_RESULT_UNSUPPORTED, "only motor failures are simulated")
+    if kind not in (M.FAILURE_TYPE_OK, M.FAILURE_TYPE_OFF):
+        return CommandResult(M.MAV_RESULT_UNSUPPORTED, "motor failures: OK or OFF only")
+    if not 0 <= instance <= _MOTORS:
+        return _denied(f"motor instance must be 1..8 (0 all), got {instance}")
+    motors = range(_MOTORS) if instance == 0 else [instance - 1]
+    for motor in motors:
+        if kind == M.FAILURE_TYPE_OFF:
+            cmd.motors_off.add(motor)
+        else:
+            cmd.motors_off.discard(motor)
+    return CommandResult(M.MAV_RESULT_ACCEPTED)
+
+
+def _autopilot_version(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry
+) -> CommandResult:
+    return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(tel.autopilot_version(),))
+
+
+def _home(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+    msg = tel.home_position()
+    if msg is None:
+        return CommandResult(M.MAV_RESULT_TEMPORARILY_REJECTED, "no home position yet")
+    return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(msg,))
+
+
+Handler = Callable[[Commander, list[float], float, Telemetry], CommandResult]
+_HANDLERS: dict[int, Handler] = {
+    M.MAV_CMD_COMPONENT_ARM_DISARM: _arm,
+    M.MAV_CMD_NAV_TAKEOFF: _takeoff,
+    M.MAV_CMD_NAV_LAND: _land,
+    M.MAV_CMD_DO_SET_MODE: _set_mode,
+    M.MAV_CMD_REQUEST_MESSAGE: _request_message,
+    M.MAV_CMD_SET_MESSAGE_INTERVAL: _message_interval,
+    M.MAV_CMD_USER_1: _profile,
+    M.MAV_CMD_INJECT_FAILURE: _inject_failure,
+    M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: _autopilot_version,
+    M.MAV_CMD_GET_HOME_POSITION: _home,
+}
+
+
+def handle_command(
+    cmd: Commander, command: int, params: list[float], wall: float, tel: Telemetry
+) -> CommandResult:
+    """Run one command; unknown ones are UNSUPPORTED, as every COMMAND_LONG needs an ACK."""
+    handler = _HANDLERS.get(command)
+    if handler is None:
+        return CommandResult(M.MAV_RESULT_UNSUPPORTED)
+    return handler(cmd, params, wall, tel)

@@ -1,0 +1,228 @@
+"""Messages from ground stations and offboard APIs: parameters, commands, missions, setpoints."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..link import mavlink
+from .commander import Commander
+from .commands import handle_command
+from .modes import mode_from_custom
+from .params import ParamStore, encode_value
+from .telemetry import Telemetry
+
+__all__ = ["GcsHandler"]
+
+M = mavlink
+_FTP_NAK = 129
+_FTP_ERR_FILE_NOT_FOUND = 10
+_POSITION_IGNORED = 0b111  # x, y, z ignore bits of SET_POSITION_TARGET_LOCAL_NED
+_YAW_IGNORED = 1 << 10
+
+
+class GcsHandler:
+    """Answers one GCS message at a time; `send` broadcasts on every GCS link."""
+
+    def __init__(
+        self,
+        commander: Commander,
+        params: ParamStore,
+        telemetry: Telemetry,
+        send: Callable[[Any], None],
+        system_id: int,
+    ) -> None:
+        self.cmd = commander
+        self.params = params
+        self.tel = telemetry
+        self.send = send
+        self.system_id = system_id
+        self.last_heard_wall: float | None = None
+        self.dispatch: dict[int, Callable[[Any, float], None]] = {
+            M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
+            M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST: self._param_list,
+            M.MAVLINK_MSG_ID_PARAM_REQUEST_READ: self._param_read,
+            M.MAVLINK_MSG_ID_PARAM_SET: self._param_set,
+            M.MAVLINK_MSG_ID_COMMAND_LONG: self._command_long,
+            M.MAVLINK_MSG_ID_COMMAND_INT: self._command_int,
+            M.MAVLINK_MSG_ID_SET_MODE: self._set_mode,
+            M.MAVLINK_MSG_ID_MISSION_REQUEST_LIST: self._mission_list,
+            M.MAVLINK_MSG_ID_MISSION_COUNT: self._mission_upload,
+            M.MAVLINK_MSG_ID_MISSION_CLEAR_ALL: self._mission_clear,
+            M.MAVLINK_MSG_ID_TIMESYNC: self._timesync,
+            M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET: self._attitude_target,
+            M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED: self._position_target,
+            M.MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL: self._ftp,
+        }
+
+    def handle(self, msg: Any, wall: float) -> None:
+        """Handle one message addressed to us (or broadcast)."""
+        target = getattr(msg, "target_system", 0)
+        if target not in (0, self.system_id):
+            return
+        handler = self.dispatch.get(msg.get_msgId())
+        if handler is not None:
+            handler(msg, wall)
+
+    def say(self, severity: int, text: str) -> None:
+        """STATUSTEXT (50 characters a chunk is enough for ours; longer is cut)."""
+        self.send(M.MAVLink_statustext_message(severity, text[:50].encode(), 0, 0))
+
+    def ack(self, command: int, result: int, progress: int = 0) -> None:
+        """COMMAND_ACK."""
+        self.send(M.MAVLink_command_ack_message(command, result, progress, 0, 0, 0))
+
+    # -- link --------------------------------------------------------------------------
+    def _heartbeat(self, msg: Any, wall: float) -> None:
+        if msg.type == M.MAV_TYPE_GCS:
+            self.last_heard_wall = wall
+
+    def _timesync(self, msg: Any, wall: float) -> None:
+        if msg.tc1 == 0:
+            self.send(M.MAVLink_timesync_message(time.monotonic_ns(), msg.ts1))
+
+    def _ftp(self, msg: Any, wall: float) -> None:
+        # No MAVLink FTP: a NAK makes MAVProxy fall back to PARAM_REQUEST_LIST at once.
+        request = bytes(msg.payload)
+        seq = int.from_bytes(request[0:2], "little")
+        nak = bytearray(251)
+        nak[0:2] = ((seq + 1) % 65536).to_bytes(2, "little")
+        nak[2] = request[2]
+        nak[3] = _FTP_NAK
+        nak[4] = 1
+        nak[5] = request[3]
+        nak[12] = _FTP_ERR_FILE_NOT_FOUND
+        self.send(
+            M.MAVLink_file_transfer_protocol_message(
+                0, msg.get_srcSystem(), msg.get_srcComponent(), list(nak)
+            )
+        )
+
+    # -- parameters --------------------------------------------------------------------
+    def param_value(self, index: int) -> Any:
+        """PARAM_VALUE of one index."""
+        spec = self.params.specs[index]
+        return M.MAVLink_param_value_message(
+            spec.name.encode(),
+            encode_value(spec, self.params[spec.name]),
+            spec.type,
+            len(self.params.specs),
+            index,
+        )
+
+    def _param_list(self, msg: Any, wall: float) -> None:
+        for index in range(len(self.params.specs)):
+            self.send(self.param_value(index))
+
+    def _param_read(self, msg: Any, wall: float) -> None:
+        name = _name(msg.param_id)
+        index = msg.param_index if msg.param_index >= 0 else self.params.index.get(name)
+        if index is None or not 0 <= index < len(self.params.specs):
+            self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name or msg.param_index}")
+            return
+        self.send(self.param_value(index))
+
+    def _param_set(self, msg: Any, wall: float) -> None:
+        name = _name(msg.param_id)
+        index = self.params.index.get(name)
+        if index is None:
+            self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name}")
+            return
+        reason = self.cmd.refuse_param(name) or self.params.set(
+            name, msg.param_value, msg.param_type
+        )
+        if reason is not None:
+            self.say(M.MAV_SEVERITY_WARNING, f"Param refused: {reason}")
+        else:
+            self.cmd.param_changed(name)
+        self.send(self.param_value(index))  # the echo: the new value, or the unchanged one
+
+    # -- commands -----------------------------------------------------------------------
+    def _command_long(self, msg: Any, wall: float) -> None:
+        params = [
+            msg.param1,
+            msg.param2,
+            msg.param3,
+            msg.param4,
+            msg.param5,
+            msg.param6,
+            msg.param7,
+        ]
+        self._command(msg.command, params, wall)
+
+    def _command_int(self, msg: Any, wall: float) -> None:
+        params = [msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z]
+        self._command(msg.command, [float(p) for p in params], wall)
+
+    def _command(self, command: int, params: list[float], wall: float) -> None:
+        result = handle_command(self.cmd, command, params, wall, self.tel)
+        self.ack(command, result.result)
+        if result.reason is not None:
+            self.say(M.MAV_SEVERITY_WARNING, result.reason)
+        for reply in result.reply:
+            self.send(reply)
+
+    def _set_mode(self, msg: Any, wall: float) -> None:
+        mode = mode_from_custom((msg.custom_mode >> 16) & 0xFF, (msg.custom_mode >> 24) & 0xFF)
+        reason = "unknown mode" if mode is None else self.cmd.set_mode(mode, wall)
+        if reason is not None:
+            self.say(M.MAV_SEVERITY_WARNING, f"Mode change refused: {reason}")
+
+    # -- missions: none stored, uploads refused --------------------------------------------
+    def _mission_list(self, msg: Any, wall: float) -> None:
+        self.send(
+            M.MAVLink_mission_count_message(
+                msg.get_srcSystem(), msg.get_srcComponent(), 0, msg.mission_type
+            )
+        )
+
+    def _mission_upload(self, msg: Any, wall: float) -> None:
+        self.say(M.MAV_SEVERITY_WARNING, "Missions are not supported by this FC")
+        self.send(
+            M.MAVLink_mission_ack_message(
+                msg.get_srcSystem(),
+                msg.get_srcComponent(),
+                M.MAV_MISSION_UNSUPPORTED,
+                msg.mission_type,
+                0,
+            )
+        )
+
+    def _mission_clear(self, msg: Any, wall: float) -> None:
+        self.send(
+            M.MAVLink_mission_ack_message(
+                msg.get_srcSystem(),
+                msg.get_srcComponent(),
+                M.MAV_MISSION_ACCEPTED,
+                msg.mission_type,
+                0,
+            )
+        )
+
+    # -- offboard setpoints ------------------------------------------------------------------
+    def _attitude_target(self, msg: Any, wall: float) -> None:
+        q = np.array(msg.q, dtype=float)
+        if not np.all(np.isfinite(q)) or np.linalg.norm(q) < 0.5:
+            self.tel.status.dropped += 1
+            return
+        self.cmd.offboard_attitude(q, wall)
+
+    def _position_target(self, msg: Any, wall: float) -> None:
+        if msg.coordinate_frame != M.MAV_FRAME_LOCAL_NED or msg.type_mask & _POSITION_IGNORED:
+            self.say(M.MAV_SEVERITY_WARNING, "Position target: LOCAL_NED x, y, z only")
+            return
+        pos = np.array([msg.x, msg.y, msg.z], dtype=float)
+        if not np.all(np.isfinite(pos)):
+            self.tel.status.dropped += 1
+            return
+        yaw = None if msg.type_mask & _YAW_IGNORED or not math.isfinite(msg.yaw) else msg.yaw
+        self.cmd.offboard_position(pos, yaw, wall)
+
+
+def _name(raw: Any) -> str:
+    text = raw.decode(errors="replace") if isinstance(raw, bytes) else str(raw)
+    return text.split("\x00", 1)[0]

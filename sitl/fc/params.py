@@ -1,0 +1,252 @@
+"""The FC's parameter table: name (≤ 16 chars), type, default, min, max, unit, description.
+
+Gains, the motor cap and the control rate default to the vehicle file; `vehicle_from` turns
+the current values back into a Vehicle for FlightCore. Integers travel in PARAM_VALUE with
+PX4's byte-wise encoding (MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import struct
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from firmware_model import ALLOCATORS, KGF_N, Vehicle
+
+from ..link import mavlink
+
+__all__ = [
+    "ALLOCATOR_IDS",
+    "ParamSpec",
+    "ParamStore",
+    "decode_value",
+    "default_allocator",
+    "encode_value",
+    "param_table",
+    "vehicle_from",
+]
+
+REAL32 = mavlink.MAV_PARAM_TYPE_REAL32
+INT32 = mavlink.MAV_PARAM_TYPE_INT32
+ALLOCATOR_IDS = {"fd": 0, "ns": 1, "mm": 2, "mmx": 3, "mn": 4}  # OCTO_ALLOCATOR
+_PREFERENCE = ("mn", "mmx", "mm", "ns", "fd")  # DESIGN.md: MN by default, else the best built
+_AXES_XYZ = ("X", "Y", "Z")
+_AXES_RPY = ("R", "P", "Y")
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One parameter; `gain` is the (group, field, index) it sets in the vehicle's gains."""
+
+    name: str
+    type: int  # MAV_PARAM_TYPE_REAL32 or _INT32
+    default: float
+    min: float
+    max: float
+    unit: str
+    description: str
+    gain: tuple[str, str, int | None] | None = None
+
+    def __post_init__(self) -> None:
+        if len(self.name) > 16:
+            raise ValueError(f"parameter name {self.name!r} is longer than 16 characters")
+
+
+def default_allocator() -> str:
+    """The FC's default allocator: MN (DESIGN.md), until it exists the best registered one."""
+    return next(name for name in _PREFERENCE if name in ALLOCATORS)
+
+
+def _gain_specs(vehicle: Vehicle) -> list[ParamSpec]:
+    gains = vehicle.gains
+    specs: list[ParamSpec] = []
+    layout = [
+        ("position", "pos_kp", "PC_POS_P", _AXES_XYZ, "1/s", "position P"),
+        ("position", "vel_kp", "PC_VEL_P", _AXES_XYZ, "1/s", "velocity P"),
+        ("position", "vel_ki", "PC_VEL_I", _AXES_XYZ, "1/s^2", "velocity I"),
+        ("position", "vel_kd", "PC_VEL_D", _AXES_XYZ, "", "velocity D"),
+        ("position", "vel_i_limit_mps2", "PC_VEL_I_LIM", None, "m/s^2", "velocity I clamp"),
+        ("attitude", "att_kp", "AC_ATT_P", _AXES_RPY, "1/s", "attitude P"),
+        ("attitude", "rate_kp", "AC_RATE_P", _AXES_RPY, "1/s", "body-rate P"),
+        ("attitude", "rate_ki", "AC_RATE_I", _AXES_RPY, "1/s^2", "body-rate I"),
+        ("attitude", "rate_kd", "AC_RATE_D", _AXES_RPY, "", "body-rate D"),
+        ("attitude", "rate_i_limit_rps2", "AC_RATE_I_LIM", None, "rad/s^2", "rate I clamp"),
+        ("unit", "att_kp", "UC_ATT_P", None, "1/s", "unit tilt P (eq. 15)"),
+        ("unit", "rate_kp", "UC_RATE_P", None, "N.m.s/rad", "unit tilt-rate P (eq. 16)"),
+        ("unit", "rate_ki", "UC_RATE_I", None, "N.m/rad", "unit tilt-rate I (eq. 16)"),
+        ("unit", "rate_kd", "UC_RATE_D", None, "N.m.s^2/rad", "unit tilt-rate D (eq. 16)"),
+        ("unit", "rate_i_limit_nm", "UC_RATE_I_LIM", None, "N.m", "unit tilt-rate I clamp"),
+    ]
+    for group, field, name, axes, unit, what in layout:
+        value = getattr(getattr(gains, group), field)
+        for index, axis in enumerate(axes) if axes else [(None, "")]:
+            default = float(value if index is None else value[index])
+            specs.append(
+                ParamSpec(
+                    name=f"{name}_{axis}" if axis else name,
+                    type=REAL32,
+                    default=default,
+                    min=0.0,
+                    max=max(10.0 * default, 1.0),
+                    unit=unit,
+                    description=f"{what}{' ' + axis if axis else ''} (vehicle file gains.{group})",
+                    gain=(group, field, index),
+                )
+            )
+    return specs
+
+
+def param_table(vehicle: Vehicle) -> list[ParamSpec]:
+    """Every FC parameter, in PARAM_VALUE index order."""
+    hover_kgf = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 8.0 / KGF_N
+    control_hz = vehicle.rates.control_hz
+    return [
+        ParamSpec(
+            "CA_METHOD",
+            INT32,
+            ALLOCATOR_IDS[default_allocator()],
+            0,
+            4,
+            "",
+            "allocator: 0 FD, 1 NS, 2 MM, 3 MMX, 4 MN (OCTO_ALLOCATOR); only built ones accepted",
+        ),
+        ParamSpec(
+            "MOT_CAP_KGF",
+            REAL32,
+            vehicle.limits.motor_thrust_cap_kgf,
+            math.ceil(hover_kgf * 100.0) / 100.0,
+            vehicle.rotor.max_thrust_kgf,
+            "kgf",
+            "per-motor thrust cap (min: hover share of one motor; max: design limit)",
+        ),
+        ParamSpec(
+            "CTRL_RATE_HZ",
+            INT32,
+            control_hz,
+            10,
+            control_hz,
+            "Hz",
+            "control loop rate; must divide the simulator's sensor rate",
+        ),
+        ParamSpec("MIS_TAKEOFF_ALT", REAL32, 2.5, 0.5, 50.0, "m", "takeoff height above home"),
+        ParamSpec("MPC_TKO_SPEED", REAL32, 1.0, 0.2, 3.0, "m/s", "takeoff climb rate"),
+        ParamSpec("MPC_LAND_SPEED", REAL32, 0.7, 0.2, 2.0, "m/s", "landing descent rate"),
+        ParamSpec(
+            "COM_OF_LOSS_T",
+            REAL32,
+            0.5,
+            0.1,
+            60.0,
+            "s",
+            "offboard setpoint loss timeout (wall time): 0.5 s is the 2 Hz floor",
+        ),
+        ParamSpec("COM_OBL_ACT", INT32, 0, 0, 1, "", "offboard loss action: 0 hold, 1 land"),
+        ParamSpec(
+            "COM_DL_LOSS_T", REAL32, 10.0, 1.0, 300.0, "s", "GCS link loss timeout (wall time)"
+        ),
+        ParamSpec(
+            "NAV_DLL_ACT", INT32, 0, 0, 2, "", "GCS link loss action: 0 none, 1 hold, 2 land"
+        ),
+        ParamSpec(
+            "COM_SIM_LOSS_T",
+            REAL32,
+            0.5,
+            0.1,
+            5.0,
+            "s",
+            "simulator silence timeout (wall time); then failsafe: disarm and wait",
+        ),
+        *_gain_specs(vehicle),
+    ]
+
+
+def encode_value(spec: ParamSpec, value: float) -> float:
+    """The float PARAM_VALUE carries: REAL32 as is, INT32 byte-wise (PX4's encoding)."""
+    if spec.type == INT32:
+        result: float = struct.unpack("<f", struct.pack("<i", int(value)))[0]
+        return result
+    return float(value)
+
+
+def decode_value(spec: ParamSpec, wire: float) -> float:
+    """Inverse of encode_value."""
+    if spec.type == INT32:
+        return float(struct.unpack("<i", struct.pack("<f", wire))[0])
+    # The shortest decimal that rounds to the same float32: a GCS's 1.4 stays 1.4, not 1.39999998.
+    return float(str(np.float32(wire)))
+
+
+Validator = Callable[[ParamSpec, float], str | None]
+
+
+class ParamStore:
+    """Values by name and index; a set is checked against range, type and `validate`."""
+
+    def __init__(self, specs: list[ParamSpec], validate: Validator) -> None:
+        self.specs = specs
+        self.index = {spec.name: i for i, spec in enumerate(specs)}
+        self.values = {spec.name: float(spec.default) for spec in specs}
+        self.validate = validate
+
+    def __getitem__(self, name: str) -> float:
+        return self.values[name]
+
+    def spec(self, name: str) -> ParamSpec | None:
+        """The spec of a name (None when unknown)."""
+        i = self.index.get(name)
+        return None if i is None else self.specs[i]
+
+    def set(self, name: str, wire_value: float, wire_type: int) -> str | None:
+        """Apply a PARAM_SET; returns None when accepted, else why it was refused."""
+        spec = self.spec(name)
+        if spec is None:
+            return f"unknown parameter {name}"
+        if wire_type != spec.type:
+            return f"{name} is {_type_name(spec.type)}, not {_type_name(wire_type)}"
+        value = decode_value(spec, wire_value)
+        if not math.isfinite(value) or not spec.min <= value <= spec.max:
+            return f"{name}={value:g} outside [{spec.min:g}, {spec.max:g}] {spec.unit}".rstrip()
+        reason = self.validate(spec, value)
+        if reason is None:
+            self.values[name] = value
+        return reason
+
+
+def _type_name(param_type: int) -> str:
+    return {REAL32: "REAL32", INT32: "INT32"}.get(param_type, f"type {param_type}")
+
+
+def vehicle_from(base: Vehicle, store: ParamStore) -> Vehicle:
+    """The vehicle with the store's gains, cap and control rate."""
+    groups = {
+        "position": base.gains.position,
+        "attitude": base.gains.attitude,
+        "unit": base.gains.unit,
+    }
+    updates: dict[str, dict[str, object]] = {name: {} for name in groups}
+    for spec in store.specs:
+        if spec.gain is None:
+            continue
+        group, field, index = spec.gain
+        value = store[spec.name]
+        if index is None:
+            updates[group][field] = value
+        else:
+            current = updates[group].get(field, getattr(groups[group], field))
+            as_list = list(current)  # type: ignore[call-overload]
+            as_list[index] = value
+            updates[group][field] = tuple(as_list)
+    gains = dataclasses.replace(
+        base.gains,
+        **{name: dataclasses.replace(groups[name], **fields) for name, fields in updates.items()},
+    )
+    vehicle = dataclasses.replace(
+        base,
+        gains=gains,
+        rates=dataclasses.replace(base.rates, control_hz=store["CTRL_RATE_HZ"]),
+    )
+    return vehicle.with_motor_cap(store["MOT_CAP_KGF"])

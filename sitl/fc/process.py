@@ -1,0 +1,244 @@
+"""`octo fc`: the flight controller process — sim link, GCS links, one select() loop.
+
+The FC connects to the simulator (retrying every 0.5 s), answers every HIL_SENSOR id 0 with
+one HIL_ACTUATOR_CONTROLS before anything else, then does its ground-station work while
+physics integrates. It never exits on simulator loss: it reports it and waits for a new run.
+"""
+
+from __future__ import annotations
+
+import select
+import sys
+import time
+from dataclasses import dataclass
+from typing import Any, TextIO
+
+import numpy as np
+
+from firmware_model import Vehicle, VehicleEstimate
+
+from ..geo import origin_from_fix
+from ..link import Codec, Endpoint, TcpStream, UdpLink, connect_tcp, mavlink
+from .commander import Commander
+from .gcs import GcsHandler
+from .params import ALLOCATOR_IDS, ParamSpec, ParamStore, param_table
+from .telemetry import FcStatus, Telemetry
+
+__all__ = ["FcConfig", "FlightController"]
+
+M = mavlink
+_RECONNECT_S = 0.5
+_MAX_SELECT_S = 0.02
+_LOCKSTEP = 1
+_ANY = Endpoint("udpin", "127.0.0.1", 0)
+
+
+@dataclass(frozen=True)
+class FcConfig:
+    """Everything `octo fc` takes from its flags."""
+
+    vehicle: Vehicle
+    sim: Endpoint
+    outputs: tuple[Endpoint, ...]  # udpout: stream there, answer whoever replies
+    inputs: tuple[Endpoint, ...] = ()  # udpin: listen, answer whoever sends
+    system_id: int = 1
+    component_id: int = M.MAV_COMP_ID_AUTOPILOT1
+    allocator: str | None = None  # initial CA_METHOD (None: the default)
+
+
+class _Reporter:
+    """STATUSTEXT and ACKs to the GCS links, STATUSTEXT mirrored to the log."""
+
+    def __init__(self, log: TextIO) -> None:
+        self.log = log
+        self.gcs: GcsHandler | None = None
+
+    def say(self, severity: int, text: str) -> None:
+        self.log.write(f"octo fc: {text}\n")
+        self.log.flush()
+        if self.gcs is not None:
+            self.gcs.say(severity, text)
+
+    def ack(self, command: int, result: int, progress: int = 0) -> None:
+        if self.gcs is not None:
+            self.gcs.ack(command, result, progress)
+
+
+class FlightController:
+    """Wires the commander to the simulator and ground-station sockets."""
+
+    def __init__(self, config: FcConfig, log: TextIO = sys.stderr) -> None:
+        self.config = config
+        self.log = log
+        self.codec = Codec(config.system_id, config.component_id)
+        self.links = [UdpLink(_ANY, out, self.codec) for out in config.outputs] + [
+            UdpLink(inp, None, self.codec) for inp in config.inputs
+        ]
+        self.reporter = _Reporter(log)
+        self.params = ParamStore(param_table(config.vehicle), self._validate)
+        if config.allocator is not None:
+            self.params.values["CA_METHOD"] = float(ALLOCATOR_IDS[config.allocator])
+        self.commander = Commander(config.vehicle, self.params, self.reporter)
+        self.status = FcStatus()
+        self.telemetry = Telemetry(self.commander, self.status)
+        self.gcs = GcsHandler(
+            self.commander, self.params, self.telemetry, self.broadcast, config.system_id
+        )
+        self.reporter.gcs = self.gcs
+        self.sim: TcpStream | None = None
+        self._next_connect_wall = 0.0
+        self._last_frame_wall = 0.0
+        self._last_frame_us = -1
+        self._silent = False
+        self._hsq: Any = None
+        self._units: Any = None
+        self._actuator = b""
+        self.frames = 0
+
+    def _validate(self, spec: ParamSpec, value: float) -> str | None:
+        from firmware_model import ALLOCATORS
+
+        if spec.name == "CA_METHOD":
+            name = {v: k for k, v in ALLOCATOR_IDS.items()}[int(value)]
+            if name not in ALLOCATORS:
+                return f"allocator {name} is not built into this FC yet"
+        if spec.name == "CTRL_RATE_HZ" and self.config.vehicle.rates.control_hz % value:
+            return f"CTRL_RATE_HZ must divide {self.config.vehicle.rates.control_hz:g} Hz"
+        return None
+
+    def broadcast(self, msg: Any) -> None:
+        """Send one message on every GCS link."""
+        data = self.codec.pack(msg)
+        for link in self.links:
+            link.send(data)
+
+    def run(self, duration_s: float | None = None) -> None:
+        """Serve until the wall-time duration ends (None: until interrupted)."""
+        end = None if duration_s is None else time.monotonic() + duration_s
+        self._say(
+            f"system {self.config.system_id}, streaming to "
+            + ", ".join(link.name for link in self.links)
+        )
+        try:
+            while end is None or time.monotonic() < end:
+                self._once()
+        finally:
+            for link in self.links:
+                link.close()
+            if self.sim is not None:
+                self.sim.close()
+
+    def _once(self) -> None:
+        wall = time.monotonic()
+        if self.sim is None and wall >= self._next_connect_wall:
+            self._connect(wall)
+        readable: list[Any] = [*self.links]
+        if self.sim is not None:
+            readable.append(self.sim)
+        ready, _, _ = select.select(readable, [], [], _MAX_SELECT_S)
+        for source in ready:
+            if source is self.sim:
+                self._on_sim(self.sim.receive(), time.monotonic())
+            else:
+                for msg in source.receive():
+                    self.gcs.handle(msg, time.monotonic())
+        wall = time.monotonic()
+        self._check_sim(wall)
+        self.commander.wall_tick(wall, self.gcs.last_heard_wall)
+        self.status.dropped = self.codec.dropped + (self.sim.codec.dropped if self.sim else 0)
+        for msg in self.telemetry.due(wall):
+            self.broadcast(msg)
+
+    # -- the simulator link ---------------------------------------------------------------
+    def _connect(self, wall: float) -> None:
+        self._next_connect_wall = wall + _RECONNECT_S
+        sock = connect_tcp(self.config.sim, timeout_s=0.2)
+        if sock is None:
+            return
+        self.sim = TcpStream(sock, Codec(self.config.system_id, self.config.component_id))
+        self._last_frame_wall = wall
+        self._last_frame_us = -1
+        self._silent = False
+        self.status.home = None
+        self.commander.simulator_connected()
+        self.reporter.say(M.MAV_SEVERITY_INFO, f"Simulator connected ({self.config.sim})")
+
+    def _check_sim(self, wall: float) -> None:
+        if self.sim is None:
+            self.status.sim_fresh = False
+            return
+        if self.sim.closed:
+            self.sim = None
+            self.status.sim_fresh = False
+            self.commander.simulator_lost("connection closed")
+            return
+        silent_s = wall - self._last_frame_wall
+        self.status.sim_fresh = silent_s <= self.params["COM_SIM_LOSS_T"]
+        if not self.status.sim_fresh and not self._silent:
+            self._silent = True
+            self.commander.simulator_lost(f"silent for {silent_s:.1f} s")
+
+    def _on_sim(self, msgs: list[Any], wall: float) -> None:
+        for msg in msgs:
+            msg_id = msg.get_msgId()
+            if msg_id == M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION:
+                self._hsq = msg
+            elif msg_id == M.MAVLINK_MSG_ID_OCTO_UNIT_STATE:
+                self._units = msg
+                self.status.motor_thrust_n = np.array(msg.motor_thrust)
+            elif msg_id == M.MAVLINK_MSG_ID_HIL_GPS:
+                self._on_gps(msg)
+            elif msg_id == M.MAVLINK_MSG_ID_HIL_SENSOR and msg.id == 0:
+                self._on_frame(msg.time_usec, wall)
+
+    def _on_gps(self, msg: Any) -> None:
+        if self.status.home is not None or self._units is None or msg.fix_type < 3:
+            return
+        north, east, down = (float(v) for v in self._units.pos_ned)
+        self.status.home = origin_from_fix(
+            msg.lat / 1e7, msg.lon / 1e7, msg.alt / 1000.0, north, east, down
+        )
+        self.status.home_local_m = (north, east, down)
+        self.commander.home_set = True
+        self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
+
+    def _on_frame(self, time_us: int, wall: float) -> None:
+        assert self.sim is not None
+        self._last_frame_wall = wall
+        if self._silent:
+            self._silent = False
+            self.commander.failsafe = None
+            self.reporter.say(M.MAV_SEVERITY_INFO, "Simulator data resumed")
+        if time_us == self._last_frame_us:  # a resent frame: same answer, no second step
+            self.sim.send(self._actuator)
+            return
+        if time_us < self._last_frame_us:
+            self.commander.simulator_connected()
+        self._last_frame_us = time_us
+        hsq, units = self._hsq, self._units
+        if hsq is None or units is None:
+            return
+        est = VehicleEstimate(
+            pos_ned_m=np.array(units.pos_ned),
+            vel_ned_mps=np.array(units.vel_ned),
+            q_wb=np.array(hsq.attitude_quaternion),
+            rates_body_rps=np.array([hsq.rollspeed, hsq.pitchspeed, hsq.yawspeed]),
+            unit_tilt_rad=np.array(units.tilt),
+            unit_rate_rps=np.array(units.unit_rate),
+        )
+        throttle = self.commander.on_estimate(time_us / 1e6, est)
+        controls = throttle.tolist() + [0.0] * 8
+        mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
+        self._actuator = self.sim.codec.pack(
+            M.MAVLink_hil_actuator_controls_message(time_us, controls, mode, _LOCKSTEP)
+        )
+        self.sim.send(self._actuator)
+        self.frames += 1
+        if self.commander.stepped and self.telemetry.control_step_due():
+            step = self.telemetry.control_step()
+            if step is not None:
+                self.broadcast(step)
+
+    def _say(self, text: str) -> None:
+        self.log.write(f"octo fc: {text}\n")
+        self.log.flush()

@@ -1,0 +1,371 @@
+"""What the FC streams: one builder per message id, scheduled by SET_MESSAGE_INTERVAL.
+
+Intervals are wall time, so a ground station sees normal rates at any sim speed; the one
+exception is OCTO_CONTROL_STEP, sent every control step (sim time), as a log must have each.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from firmware_model.rotation import rot_to_euler, rot_to_quat
+
+from ..geo import GeoOrigin
+from ..link import mavlink
+from .commander import Commander
+from .modes import base_mode_flags
+from .params import ALLOCATOR_IDS
+
+__all__ = ["CONTROL_STEP_ID", "FcStatus", "Telemetry", "capabilities"]
+
+M = mavlink
+CONTROL_STEP_ID = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
+_SENSORS = (
+    M.MAV_SYS_STATUS_SENSOR_3D_GYRO
+    | M.MAV_SYS_STATUS_SENSOR_3D_ACCEL
+    | M.MAV_SYS_STATUS_SENSOR_3D_MAG
+    | M.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE
+    | M.MAV_SYS_STATUS_SENSOR_GPS
+    | M.MAV_SYS_STATUS_AHRS
+)
+_CONTROL = (
+    M.MAV_SYS_STATUS_SENSOR_ANGULAR_RATE_CONTROL
+    | M.MAV_SYS_STATUS_SENSOR_ATTITUDE_STABILIZATION
+    | M.MAV_SYS_STATUS_SENSOR_YAW_POSITION
+    | M.MAV_SYS_STATUS_SENSOR_Z_ALTITUDE_CONTROL
+    | M.MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL
+    | M.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
+)
+_PREARM = M.MAV_SYS_STATUS_PREARM_CHECK
+_DEFAULT_HZ = {
+    M.MAVLINK_MSG_ID_HEARTBEAT: 1.0,
+    M.MAVLINK_MSG_ID_SYS_STATUS: 1.0,
+    M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 1.0,
+    M.MAVLINK_MSG_ID_ATTITUDE: 20.0,
+    M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION: 20.0,
+    M.MAVLINK_MSG_ID_ATTITUDE_TARGET: 10.0,
+    M.MAVLINK_MSG_ID_LOCAL_POSITION_NED: 10.0,
+    M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: 10.0,
+    M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 10.0,
+    M.MAVLINK_MSG_ID_GPS_RAW_INT: 5.0,
+    M.MAVLINK_MSG_ID_HOME_POSITION: 0.5,
+    M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: 10.0,
+    M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: 0.0,
+    CONTROL_STEP_ID: math.inf,  # every control step
+}
+
+
+def capabilities() -> int:
+    """AUTOPILOT_VERSION.capabilities: MAVLink 2, byte-wise params, attitude target, COMMAND_INT."""
+    return (
+        M.MAV_PROTOCOL_CAPABILITY_MAVLINK2
+        | M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE
+        | M.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
+        | M.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
+        | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+        | M.MAV_PROTOCOL_CAPABILITY_MISSION_INT
+    )
+
+
+@dataclass
+class FcStatus:
+    """Link facts telemetry reports besides the commander's state."""
+
+    sim_fresh: bool = False
+    home: GeoOrigin | None = None  # geodetic point of local (0, 0, 0)
+    home_local_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    dropped: int = 0
+    motor_thrust_n: np.ndarray = field(default_factory=lambda: np.zeros(8))  # measured
+
+
+class Telemetry:
+    """Builds and schedules the FC's outgoing stream."""
+
+    def __init__(self, commander: Commander, status: FcStatus) -> None:
+        self.cmd = commander
+        self.status = status
+        self.interval_s = {
+            msg_id: (0.0 if hz == 0.0 else 1.0 / hz) for msg_id, hz in _DEFAULT_HZ.items()
+        }
+        self._next_wall: dict[int, float] = {}
+        self.builders: dict[int, Callable[[], Any | None]] = {
+            M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
+            M.MAVLINK_MSG_ID_SYS_STATUS: self.sys_status,
+            M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: self.extended_sys_state,
+            M.MAVLINK_MSG_ID_ATTITUDE: self.attitude,
+            M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION: self.attitude_quaternion,
+            M.MAVLINK_MSG_ID_ATTITUDE_TARGET: self.attitude_target,
+            M.MAVLINK_MSG_ID_LOCAL_POSITION_NED: self.local_position,
+            M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: self.position_target,
+            M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: self.global_position,
+            M.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw,
+            M.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
+            M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
+            M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
+            CONTROL_STEP_ID: self.control_step,
+        }
+
+    def set_interval(self, msg_id: int, interval_us: float) -> bool:
+        """SET_MESSAGE_INTERVAL: −1 stops, 0 restores the default; False for unknown ids."""
+        if msg_id not in self.builders:
+            return False
+        if interval_us < 0:
+            self.interval_s[msg_id] = 0.0
+        elif interval_us == 0:
+            hz = _DEFAULT_HZ[msg_id]
+            self.interval_s[msg_id] = 0.0 if hz == 0.0 else 1.0 / hz
+        else:
+            self.interval_s[msg_id] = interval_us / 1e6
+        self._next_wall.pop(msg_id, None)
+        return True
+
+    def due(self, wall_now: float) -> list[Any]:
+        """The wall-time streams whose interval has elapsed."""
+        out = []
+        for msg_id, interval in self.interval_s.items():
+            if interval == 0.0 or msg_id == CONTROL_STEP_ID:
+                continue
+            if wall_now >= self._next_wall.get(msg_id, 0.0):
+                self._next_wall[msg_id] = wall_now + interval
+                msg = self.builders[msg_id]()
+                if msg is not None:
+                    out.append(msg)
+        return out
+
+    def control_step_due(self) -> bool:
+        """Whether OCTO_CONTROL_STEP goes out this control step."""
+        return self.interval_s[CONTROL_STEP_ID] != 0.0
+
+    # -- builders --------------------------------------------------------------------------
+    @property
+    def _time_boot_ms(self) -> int:
+        return int(self.cmd.time_s * 1000.0) & 0xFFFFFFFF
+
+    def heartbeat(self) -> Any:
+        """HEARTBEAT as PX4 sends it (MAV_AUTOPILOT_PX4; see docs/mavlink.md)."""
+        cmd = self.cmd
+        if cmd.failsafe is not None:
+            state = M.MAV_STATE_CRITICAL
+        elif cmd.armed:
+            state = M.MAV_STATE_ACTIVE
+        else:
+            state = M.MAV_STATE_STANDBY
+        return M.MAVLink_heartbeat_message(
+            M.MAV_TYPE_OCTOROTOR,
+            M.MAV_AUTOPILOT_PX4,
+            base_mode_flags(cmd.mode, cmd.armed),
+            cmd.mode.custom_mode,
+            state,
+            3,
+        )
+
+    def sys_status(self) -> Any:
+        """Sensors present/enabled/healthy and the pre-arm bit MAVSDK's is_armable reads."""
+        present = _SENSORS | _CONTROL | _PREARM
+        health = _CONTROL
+        if self.status.sim_fresh:
+            health |= _SENSORS
+        if self.cmd.prearm_failure() is None or self.cmd.armed:
+            health |= _PREARM
+        enabled = present if self.cmd.armed else _SENSORS | _PREARM
+        return M.MAVLink_sys_status_message(
+            present, enabled, health, 0, 16800, -1, -1, 0, self.status.dropped, 0, 0, 0, 0
+        )
+
+    def extended_sys_state(self) -> Any:
+        """Landed state, from the commander's mode and landed flag."""
+        cmd = self.cmd
+        if not cmd.armed or (cmd.landed and cmd.mode.name != "TAKEOFF"):
+            landed = M.MAV_LANDED_STATE_ON_GROUND
+        elif cmd.mode.name == "TAKEOFF":
+            landed = M.MAV_LANDED_STATE_TAKEOFF
+        elif cmd.mode.name == "LAND":
+            landed = M.MAV_LANDED_STATE_LANDING
+        else:
+            landed = M.MAV_LANDED_STATE_IN_AIR
+        return M.MAVLink_extended_sys_state_message(M.MAV_VTOL_STATE_UNDEFINED, landed)
+
+    def attitude(self) -> Any | None:
+        """ATTITUDE (Euler ZYX)."""
+        est = self.cmd.estimate
+        if est is None:
+            return None
+        roll, pitch, yaw = (float(v) for v in rot_to_euler(est.R_wb))
+        p, q, r = (float(v) for v in est.rates_body_rps)
+        return M.MAVLink_attitude_message(self._time_boot_ms, roll, pitch, yaw, p, q, r)
+
+    def attitude_quaternion(self) -> Any | None:
+        """ATTITUDE_QUATERNION."""
+        est = self.cmd.estimate
+        if est is None:
+            return None
+        w, x, y, z = (float(v) for v in est.q_wb)
+        p, q, r = (float(v) for v in est.rates_body_rps)
+        return M.MAVLink_attitude_quaternion_message(
+            self._time_boot_ms, w, x, y, z, p, q, r, [0.0] * 4
+        )
+
+    def attitude_target(self) -> Any | None:
+        """ATTITUDE_TARGET: the attitude setpoint; thrust is the collective share of the limit."""
+        sp, out = self.cmd.setpoint, self.cmd.output
+        if sp is None or out is None:
+            return None
+        thrust = float(np.sum(out.allocation.thrust_n)) / (
+            8.0 * self.cmd.core.vehicle.motor_limit_n
+        )
+        return M.MAVLink_attitude_target_message(
+            self._time_boot_ms,
+            M.ATTITUDE_TARGET_TYPEMASK_BODY_ROLL_RATE_IGNORE
+            | M.ATTITUDE_TARGET_TYPEMASK_BODY_PITCH_RATE_IGNORE
+            | M.ATTITUDE_TARGET_TYPEMASK_BODY_YAW_RATE_IGNORE,
+            [float(v) for v in rot_to_quat(sp.R_wb)],
+            0.0,
+            0.0,
+            0.0,
+            min(1.0, thrust),
+        )
+
+    def local_position(self) -> Any | None:
+        """LOCAL_POSITION_NED."""
+        est = self.cmd.estimate
+        if est is None:
+            return None
+        return M.MAVLink_local_position_ned_message(
+            self._time_boot_ms,
+            *(float(v) for v in est.pos_ned_m),
+            *(float(v) for v in est.vel_ned_mps),
+        )
+
+    def position_target(self) -> Any | None:
+        """POSITION_TARGET_LOCAL_NED: the position setpoint (velocity and acceleration unused)."""
+        sp = self.cmd.setpoint
+        if sp is None:
+            return None
+        ignore = 0b110111111000  # only x, y, z and yaw are set
+        return M.MAVLink_position_target_local_ned_message(
+            self._time_boot_ms,
+            M.MAV_FRAME_LOCAL_NED,
+            ignore,
+            *(float(v) for v in sp.pos_ned_m),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            float(rot_to_euler(sp.R_wb)[2]),
+            0.0,
+        )
+
+    def _global(self) -> tuple[float, float, float] | None:
+        est, home = self.cmd.estimate, self.status.home
+        if est is None or home is None:
+            return None
+        return home.to_global(*(float(v) for v in est.pos_ned_m))
+
+    def global_position(self) -> Any | None:
+        """GLOBAL_POSITION_INT; relative altitude is above home."""
+        where = self._global()
+        est = self.cmd.estimate
+        if where is None or est is None:
+            return None
+        lat, lon, alt = where
+        vn, ve, vd = (float(v) for v in est.vel_ned_mps)
+        heading = math.degrees(float(rot_to_euler(est.R_wb)[2])) % 360.0
+        return M.MAVLink_global_position_int_message(
+            self._time_boot_ms,
+            round(lat * 1e7),
+            round(lon * 1e7),
+            round(alt * 1000.0),
+            round((self.status.home_local_m[2] - float(est.pos_ned_m[2])) * 1000.0),
+            round(vn * 100.0),
+            round(ve * 100.0),
+            round(vd * 100.0),
+            round(heading * 100.0) % 36000,
+        )
+
+    def gps_raw(self) -> Any | None:
+        """GPS_RAW_INT from the simulated fix."""
+        where = self._global()
+        if where is None:
+            return None
+        lat, lon, alt = where
+        return M.MAVLink_gps_raw_int_message(
+            int(self.cmd.time_s * 1e6),
+            M.GPS_FIX_TYPE_3D_FIX,
+            round(lat * 1e7),
+            round(lon * 1e7),
+            round(alt * 1000.0),
+            100,
+            100,
+            65535,
+            65535,
+            12,
+        )
+
+    def home_position(self) -> Any | None:
+        """HOME_POSITION: where the run's first GPS fix was."""
+        home = self.status.home
+        if home is None:
+            return None
+        x, y, z = self.status.home_local_m
+        lat, lon, alt = home.to_global(x, y, z)
+        return M.MAVLink_home_position_message(
+            round(lat * 1e7),
+            round(lon * 1e7),
+            round(alt * 1000.0),
+            x,
+            y,
+            z,
+            [1.0, 0.0, 0.0, 0.0],
+            0.0,
+            0.0,
+            0.0,
+            int(self.cmd.time_s * 1e6),
+        )
+
+    def actuator_output_status(self) -> Any:
+        """ACTUATOR_OUTPUT_STATUS: the eight motor throttles (0..1), unit-major."""
+        throttle = [float(v) for v in self.cmd.throttle] + [0.0] * 24
+        return M.MAVLink_actuator_output_status_message(int(self.cmd.time_s * 1e6), 0xFF, throttle)
+
+    def autopilot_version(self) -> Any:
+        """AUTOPILOT_VERSION with the capability bits peers check."""
+        return M.MAVLink_autopilot_version_message(
+            capabilities(), 0x01000000, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0, [0] * 18
+        )
+
+    def control_step(self) -> Any | None:
+        """OCTO_CONTROL_STEP: estimate, setpoint, u_d, allocation and units of this step."""
+        cmd = self.cmd
+        est, sp, out = cmd.estimate, cmd.setpoint, cmd.output
+        if est is None or sp is None or out is None:
+            return None
+        alloc = out.allocation
+        saturated = 0
+        for motor, flag in enumerate(out.motors.saturated.tolist()):
+            if flag:
+                saturated |= 1 << motor
+        return M.MAVLink_octo_control_step_message(
+            round(cmd.time_s * 1e6),
+            est.q_wb.tolist(),
+            est.pos_ned_m.tolist(),
+            rot_to_quat(sp.R_wb).tolist(),
+            sp.pos_ned_m.tolist(),
+            out.wrench.u_d.tolist(),
+            alloc.Z.tolist(),
+            alloc.thrust_n.tolist(),
+            alloc.tilt_rad.tolist(),
+            est.unit_tilt_rad.tolist(),
+            self.status.motor_thrust_n.tolist(),
+            out.alloc_time_us,
+            int(alloc.flags),
+            saturated,
+            ALLOCATOR_IDS[cmd.allocator_name],
+            cmd.profile_phase,
+        )

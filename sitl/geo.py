@@ -1,0 +1,50 @@
+"""Local NED ↔ WGS-84 about a home point (flat earth: the flights here span metres)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["DEFAULT_HOME", "GeoOrigin", "origin_from_fix"]
+
+_EARTH_RADIUS_M = 6_371_000.0
+
+
+@dataclass(frozen=True)
+class GeoOrigin:
+    """The geodetic point at local NED (0, 0, 0)."""
+
+    lat_deg: float
+    lon_deg: float
+    alt_m: float  # above mean sea level
+
+    def to_global(self, north_m: float, east_m: float, down_m: float) -> tuple[float, float, float]:
+        """Latitude (deg), longitude (deg), altitude AMSL (m) of a local point."""
+        lat = self.lat_deg + math.degrees(north_m / _EARTH_RADIUS_M)
+        lon = self.lon_deg + math.degrees(
+            east_m / (_EARTH_RADIUS_M * math.cos(math.radians(self.lat_deg)))
+        )
+        return lat, lon, self.alt_m - down_m
+
+    def to_local(self, lat_deg: float, lon_deg: float, alt_m: float) -> tuple[float, float, float]:
+        """North, east, down (m) of a geodetic point."""
+        north = math.radians(lat_deg - self.lat_deg) * _EARTH_RADIUS_M
+        east = (
+            math.radians(lon_deg - self.lon_deg)
+            * _EARTH_RADIUS_M
+            * math.cos(math.radians(self.lat_deg))
+        )
+        return north, east, self.alt_m - alt_m
+
+
+DEFAULT_HOME = GeoOrigin(47.397742, 8.545594, 488.0)
+"""PX4 SITL's default home (Zurich), so maps in ground stations open somewhere familiar."""
+
+
+def origin_from_fix(
+    lat_deg: float, lon_deg: float, alt_m: float, north_m: float, east_m: float, down_m: float
+) -> GeoOrigin:
+    """The origin that puts local (north, east, down) at the given fix (inverse of to_global)."""
+    guess = GeoOrigin(lat_deg, lon_deg, alt_m + down_m)
+    lat, lon, _ = guess.to_global(north_m, east_m, 0.0)
+    return GeoOrigin(2.0 * lat_deg - lat, 2.0 * lon_deg - lon, alt_m + down_m)

@@ -1,0 +1,18 @@
+"""MAVLink transport shared by the physics and FC processes: codec, endpoint URLs, sockets."""
+
+from .client import MavClient
+from .codec import Codec, mavlink
+from .endpoint import Endpoint, parse_endpoint
+from .sockets import TcpStream, UdpLink, connect_tcp, listen_tcp
+
+__all__ = [
+    "Codec",
+    "Endpoint",
+    "MavClient",
+    "TcpStream",
+    "UdpLink",
+    "connect_tcp",
+    "listen_tcp",
+    "mavlink",
+    "parse_endpoint",
+]

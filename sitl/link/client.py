@@ -1,0 +1,97 @@
+"""A minimal blocking MAVLink client on one UDP port: what scripts and tests talk to the FC with."""
+
+from __future__ import annotations
+
+import socket
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from .codec import Codec, mavlink
+
+__all__ = ["MavClient"]
+
+M = mavlink
+_RCVBUF_BYTES = 8 << 20  # OCTO_CONTROL_STEP arrives at thousands per second in lockstep
+
+
+class MavClient:
+    """Binds a UDP port the FC streams to (`--udp-out`), and answers to wherever it heard from."""
+
+    def __init__(self, system_id: int = 255, component_id: int = M.MAV_COMP_ID_MISSIONPLANNER):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, _RCVBUF_BYTES)
+        self.sock.bind(("127.0.0.1", 0))
+        self.port: int = self.sock.getsockname()[1]
+        self.codec = Codec(system_id, component_id)
+        self.vehicle: tuple[str, int] | None = None
+        self.statustext: list[str] = []
+
+    def close(self) -> None:
+        """Close the socket."""
+        self.sock.close()
+
+    def send(self, msg: Any) -> None:
+        """Send to the vehicle (once it has been heard)."""
+        if self.vehicle is None:
+            raise RuntimeError("the vehicle has not been heard yet")
+        self.sock.sendto(self.codec.pack(msg), self.vehicle)
+
+    def messages(self, timeout_s: float) -> Iterator[Any]:
+        """Yield incoming messages until `timeout_s` of wall time has passed."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return
+            self.sock.settimeout(remaining)
+            try:
+                data, sender = self.sock.recvfrom(65536)
+            except TimeoutError:
+                return
+            for msg in self.codec.parse(data):
+                if msg.get_srcComponent() == M.MAV_COMP_ID_AUTOPILOT1:
+                    self.vehicle = sender
+                if msg.get_msgId() == M.MAVLINK_MSG_ID_STATUSTEXT:
+                    self.statustext.append(msg.text)
+                yield msg
+
+    def wait(self, match: Callable[[Any], bool], timeout_s: float, what: str) -> Any:
+        """The first message `match` accepts; TimeoutError naming `what` otherwise."""
+        for msg in self.messages(timeout_s):
+            if match(msg):
+                return msg
+        raise TimeoutError(f"no {what} within {timeout_s:g} s")
+
+    def wait_heartbeat(self, timeout_s: float = 10.0) -> Any:
+        """The vehicle's HEARTBEAT."""
+        return self.wait(
+            lambda m: (
+                m.get_msgId() == M.MAVLINK_MSG_ID_HEARTBEAT
+                and m.get_srcComponent() == M.MAV_COMP_ID_AUTOPILOT1
+            ),
+            timeout_s,
+            "heartbeat",
+        )
+
+    def command(self, command: int, *params: float, timeout_s: float = 3.0) -> Any:
+        """COMMAND_LONG to system 1 / component 1; returns its first COMMAND_ACK."""
+        values = [*params, *([0.0] * (7 - len(params)))]
+        self.send(M.MAVLink_command_long_message(1, 1, command, 0, *values))
+        return self.wait(
+            lambda m: m.get_msgId() == M.MAVLINK_MSG_ID_COMMAND_ACK and m.command == command,
+            timeout_s,
+            f"COMMAND_ACK for {command}",
+        )
+
+    def set_param(self, name: str, value: float, param_type: int, timeout_s: float = 3.0) -> Any:
+        """PARAM_SET; returns the echoed PARAM_VALUE."""
+        self.send(M.MAVLink_param_set_message(1, 1, name.encode(), value, param_type))
+        return self.wait(
+            lambda m: (
+                m.get_msgId() == M.MAVLINK_MSG_ID_PARAM_VALUE
+                and m.param_id.split("\x00")[0] == name
+            ),
+            timeout_s,
+            f"PARAM_VALUE {name}",
+        )

@@ -1,0 +1,41 @@
+"""Endpoint URLs in pymavlink's spelling: tcp:, tcpin:, udpin:, udpout: HOST:PORT."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["Endpoint", "parse_endpoint"]
+
+_KINDS = ("tcp", "tcpin", "udpin", "udpout")
+
+
+@dataclass(frozen=True)
+class Endpoint:
+    """A transport kind and a socket address."""
+
+    kind: str
+    host: str
+    port: int
+
+    @property
+    def address(self) -> tuple[str, int]:
+        """The (host, port) pair sockets take."""
+        return self.host, self.port
+
+    def __str__(self) -> str:
+        return f"{self.kind}:{self.host}:{self.port}"
+
+
+def parse_endpoint(text: str, allowed: tuple[str, ...] = _KINDS) -> Endpoint:
+    """Parse `kind:host:port`; a bad URL raises ValueError with the expected form."""
+    parts = text.split(":")
+    expected = " or ".join(f"{kind}:HOST:PORT" for kind in allowed)
+    if len(parts) != 3 or parts[0] not in allowed or not parts[1]:
+        raise ValueError(f"endpoint {text!r} must look like {expected}")
+    try:
+        port = int(parts[2])
+    except ValueError:
+        raise ValueError(f"endpoint {text!r}: port {parts[2]!r} is not a number") from None
+    if not 0 <= port <= 65535:
+        raise ValueError(f"endpoint {text!r}: port {port} is outside 0..65535")
+    return Endpoint(parts[0], parts[1], port)

@@ -1,0 +1,124 @@
+"""Thin socket wrappers: a TCP MAVLink stream (the HIL link) and a UDP link with peers (GCS)."""
+
+from __future__ import annotations
+
+import contextlib
+import socket
+from typing import Any
+
+from .codec import Codec
+from .endpoint import Endpoint
+
+__all__ = ["TcpStream", "UdpLink", "connect_tcp", "listen_tcp"]
+
+_RECV_BYTES = 65536
+
+
+def listen_tcp(endpoint: Endpoint) -> socket.socket:
+    """A listening TCP socket (the simulator side of PX4's API)."""
+    server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        server.bind(endpoint.address)
+    except OSError as exc:
+        server.close()
+        raise ValueError(f"cannot listen on {endpoint}: {exc.strerror}") from exc
+    server.listen(1)
+    return server
+
+
+def connect_tcp(endpoint: Endpoint, timeout_s: float) -> socket.socket | None:
+    """One connection attempt; None when nobody listens yet."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    sock.settimeout(timeout_s)
+    try:
+        sock.connect(endpoint.address)
+    except OSError:
+        sock.close()
+        return None
+    sock.settimeout(None)
+    return sock
+
+
+class TcpStream:
+    """A connected TCP socket carrying MAVLink; `closed` once the peer has gone."""
+
+    def __init__(self, sock: socket.socket, codec: Codec) -> None:
+        sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self.sock = sock
+        self.codec = codec
+        self.closed = False
+
+    def fileno(self) -> int:
+        """For select()."""
+        return self.sock.fileno()
+
+    def send(self, data: bytes) -> None:
+        """Write whole frames; a broken connection marks the stream closed."""
+        if self.closed:
+            return
+        try:
+            self.sock.sendall(data)
+        except OSError:
+            self.close()
+
+    def receive(self) -> list[Any]:
+        """Read what is there (call when readable) and decode it."""
+        try:
+            data = self.sock.recv(_RECV_BYTES)
+        except OSError:
+            data = b""
+        if not data:
+            self.close()
+            return []
+        return self.codec.parse(data)
+
+    def close(self) -> None:
+        """Close once."""
+        if not self.closed:
+            self.closed = True
+            self.sock.close()
+
+
+class UdpLink:
+    """One UDP socket: sends to its configured peer and to everyone who has sent to it."""
+
+    def __init__(self, bind: Endpoint, peer: Endpoint | None, codec: Codec) -> None:
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            self.sock.bind(bind.address)
+        except OSError as exc:
+            self.sock.close()
+            raise ValueError(f"cannot bind UDP {bind.host}:{bind.port}: {exc.strerror}") from exc
+        self.sock.setblocking(False)
+        self.codec = codec
+        self.peers: list[tuple[str, int]] = [] if peer is None else [peer.address]
+        self.name = str(peer) if peer is not None else f"udpin:{bind.host}:{bind.port}"
+
+    def fileno(self) -> int:
+        """For select()."""
+        return self.sock.fileno()
+
+    def send(self, data: bytes) -> None:
+        """Send to every peer; a peer with no listener is not an error (ICMP is ignored)."""
+        for peer in self.peers:
+            with contextlib.suppress(OSError):
+                self.sock.sendto(data, peer)
+
+    def receive(self) -> list[Any]:
+        """Drain the socket, remember senders as peers, decode everything."""
+        msgs: list[Any] = []
+        while True:
+            try:
+                data, sender = self.sock.recvfrom(_RECV_BYTES)
+            except BlockingIOError:
+                return msgs
+            except OSError:
+                continue  # ICMP port-unreachable from an earlier send: not our data
+            if sender not in self.peers:
+                self.peers.append(sender)
+            msgs.extend(self.codec.parse(data))
+
+    def close(self) -> None:
+        """Close the socket."""
+        self.sock.close()

@@ -1,0 +1,205 @@
+"""`octo scenario NAME --mavlink`: the scenario flown by the real physics and FC processes.
+
+This module is the scenario's own ground station (until the headless GCS lands): it starts
+both processes on loopback, streams an offboard position target, queues the profile
+(MAV_CMD_USER_1, starting `start_s` after arming), arms, and scores every OCTO_CONTROL_STEP
+with the same FlightMetrics as the in-process run, so both print the same JSON.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from firmware_model import (
+    AXES,
+    KGF_N,
+    Allocation,
+    AllocationFlags,
+    FlightOutput,
+    MotorCommands,
+    ProfilePhase,
+    Vehicle,
+    WrenchCommand,
+)
+from firmware_model.rotation import quat_to_rot
+
+from .fc.params import REAL32
+from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
+from .launcher import SitlProcesses
+from .link import MavClient, mavlink
+from .metrics import FlightMetrics
+from .physics import PhysicsTruth
+from .scenarios import Scenario
+
+__all__ = ["run_mavlink"]
+
+M = mavlink
+_SETPOINT_PERIOD_S = 0.1
+_SETUP_TIMEOUT_S = 20.0
+_STEP_TIMEOUT_S = 5.0
+_POSITION_ONLY = 0b100111111000  # x, y, z and yaw used
+
+
+def run_mavlink(
+    scenario: Scenario,
+    vehicle: Vehicle,
+    allocator: str,
+    seed: int = 0,
+    log_dir: Path | None = None,
+) -> dict[str, Any]:
+    """Fly `scenario` through `octo physics` + `octo fc`; returns the `octo scenario` JSON."""
+    if scenario.motor_cap_kgf is not None:
+        vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
+    client = MavClient()
+    x, y, z = scenario.hold_pos_ned_m
+    physics_args = [
+        "--vehicle", vehicle.source, "--seed", str(seed), "--speed", "max", "--runs", "1",
+        "--airborne", "--start", f"{x},{y},{z}",
+        "--pos-sigma", str(INITIAL_POS_SIGMA_M),
+        "--att-sigma", str(math.degrees(INITIAL_ATT_SIGMA_RAD)),
+    ]  # fmt: skip
+    fc_args = [
+        "--vehicle", vehicle.source, "--allocator", allocator,
+        "--udp-out", f"127.0.0.1:{client.port}",
+    ]  # fmt: skip
+    try:
+        with SitlProcesses(physics_args, fc_args, log_dir=log_dir):
+            _prepare(client, scenario, vehicle)
+            return _fly(client, scenario, vehicle, allocator, seed)
+    finally:
+        client.close()
+
+
+def _prepare(client: MavClient, scenario: Scenario, vehicle: Vehicle) -> None:
+    client.wait_heartbeat(_SETUP_TIMEOUT_S)
+    client.wait(lambda m: m.get_msgId() == M.MAVLINK_MSG_ID_HOME_POSITION, _SETUP_TIMEOUT_S, "home")
+    echo = client.set_param("MOT_CAP_KGF", vehicle.limits.motor_thrust_cap_kgf, REAL32)
+    if abs(echo.param_value - vehicle.limits.motor_thrust_cap_kgf) > 1e-6:
+        raise RuntimeError(f"FC refused MOT_CAP_KGF: {client.statustext[-1:]}")
+    # OCTO_CONTROL_STEP is all the scoring needs; the rest would only load the loop.
+    for msg_id in _GCS_STREAMS:
+        client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, -1)
+    for _ in range(3):
+        _send_setpoint(client, scenario)
+        time.sleep(_SETPOINT_PERIOD_S)
+    _expect(client.command(M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 6, 0))
+    profile = scenario.profile
+    if profile is not None:
+        ack = client.command(
+            M.MAV_CMD_USER_1,
+            AXES.index(profile.axis),
+            math.degrees(profile.amplitude_rad),
+            profile.ramp_up_s,
+            profile.hold_s,
+            profile.ramp_down_s,
+            profile.start_s,
+        )
+        _expect(ack, M.MAV_RESULT_IN_PROGRESS)
+    _send_setpoint(client, scenario)
+    _expect(client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1))
+
+
+def _fly(
+    client: MavClient, scenario: Scenario, vehicle: Vehicle, allocator: str, seed: int
+) -> dict[str, Any]:
+    dt = 1.0 / vehicle.rates.control_hz
+    metrics = FlightMetrics(vehicle.motor_limit_n, dt, scenario.score_from_s)
+    steps = round(scenario.duration_s * vehicle.rates.control_hz)
+    t0_us: int | None = None
+    seen = 0
+    wall_start = time.perf_counter()
+    next_setpoint = time.monotonic()
+    while seen < steps:
+        if time.monotonic() >= next_setpoint:
+            _send_setpoint(client, scenario)
+            next_setpoint = time.monotonic() + _SETPOINT_PERIOD_S
+        msg = client.wait(
+            lambda m: m.get_msgId() == M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP,
+            _STEP_TIMEOUT_S,
+            "OCTO_CONTROL_STEP",
+        )
+        if t0_us is None:
+            t0_us, wall_start = msg.time_usec, time.perf_counter()
+        index = round((msg.time_usec - t0_us) * 1e-6 / dt)
+        if index != seen:
+            raise RuntimeError(f"control steps lost on the UDP link: got {index}, expected {seen}")
+        seen += 1
+        truth, output, pos_sp, R_sp = _sample(msg, index * dt)
+        in_hold = scenario.profile is None or msg.profile_phase == ProfilePhase.HOLD
+        if not metrics.add(truth, pos_sp, R_sp, output, in_hold):
+            break
+    wall_time_s = time.perf_counter() - wall_start
+    return {
+        "scenario": scenario.name,
+        "allocator": allocator,
+        "seed": seed,
+        "sim_time_s": round(metrics.last_time_s + dt, 4),
+        "wall_time_s": round(wall_time_s, 3),
+        **metrics.result(),
+        "vehicle": vehicle.source,
+        "vehicle_sha256": vehicle.sha256,
+        "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),
+    }
+
+
+def _sample(msg: Any, time_s: float) -> tuple[PhysicsTruth, FlightOutput, np.ndarray, np.ndarray]:
+    """One OCTO_CONTROL_STEP as the truth and FC output FlightMetrics reads."""
+    motor = np.array(msg.motor_thrust)
+    zeros3, zeros4 = np.zeros(3), np.zeros(4)
+    truth = PhysicsTruth(
+        time_s=time_s,
+        pos_ned_m=np.array(msg.pos_ned),
+        vel_ned_mps=zeros3,
+        q_wb=np.array(msg.q),
+        rates_body_rps=zeros3,
+        tilt_rad=np.array(msg.tilt),
+        tilt_rate_rps=zeros4,
+        unit_rate_rps=zeros4,
+        motor_thrust_n=motor,
+        unit_thrust_n=motor[0::2] + motor[1::2],
+    )
+    saturated = np.array([bool(msg.motor_saturated >> i & 1) for i in range(8)])
+    output = FlightOutput(
+        wrench=WrenchCommand(np.array(msg.u_d), zeros3, zeros3, zeros3),
+        allocation=Allocation(
+            F=np.zeros(8),
+            Z=np.array(msg.z),
+            thrust_n=np.array(msg.thrust_sp),
+            tilt_rad=np.array(msg.tilt_sp),
+            flags=AllocationFlags(msg.flags),
+        ),
+        motors=MotorCommands(np.zeros(8), np.zeros(8), saturated, zeros4),
+        alloc_time_us=float(msg.alloc_time),
+    )
+    return truth, output, np.array(msg.pos_sp_ned), quat_to_rot(np.array(msg.q_sp))
+
+
+def _send_setpoint(client: MavClient, scenario: Scenario) -> None:
+    x, y, z = scenario.hold_pos_ned_m
+    client.send(
+        M.MAVLink_set_position_target_local_ned_message(
+            0, 1, 1, M.MAV_FRAME_LOCAL_NED, _POSITION_ONLY, x, y, z, 0, 0, 0, 0, 0, 0, 0.0, 0
+        )
+    )
+
+
+def _expect(ack: Any, result: int = M.MAV_RESULT_ACCEPTED) -> None:
+    if ack.result != result:
+        raise RuntimeError(f"command {ack.command} answered {ack.result}")
+
+
+_GCS_STREAMS = (
+    M.MAVLINK_MSG_ID_ATTITUDE,
+    M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION,
+    M.MAVLINK_MSG_ID_ATTITUDE_TARGET,
+    M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
+    M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED,
+    M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
+    M.MAVLINK_MSG_ID_GPS_RAW_INT,
+    M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS,
+)

@@ -1,0 +1,187 @@
+"""`octo physics`: OctoPhysics behind PX4's simulator API, in lockstep with the FC.
+
+The simulator listens; the FC connects. Each frame sends the HIL messages of the current
+state (HIL_SENSOR id 0 last, as it drives the FC's clock) and waits for the
+HIL_ACTUATOR_CONTROLS carrying the same time_usec; only then does physics step. A missing
+reply is resent after `reply_timeout_s` and reported, so a stalled FC never deadlocks
+silently. A new connection starts a new run from the initial state.
+"""
+
+from __future__ import annotations
+
+import math
+import select
+import sys
+import time
+from dataclasses import dataclass
+from typing import Any, TextIO
+
+import numpy as np
+
+from firmware_model import Vehicle
+
+from ..geo import DEFAULT_HOME, GeoOrigin
+from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink
+from .ground import rest_on_ground, spin_down
+from .model import OctoPhysics
+from .sensors import SensorModel
+
+__all__ = ["SIM_COMPONENT_ID", "PhysicsConfig", "PhysicsServer"]
+
+SIM_COMPONENT_ID = 51  # the simulator's component id on the HIL link (the FC ignores ids there)
+_SAFETY_ARMED = 128
+_LOCKSTEP_FLAG = 1
+_ROTORS = 8
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Everything `octo physics` takes from its flags."""
+
+    vehicle: Vehicle
+    listen: Endpoint
+    seed: int = 0
+    speed: float = math.inf  # sim seconds per wall second; inf: as fast as lockstep allows
+    start_pos_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    airborne: bool = False  # start in trimmed hover at start_pos (scenarios) instead of landed
+    pos_sigma_m: float = 0.0
+    att_sigma_rad: float = 0.0
+    sensor_hz: float | None = None  # None: the vehicle's control rate
+    gps_hz: float = 10.0
+    reply_timeout_s: float = 1.0  # wall time before a frame is resent
+    duration_s: float | None = None  # end each run after this much sim time
+    runs: int | None = None  # serve this many connections, then exit (None: forever)
+    home: GeoOrigin = DEFAULT_HOME
+
+
+@dataclass
+class RunStats:
+    """What one run did, for the exit line and the benchmark."""
+
+    frames: int = 0
+    resends: int = 0
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    ended: str = ""
+    lockstep_wait_s: float = 0.0
+
+
+class PhysicsServer:
+    """Accepts FC connections one at a time and flies one run per connection."""
+
+    def __init__(self, config: PhysicsConfig, log: TextIO = sys.stderr) -> None:
+        self.config = config
+        self.log = log
+        self.server = listen_tcp(config.listen)
+        self.port = self.server.getsockname()[1]
+        sensor_hz = config.sensor_hz or config.vehicle.rates.control_hz
+        substeps = config.vehicle.rates.physics_hz / sensor_hz
+        if substeps < 1 or abs(substeps - round(substeps)) > 1e-9:
+            raise ValueError(
+                f"--sensor-hz {sensor_hz:g} must divide the physics rate "
+                f"{config.vehicle.rates.physics_hz:g} Hz"
+            )
+        self.substeps = round(substeps)
+        self.frame_dt_s = 1.0 / sensor_hz
+        self.gps_every = max(1, round(sensor_hz / config.gps_hz))
+
+    def serve(self) -> list[RunStats]:
+        """Serve runs until `runs` are done (or forever); returns their stats."""
+        done: list[RunStats] = []
+        host = self.config.listen.host
+        self._say(f"listening on tcpin:{host}:{self.port} (the FC connects with --sim)")
+        try:
+            while self.config.runs is None or len(done) < self.config.runs:
+                readable, _, _ = select.select([self.server], [], [], 0.5)
+                if not readable:
+                    continue
+                sock, peer = self.server.accept()
+                self._say(f"FC connected from {peer[0]}:{peer[1]}: new run")
+                stats = self.run(TcpStream(sock, Codec(1, SIM_COMPONENT_ID)))
+                self._say(
+                    f"run ended ({stats.ended}): {stats.sim_time_s:.3f} s simulated in "
+                    f"{stats.wall_time_s:.3f} s, {stats.resends} resent frames"
+                )
+                done.append(stats)
+        finally:
+            self.server.close()
+        return done
+
+    def run(self, stream: TcpStream) -> RunStats:
+        """One lockstep run over a connected FC."""
+        cfg = self.config
+        physics = OctoPhysics(cfg.vehicle, cfg.seed)
+        physics.reset_hover(np.array(cfg.start_pos_ned_m), cfg.pos_sigma_m, cfg.att_sigma_rad)
+        if not cfg.airborne:
+            spin_down(physics)
+        sensors = SensorModel(cfg.home, cfg.vehicle.body.gravity_mps2)
+        stats = RunStats()
+        held = True  # on the stand until the FC first arms
+        throttle = np.zeros(_ROTORS)
+        wall_start = time.perf_counter()
+        frame = 0
+        try:
+            while True:
+                truth = physics.truth()
+                if cfg.duration_s is not None and truth.time_s >= cfg.duration_s - 1e-9:
+                    stats.ended = "duration reached"
+                    break
+                payload = b"".join(
+                    stream.codec.pack(m)
+                    for m in sensors.frame(truth, with_gps=frame % self.gps_every == 0)
+                )
+                reply = self._exchange(stream, payload, round(truth.time_s * 1e6), stats)
+                if reply is None:
+                    stats.ended = "FC disconnected"
+                    break
+                armed = bool(reply.mode & _SAFETY_ARMED)
+                throttle = np.clip(np.array(reply.controls[:_ROTORS]), 0.0, 1.0)
+                held = held and not armed
+                for _ in range(self.substeps):
+                    if held:
+                        physics.time_s += physics.dt_s
+                        continue
+                    physics.step(throttle if armed else np.zeros(_ROTORS))
+                    rest_on_ground(physics)
+                frame += 1
+                stats.frames = frame
+                if math.isfinite(cfg.speed):
+                    ahead_s = physics.time_s / cfg.speed - (time.perf_counter() - wall_start)
+                    if ahead_s > 0.0:
+                        time.sleep(ahead_s)
+        finally:
+            stream.close()
+            stats.sim_time_s = physics.time_s
+            stats.wall_time_s = time.perf_counter() - wall_start
+        return stats
+
+    def _exchange(
+        self, stream: TcpStream, payload: bytes, time_us: int, stats: RunStats
+    ) -> Any | None:
+        """Send a frame and wait for its actuator reply, resending on timeout."""
+        stream.send(payload)
+        waited_from = time.perf_counter()
+        deadline = waited_from + self.config.reply_timeout_s
+        while not stream.closed:
+            timeout = deadline - time.perf_counter()
+            if timeout <= 0.0:
+                stats.resends += 1
+                self._say(f"no actuator reply for t={time_us / 1e6:.3f} s; resending the frame")
+                stream.send(payload)
+                deadline = time.perf_counter() + self.config.reply_timeout_s
+                continue
+            readable, _, _ = select.select([stream], [], [], timeout)
+            if not readable:
+                continue
+            for msg in stream.receive():
+                if (
+                    msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HIL_ACTUATOR_CONTROLS
+                    and msg.time_usec == time_us
+                ):
+                    stats.lockstep_wait_s += time.perf_counter() - waited_from
+                    return msg
+        return None
+
+    def _say(self, text: str) -> None:
+        self.log.write(f"octo physics: {text}\n")
+        self.log.flush()
