@@ -332,7 +332,9 @@ class Commander:
 
     # -- profile ------------------------------------------------------------------------
     def queue_profile(self, profile: TrapezoidProfile, delay_s: float) -> str | None:
-        """MAV_CMD_USER_1: run now (armed, holding) or on arming (disarmed)."""
+        """MAV_CMD_USER_1: run now (flying), or queue it for arming into OFFBOARD (scripts)."""
+        if not self.armed and self.mode is not FlightMode.OFFBOARD:
+            return "arm and take off first (or queue it in OFFBOARD before arming)"
         if self.armed and self.mode in (FlightMode.TAKEOFF, FlightMode.LAND):
             return f"not while in {self.mode.name}"
         if self.armed and self.landed:

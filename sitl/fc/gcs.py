@@ -42,6 +42,7 @@ class GcsHandler:
         self.send = send
         self.system_id = system_id
         self.last_heard_wall: float | None = None
+        self.rejected = 0
         self.dispatch: dict[int, Callable[[Any, float], None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
             M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST: self._param_list,
@@ -65,8 +66,14 @@ class GcsHandler:
         if target not in (0, self.system_id):
             return
         handler = self.dispatch.get(msg.get_msgId())
-        if handler is not None:
+        if handler is None:
+            return
+        try:
             handler(msg, wall)
+        except (ValueError, TypeError, OverflowError, IndexError, UnicodeError) as exc:
+            # A well-framed message with unusable content: dropped and counted, never fatal.
+            self.rejected += 1
+            self.say(M.MAV_SEVERITY_WARNING, f"Dropped bad {msg.get_type()}: {exc}")
 
     def say(self, severity: int, text: str) -> None:
         """STATUSTEXT (50 characters a chunk is enough for ours; longer is cut)."""
@@ -188,7 +195,6 @@ class GcsHandler:
                 msg.get_srcComponent(),
                 M.MAV_MISSION_UNSUPPORTED,
                 msg.mission_type,
-                0,
             )
         )
 
@@ -199,7 +205,6 @@ class GcsHandler:
                 msg.get_srcComponent(),
                 M.MAV_MISSION_ACCEPTED,
                 msg.mission_type,
-                0,
             )
         )
 

@@ -145,7 +145,8 @@ class FlightController:
         wall = time.monotonic()
         self._check_sim(wall)
         self.commander.wall_tick(wall, self.gcs.last_heard_wall)
-        self.status.dropped = self.codec.dropped + (self.sim.codec.dropped if self.sim else 0)
+        sim_dropped = self.sim.codec.dropped if self.sim else 0
+        self.status.dropped = self.codec.dropped + self.gcs.rejected + sim_dropped
         for msg in self.telemetry.due(wall):
             self.broadcast(msg)
 

@@ -60,6 +60,12 @@ _DEFAULT_HZ = {
 }
 
 
+def _default_interval(msg_id: int) -> float:
+    """Seconds between sends; 0 means off (for OCTO_CONTROL_STEP, any other value: on)."""
+    hz = _DEFAULT_HZ[msg_id]
+    return math.inf if math.isinf(hz) else 0.0 if hz == 0.0 else 1.0 / hz
+
+
 def capabilities() -> int:
     """AUTOPILOT_VERSION.capabilities: MAVLink 2, byte-wise params, attitude target, COMMAND_INT."""
     return (
@@ -89,9 +95,7 @@ class Telemetry:
     def __init__(self, commander: Commander, status: FcStatus) -> None:
         self.cmd = commander
         self.status = status
-        self.interval_s = {
-            msg_id: (0.0 if hz == 0.0 else 1.0 / hz) for msg_id, hz in _DEFAULT_HZ.items()
-        }
+        self.interval_s = {msg_id: _default_interval(msg_id) for msg_id in _DEFAULT_HZ}
         self._next_wall: dict[int, float] = {}
         self.builders: dict[int, Callable[[], Any | None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
@@ -116,9 +120,8 @@ class Telemetry:
             return False
         if interval_us < 0:
             self.interval_s[msg_id] = 0.0
-        elif interval_us == 0:
-            hz = _DEFAULT_HZ[msg_id]
-            self.interval_s[msg_id] = 0.0 if hz == 0.0 else 1.0 / hz
+        elif interval_us == 0 or msg_id == CONTROL_STEP_ID:  # that one: every step, or off
+            self.interval_s[msg_id] = _default_interval(msg_id)
         else:
             self.interval_s[msg_id] = interval_us / 1e6
         self._next_wall.pop(msg_id, None)

@@ -1,0 +1,101 @@
+"""The MAVLink pieces without processes: codec, endpoints, parameters, simulated sensors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from pymavlink.dialects.v10 import common as mavlink1
+
+from sitl.fc.params import INT32, REAL32, ParamStore, decode_value, encode_value, param_table
+from sitl.geo import DEFAULT_HOME, origin_from_fix
+from sitl.link import Codec, mavlink, parse_endpoint
+from sitl.physics import OctoPhysics
+from sitl.physics.sensors import HIL_SENSOR_FIELDS, SensorModel
+
+M = mavlink
+
+
+def test_codec_drops_garbage_and_mavlink1_and_counts_them():
+    sender, receiver = Codec(1, 1), Codec(255, 190)
+    frame = sender.pack(M.MAVLink_heartbeat_message(13, 12, 0, 0, 0, 3))
+    corrupted = bytearray(frame)
+    corrupted[-1] ^= 0xFF
+    v1 = mavlink1.MAVLink_heartbeat_message(13, 12, 0, 0, 0, 3).pack(mavlink1.MAVLink(None, 1, 1))
+    msgs = receiver.parse(frame + b"\x00junk" + bytes(corrupted) + v1 + frame)
+    assert [m.get_type() for m in msgs] == ["HEARTBEAT", "HEARTBEAT"]
+    assert receiver.dropped == 3
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("tcp:127.0.0.1", "must look like"),
+        ("udp:127.0.0.1:14550", "must look like"),
+        ("tcpin:127.0.0.1:port", "is not a number"),
+        ("tcpin:127.0.0.1:70000", "outside 0..65535"),
+    ],
+)
+def test_bad_endpoints_say_what_is_expected(text, message):
+    with pytest.raises(ValueError, match=message):
+        parse_endpoint(text, ("tcp", "tcpin"))
+
+
+def test_param_table_names_fit_mavlink_and_defaults_come_from_the_vehicle(vehicle):
+    specs = param_table(vehicle)
+    names = [s.name for s in specs]
+    assert len(names) == len(set(names))
+    assert all(len(n) <= 16 for n in names)
+    by_name = {s.name: s for s in specs}
+    assert by_name["PC_POS_P_Z"].default == vehicle.gains.position.pos_kp[2]
+    assert by_name["UC_RATE_P"].default == vehicle.gains.unit.rate_kp
+    assert by_name["MOT_CAP_KGF"].default == vehicle.limits.motor_thrust_cap_kgf
+    assert all(s.min <= s.default <= s.max for s in specs)
+
+
+def test_int_params_travel_bytewise_and_floats_keep_their_decimal(vehicle):
+    spec = next(s for s in param_table(vehicle) if s.name == "CA_METHOD")
+    wire = encode_value(spec, 3)
+    assert wire != 3.0 and decode_value(spec, wire) == 3.0
+    cap = next(s for s in param_table(vehicle) if s.name == "MOT_CAP_KGF")
+    assert decode_value(cap, float(np.float32(1.4))) == 1.4
+
+
+def test_refused_param_values_leave_the_value_and_say_why(vehicle):
+    store = ParamStore(param_table(vehicle), lambda spec, value: None)
+    before = store["MOT_CAP_KGF"]
+    assert "outside" in store.set("MOT_CAP_KGF", 5.0, REAL32)
+    assert "is REAL32, not INT32" in store.set("MOT_CAP_KGF", 1.5, INT32)
+    assert store["MOT_CAP_KGF"] == before
+    assert store.set("MOT_CAP_KGF", 1.5, REAL32) is None and store["MOT_CAP_KGF"] == 1.5
+
+
+def test_hil_sensor_at_rest_reads_gravity_gauss_and_hectopascal(vehicle):
+    physics = OctoPhysics(vehicle, seed=0)
+    physics.reset_hover(np.zeros(3))
+    sensors = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2)
+    sensors.frame(physics.truth(), with_gps=False)
+    physics.time_s += 0.004
+    frame = sensors.frame(physics.truth(), with_gps=True)
+    sensor = frame[-1]
+    assert sensor.get_type() == "HIL_SENSOR" and sensor.id == 0
+    assert sensor.fields_updated == HIL_SENSOR_FIELDS
+    assert sensor.fields_updated & 0b111 == 0b111 and not sensor.fields_updated & (1 << 10)
+    assert sensor.zacc == pytest.approx(-vehicle.body.gravity_mps2)
+    assert 0.4 < math.hypot(sensor.xmag, sensor.ymag, sensor.zmag) < 0.6  # gauss
+    assert 950.0 < sensor.abs_pressure < 960.0  # hPa at 488 m
+    assert {m.get_type() for m in frame} == {
+        "HIL_STATE_QUATERNION",
+        "OCTO_UNIT_STATE",
+        "HIL_GPS",
+        "HIL_SENSOR",
+    }
+
+
+def test_origin_from_fix_inverts_to_global():
+    lat, lon, alt = DEFAULT_HOME.to_global(3.0, -4.0, -2.0)
+    origin = origin_from_fix(lat, lon, alt, 3.0, -4.0, -2.0)
+    assert origin.lat_deg == pytest.approx(DEFAULT_HOME.lat_deg, abs=1e-9)
+    assert origin.lon_deg == pytest.approx(DEFAULT_HOME.lon_deg, abs=1e-9)
+    assert origin.alt_m == pytest.approx(DEFAULT_HOME.alt_m)
