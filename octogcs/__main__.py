@@ -1,0 +1,5 @@
+"""`python -m octogcs`."""
+
+from .cli import main
+
+raise SystemExit(main())

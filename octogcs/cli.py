@@ -1,0 +1,165 @@
+"""`octogcs`: the TUI by default; headless `profile`, `record`, `params` and `recover`."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, LinkError
+from .services import PRESETS, CommandError, ParamError, ProfileError
+from .services.actions import ALLOCATORS
+from .services.profile import AXES
+from .session import DEFAULT_URL, GcsSession
+
+__all__ = ["main"]
+
+_EXPECTED = (LinkError, CommandError, ParamError, ProfileError, TimeoutError, OSError, ValueError)
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        print(f"octogcs: error: {message} (see octogcs --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def _positive(text: str) -> float:
+    value = _finite(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
+    return value
+
+
+def _link_options(parser: argparse.ArgumentParser, timeout: float) -> None:
+    parser.add_argument(
+        "--connect", default=DEFAULT_URL, metavar="URL", help=f"pymavlink URL ({DEFAULT_URL})"
+    )
+    parser.add_argument(
+        "--sysid", type=int, default=GCS_SYSTEM_ID, metavar="N", help="our MAVLink system id"
+    )
+    parser.add_argument(
+        "--timeout",
+        type=_positive,
+        default=timeout,
+        metavar="S",
+        help=f"give up after S seconds of wall time (default {timeout:g})",
+    )
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="octogcs",
+        description="Ground station for the tilt-rotor octocopter: TUI and headless commands.",
+    )
+    _link_options(parser, timeout=30.0)
+    parser.add_argument("--record", type=Path, metavar="FILE.mcap", help="record from the start")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
+
+    profile = sub.add_parser("profile", help="fly a trapezoid attitude profile and exit")
+    profile.add_argument("--preset", choices=sorted(PRESETS), help="the paper's scenarios")
+    profile.add_argument("--axis", choices=AXES)
+    profile.add_argument("--amplitude", type=_finite, metavar="DEG")
+    profile.add_argument("--ramp", type=_finite, metavar="S", help="ramp-up time")
+    profile.add_argument("--hold", type=_finite, metavar="S")
+    profile.add_argument("--ramp-down", type=_finite, metavar="S")
+    profile.add_argument(
+        "--allocator", type=str.upper, choices=ALLOCATORS, help="set CA_METHOD first"
+    )
+    profile.add_argument("--record", type=Path, metavar="FILE.mcap")
+    profile.add_argument(
+        "--then", choices=("land", "hold"), default="land", help="after the profile"
+    )
+    profile.add_argument(
+        "--settle", type=_finite, default=0.0, metavar="S", help="hold S s before --then"
+    )
+    _link_options(profile, timeout=180.0)
+
+    record = sub.add_parser("record", help="record the vehicle to an MCAP file")
+    record.add_argument("file", type=Path, metavar="FILE.mcap")
+    record.add_argument("--duration", type=_positive, metavar="S", help="stop after S seconds")
+    _link_options(record, timeout=30.0)
+
+    params = sub.add_parser("params", help="list, get, set, save or load parameters")
+    actions = params.add_subparsers(dest="action", required=True, parser_class=_Parser)
+    for name, help_text, operands in (
+        ("list", "print every parameter", ()),
+        ("get", "print one parameter", ("name",)),
+        ("set", "set one parameter (checked against the echo)", ("name", "value")),
+        ("save", "write every parameter to a file (QGC format)", ("file",)),
+        ("load", "set the parameters a file lists", ("file",)),
+    ):
+        action = actions.add_parser(name, help=help_text)
+        for operand in operands:
+            action.add_argument(operand)
+        _link_options(action, timeout=30.0)
+
+    fix = sub.add_parser("recover", help="rewrite an unfinished MCAP file into a valid one")
+    fix.add_argument("source", type=Path, metavar="BROKEN.mcap")
+    fix.add_argument("-o", "--output", type=Path, required=True, metavar="FIXED.mcap")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of `octogcs`; returns the exit code."""
+    from .headless import interrupt_on_sigterm
+
+    args = _parser().parse_args(argv)
+    command_line = ["octogcs", *(sys.argv[1:] if argv is None else argv)]
+    try:
+        if args.command == "recover":
+            from .headless import run_recover
+
+            run_recover(args.source, args.output)
+            return 0
+        if args.command is None:
+            from .tui import run_tui
+
+            return run_tui(args.connect, args.sysid, args.record)
+        interrupt_on_sigterm()
+        with GcsSession(args.connect, args.sysid, GCS_COMPONENT_ID) as session:
+            return _run_headless(args, session, command_line)
+    except KeyboardInterrupt:
+        print("octogcs: interrupted", file=sys.stderr)
+        return 130
+    except _EXPECTED as exc:
+        print(f"octogcs: error: {exc}", file=sys.stderr)
+        return 1
+
+
+def _run_headless(args: argparse.Namespace, session: GcsSession, command_line: list[str]) -> int:
+    from . import headless
+
+    if args.command == "profile":
+        spec = headless.spec_from(
+            args.preset, args.axis, args.amplitude, args.ramp, args.hold, args.ramp_down
+        )
+        headless.run_profile(
+            session,
+            spec,
+            allocator=args.allocator,
+            record=args.record,
+            then=args.then,
+            settle_s=args.settle,
+            timeout_s=args.timeout,
+            command_line=command_line,
+        )
+    elif args.command == "record":
+        headless.run_record(session, args.file, args.duration, args.timeout, command_line)
+    elif args.command == "params":
+        operands = [getattr(args, key) for key in ("name", "value", "file") if hasattr(args, key)]
+        headless.run_params(session, args.action, operands, args.timeout)
+    return 0

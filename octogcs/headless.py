@@ -1,0 +1,140 @@
+"""Headless commands for scripts and CI: profile, record, params, recover."""
+
+from __future__ import annotations
+
+import signal
+import sys
+import time
+from pathlib import Path
+from types import FrameType
+
+from .recorder import recover
+from .services import PRESETS, ParamError, ProfileSpec, write_param_file
+from .session import GcsSession
+
+__all__ = ["interrupt_on_sigterm", "run_params", "run_profile", "run_record", "run_recover"]
+
+
+def _note(text: str) -> None:
+    print(f"octogcs: {text}", file=sys.stderr, flush=True)
+
+
+def interrupt_on_sigterm() -> None:
+    """SIGTERM ends a run like Ctrl-C, so recordings are finished properly."""
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, handler)
+
+
+def _wait_vehicle(session: GcsSession, timeout_s: float) -> None:
+    if not session.link.wait_vehicle(timeout_s):
+        raise TimeoutError(f"no vehicle heartbeat on {session.link.url} within {timeout_s:g} s")
+
+
+def _fetch_params_for_log(session: GcsSession) -> None:
+    try:
+        session.params.fetch_all(timeout_s=10.0)
+    except ParamError as exc:
+        _note(f"warning: parameters incomplete in the log metadata ({exc})")
+    session.record_parameters()
+
+
+def run_profile(
+    session: GcsSession,
+    spec: ProfileSpec,
+    *,
+    allocator: str | None = None,
+    record: Path | None = None,
+    then: str = "land",
+    settle_s: float = 0.0,
+    timeout_s: float = 120.0,
+    command_line: list[str] | None = None,
+) -> None:
+    """Fly one profile end to end on an open session (raises ProfileError with the reason)."""
+    if record is not None:
+        session.start_recording(record, command_line)
+    _wait_vehicle(session, timeout_s)
+    if record is not None:
+        _fetch_params_for_log(session)
+    session.profile_commander(say=_note).run(
+        spec, allocator=allocator, then=then, settle_s=settle_s, timeout_s=timeout_s
+    )
+
+
+def spec_from(
+    preset: str | None,
+    axis: str | None,
+    amplitude_deg: float | None,
+    ramp_s: float | None,
+    hold_s: float | None,
+    ramp_down_s: float | None,
+) -> ProfileSpec:
+    """A preset with any flag overriding it; without a preset, pitch45's values fill in."""
+    base = PRESETS[preset or "pitch45"]
+    return ProfileSpec(
+        axis=axis or base.axis,
+        amplitude_deg=base.amplitude_deg if amplitude_deg is None else amplitude_deg,
+        ramp_up_s=base.ramp_up_s if ramp_s is None else ramp_s,
+        hold_s=base.hold_s if hold_s is None else hold_s,
+        ramp_down_s=(base.ramp_down_s if ramp_down_s is None else ramp_down_s),
+    )
+
+
+def run_record(
+    session: GcsSession,
+    path: Path,
+    duration_s: float | None,
+    timeout_s: float,
+    command_line: list[str] | None = None,
+) -> None:
+    """Record until `duration_s` has passed or Ctrl-C / SIGTERM; prints a one-line summary."""
+    recorder = session.start_recording(path, command_line)
+    started = time.monotonic()
+    try:
+        _wait_vehicle(session, timeout_s)
+        _fetch_params_for_log(session)
+        _note(f"recording to {path} (Ctrl-C stops)")
+        while duration_s is None or time.monotonic() - started < duration_s:
+            time.sleep(0.1)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        stats = session.stop_recording() or recorder.stats()
+        _note(f"wrote {stats.messages} messages to {path}")
+
+
+def run_params(session: GcsSession, action: str, args: list[str], timeout_s: float) -> None:
+    """`params list|get NAME|set NAME VALUE|save FILE|load FILE`."""
+    _wait_vehicle(session, timeout_s)
+    params = session.params
+    if action == "list":
+        for p in sorted(params.fetch_all(timeout_s).values(), key=lambda p: p.name):
+            print(f"{p.name:<16} {p.text()}")
+    elif action == "get":
+        print(params.get(args[0]).text())
+    elif action == "set":
+        try:
+            value = float(args[1])
+        except ValueError:
+            raise ValueError(f"{args[1]!r} is not a number") from None
+        print(params.set(args[0], value).text())
+    elif action == "save":
+        count = write_param_file(Path(args[0]), params.fetch_all(timeout_s).values())
+        _note(f"saved {count} parameters to {args[0]}")
+    elif action == "load":
+        params.fetch_all(timeout_s)
+        changed = params.load(Path(args[0]))
+        _note(f"set {len(changed)} parameters from {args[0]}: {' '.join(changed) or 'none'}")
+
+
+def run_recover(source: Path, target: Path) -> None:
+    """Rewrite what survives of `source` into `target`."""
+    if not source.exists():
+        raise FileNotFoundError(f"{source} does not exist")
+    report = recover(source, target)
+    _note(
+        f"recovered {report.messages} messages on {report.channels} channels "
+        f"({report.span_s:.1f} s) into {target}"
+    )

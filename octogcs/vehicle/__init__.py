@@ -1,0 +1,37 @@
+"""Vehicle model: plain dataclasses fed by MAVLink messages, read by services and front ends."""
+
+from .model import KGF_N, MAV_RESULT_CANCELLED, PROFILE_COMMAND, VehicleModel
+from .modes import PX4_MODES, custom_mode_of, mode_name
+from .params import ParamEncoding, ParamValue, decode_param, encode_param
+from .state import (
+    AllocationState,
+    AttitudeState,
+    GlobalPosition,
+    LogLine,
+    PositionState,
+    ProfileProgress,
+    StatusState,
+    VehicleSnapshot,
+)
+
+__all__ = [
+    "KGF_N",
+    "MAV_RESULT_CANCELLED",
+    "PROFILE_COMMAND",
+    "PX4_MODES",
+    "AllocationState",
+    "AttitudeState",
+    "GlobalPosition",
+    "LogLine",
+    "ParamEncoding",
+    "ParamValue",
+    "PositionState",
+    "ProfileProgress",
+    "StatusState",
+    "VehicleModel",
+    "VehicleSnapshot",
+    "custom_mode_of",
+    "decode_param",
+    "encode_param",
+    "mode_name",
+]
