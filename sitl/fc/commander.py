@@ -7,7 +7,7 @@ reports through `Reporter`. Control runs in sim time; link-loss timeouts in wall
 from __future__ import annotations
 
 import math
-from collections import deque
+import time
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -97,7 +97,7 @@ class Commander:
         self.offboard_pos: np.ndarray | None = None
         self.offboard_yaw_rad: float | None = None
         self.offboard_R: np.ndarray | None = None
-        self._setpoint_wall: deque[float] = deque(maxlen=8)
+        self._setpoint_wall: float | None = None  # monotonic time of the last setpoint
         self.profile: _ProfileRun | None = None
         self.motors_off: set[int] = set()
         self.failsafe: str | None = None
@@ -218,7 +218,7 @@ class Commander:
             return f"vehicle tilted {math.degrees(tilt):.0f} deg (max 30)"
         if self.mode in (FlightMode.TAKEOFF, FlightMode.LAND):
             return f"cannot arm in {self.mode.name}"
-        if self.mode is FlightMode.OFFBOARD and not self.offboard_fresh(None):
+        if self.mode is FlightMode.OFFBOARD and not self.offboard_fresh(None, entering=True):
             return "offboard setpoints not streaming"
         return None
 
@@ -263,7 +263,7 @@ class Commander:
         """Switch flight mode; returns why not, or None."""
         if mode is self.mode:
             return None
-        if mode is FlightMode.OFFBOARD and not self.offboard_fresh(wall_now):
+        if mode is FlightMode.OFFBOARD and not self.offboard_fresh(wall_now, entering=True):
             return "offboard needs setpoints streaming at >= 2 Hz first"
         if mode is FlightMode.TAKEOFF:
             return self.takeoff(None)
@@ -309,26 +309,30 @@ class Commander:
             self.hold_yaw_rad = _yaw_of(self.estimate.R_wb)
 
     # -- offboard -------------------------------------------------------------------------
-    def offboard_fresh(self, wall_now: float | None) -> bool:
-        """Setpoints arriving at >= 2 Hz (the last two within 1 s, the last within the timeout)."""
-        if len(self._setpoint_wall) < 2:
+    def offboard_fresh(self, wall_now: float | None, entering: bool = False) -> bool:
+        """Setpoints streaming: to enter, one in the last 0.5 s (2 Hz); then within the timeout.
+
+        One recent setpoint is enough to enter, as in PX4: MAVSDK sends one, then switches,
+        then streams at 20 Hz.
+        """
+        if self._setpoint_wall is None:
             return False
-        last, before = self._setpoint_wall[-1], self._setpoint_wall[-2]
-        if last - before > 1.0 / _MIN_SETPOINT_RATE_HZ:
-            return False
-        return wall_now is None or wall_now - last <= self.params["COM_OF_LOSS_T"]
+        if wall_now is None:
+            wall_now = time.monotonic()
+        limit = 1.0 / _MIN_SETPOINT_RATE_HZ if entering else self.params["COM_OF_LOSS_T"]
+        return wall_now - self._setpoint_wall <= limit
 
     def offboard_position(self, pos_ned_m: np.ndarray, yaw_rad: float | None, wall: float) -> None:
         """SET_POSITION_TARGET_LOCAL_NED: the offboard position (and heading) target."""
         self.offboard_pos = pos_ned_m
         self.offboard_yaw_rad = yaw_rad
         self.offboard_R = None
-        self._setpoint_wall.append(wall)
+        self._setpoint_wall = wall
 
     def offboard_attitude(self, q_wb: np.ndarray, wall: float) -> None:
         """SET_ATTITUDE_TARGET: the attitude setpoint; position keeps holding."""
         self.offboard_R = quat_to_rot(q_wb / np.linalg.norm(q_wb))
-        self._setpoint_wall.append(wall)
+        self._setpoint_wall = wall
 
     # -- profile ------------------------------------------------------------------------
     def queue_profile(self, profile: TrapezoidProfile, delay_s: float) -> str | None:
