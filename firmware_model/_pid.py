@@ -18,8 +18,10 @@ class VectorPID:
 
     def update(self, error: Vec, measurement: Vec, dt_s: float) -> Vec:
         """One step; the integrator holds its value at the clamp (anti-windup)."""
-        self.integral = np.clip(
-            self.integral + self.ki * error * dt_s, -self.integral_limit, self.integral_limit
+        # minimum(maximum()) is np.clip without its per-call overhead.
+        self.integral = np.minimum(
+            np.maximum(self.integral + self.ki * error * dt_s, -self.integral_limit),
+            self.integral_limit,
         )
         if self._last_measurement is None:
             derivative = np.zeros_like(measurement)

@@ -54,7 +54,11 @@ class NominalController:
         omega = est.rates_body_rps
         u_A = self.rate_pid.update(rates_d - omega, omega, dt_s)
         force_b = self.mass_kg * R.T @ (u_P - self.gravity)
-        moment_b = np.cross(omega, self.J @ omega) + self.J @ u_A
+        p, q, r = omega.tolist()
+        hx, hy, hz = (self.J @ omega).tolist()
+        # ω × Jω written out: np.cross costs more than the rest of this method.
+        gyroscopic = np.array([q * hz - r * hy, r * hx - p * hz, p * hy - q * hx])
+        moment_b = gyroscopic + self.J @ u_A
         return WrenchCommand(np.concatenate([force_b, moment_b]), u_P, u_A, att_error)
 
     def reset(self) -> None:

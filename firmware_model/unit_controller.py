@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -9,7 +10,7 @@ from numpy.typing import NDArray
 
 from ._pid import VectorPID
 from .effectiveness import UNIT_COUNT, Effectiveness
-from .rotation import Vec, rodrigues_align, rot_y, vee
+from .rotation import Vec, rodrigues_align, rot_y
 from .vehicle import Vehicle
 
 __all__ = ["MotorCommands", "UnitControllers"]
@@ -35,6 +36,9 @@ class UnitControllers:
         self.att_kp = gains.att_kp
         self.max_design_thrust_n = vehicle.rotor.max_thrust_n
         self.motor_limit_n = vehicle.motor_limit_n
+        # Plain floats for the per-unit loop of `update`: numpy's per-call cost dominates there.
+        self._joint_rot = [tuple(map(tuple, R.tolist())) for R in effectiveness.joint_rot]
+        self._arm = [tuple(a) for a in effectiveness.arm_axis.tolist()]
         ones = np.ones(UNIT_COUNT)
         self.rate_pid = VectorPID(
             gains.rate_kp * ones, gains.rate_ki * ones, gains.rate_kd * ones, gains.rate_i_limit_nm
@@ -63,23 +67,23 @@ class UnitControllers:
         dt_s: float,
     ) -> MotorCommands:
         """Eqs. 14–18 for all four units, given each unit's desired thrust vector f_i^B."""
-        desired = self.desired_tilt(f_body, tilt_rad)
         rate_d = np.empty(UNIT_COUNT)
-        for i in range(UNIT_COUNT):
-            R_frame = R_wb @ self.eff.joint_rot[i]
-            R_des = R_frame @ desired[i]  # eq. 14
-            R_meas = R_frame @ rot_y(float(tilt_rad[i]))
-            error = 0.5 * vee(R_des.T @ R_meas - R_meas.T @ R_des)
+        rates = rates_body_rps.tolist()
+        tilts = tilt_rad.tolist()
+        unit_thrust = np.empty(UNIT_COUNT)
+        for i, (fx, fy, fz) in enumerate(f_body.tolist()):
+            error_y = self._tilt_error(i, fx, fy, fz, tilts[i])
             # Eq. 15, plus the body's own rate about the arm as feed-forward: the desired
             # unit attitude is carried by the body, so it turns with it.
-            rate_d[i] = -self.att_kp * error[1] + self.eff.arm_axis[i] @ rates_body_rps
+            ax, ay, az = self._arm[i]
+            rate_d[i] = -self.att_kp * error_y + (ax * rates[0] + ay * rates[1] + az * rates[2])
+            unit_thrust[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
         torque = self.rate_pid.update(rate_d - unit_rate_rps, unit_rate_rps, dt_s)  # eq. 16
-        unit_thrust = np.linalg.norm(f_body, axis=1)
         split = torque / self.lever_m
         demanded = np.empty(2 * UNIT_COUNT)
         demanded[0::2] = 0.5 * (unit_thrust + split)  # eq. 17
         demanded[1::2] = 0.5 * (unit_thrust - split)
-        thrust = np.clip(demanded, 0.0, self.motor_limit_n)
+        thrust = np.minimum(np.maximum(demanded, 0.0), self.motor_limit_n)
         throttle = np.sqrt(thrust / self.max_design_thrust_n)  # eq. 18: t = t_max · throttle²
         return MotorCommands(
             thrust_n=thrust,
@@ -87,6 +91,32 @@ class UnitControllers:
             saturated=demanded >= self.motor_limit_n,
             unit_torque_nm=torque,
         )
+
+    def _tilt_error(self, i: int, fx: float, fy: float, fz: float, tilt: float) -> float:
+        """e_iy of eq. 15: ½ vee(R_desᵀR_meas − R_measᵀR_des)_y in closed form.
+
+        With R_des = R_frame D (D from `desired_tilt`) and R_meas = R_frame R_y(α), the
+        frame cancels (R_frameᵀR_frame = I), leaving A = Dᵀ R_y(α) and e_y = ½ (A₀₂ − A₂₀);
+        only D's corner entries matter, and Rodrigues' formula gives them directly.
+        """
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._joint_rot[i]
+        jx = r00 * fx + r10 * fy + r20 * fz  # f̄ = R_jointᵀ f_i^B
+        jy = r01 * fx + r11 * fy + r21 * fz
+        jz = r02 * fx + r12 * fy + r22 * fz
+        norm = math.sqrt(jx * jx + jy * jy + jz * jz)
+        if norm < 1e-9:
+            return 0.0  # a unit with no thrust keeps its tilt: D = R_y(α), no error
+        # direction = −f̄/|f̄|; rodrigues_align: a = e_z × direction, c = e_z · direction.
+        a0, a1, c = jy / norm, -jx / norm, -jz / norm
+        b2 = a0 * a0 + a1 * a1
+        if b2 < 1e-18:
+            d00 = d22 = 1.0 if c > 0.0 else -1.0
+            d20 = d02 = 0.0
+        else:
+            k = (1.0 - c) / b2
+            d00, d20, d02, d22 = 1.0 - a1 * a1 * k, -a1, a1, 1.0 - b2 * k
+        sin_a, cos_a = math.sin(tilt), math.cos(tilt)
+        return 0.5 * ((d00 * sin_a + d20 * cos_a) - (d02 * cos_a - d22 * sin_a))
 
     def reset(self) -> None:
         """Zero the tilt-rate integrators."""

@@ -1,4 +1,9 @@
-"""Pack and parse MAVLink 2 with the project dialect, counting what is dropped."""
+"""Pack and parse MAVLink 2 with the project dialect, counting what is dropped.
+
+The parser frames the stream itself (find 0xFD, take the length from the header) and hands
+whole frames to pymavlink's decode: its byte-at-a-time parser costs more than the decoding
+on the lockstep link. MAVLink 1 frames and damaged bytes are skipped and counted.
+"""
 
 from __future__ import annotations
 
@@ -8,16 +13,19 @@ from octogcs.dialect import mavlink
 
 __all__ = ["Codec", "mavlink"]
 
-_MAVLINK2_MAGIC = 0xFD
+_MAGIC_V2 = 0xFD
+_HEADER_AND_CRC = 12  # magic, 9 header bytes, 2 CRC bytes
+_SIGNATURE = 13
+_SIGNED = 0x01
 
 
 class Codec:
-    """One system/component's sender and one stream's parser; bad and MAVLink 1 frames dropped."""
+    """One system/component's sender and one stream's parser."""
 
     def __init__(self, system_id: int, component_id: int) -> None:
         self.mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
-        self.mav.robust_parsing = True
         self.dropped = 0
+        self._pending = b""
 
     def pack(self, msg: Any) -> bytes:
         """Encode one message with the next sequence number."""
@@ -26,18 +34,32 @@ class Codec:
         return data
 
     def parse(self, data: bytes) -> list[Any]:
-        """Decode every whole frame in `data` (partial frames wait for the next call)."""
-        try:
-            msgs = self.mav.parse_buffer(data) or []
-        except (mavlink.MAVError, IndexError, ValueError):
-            # robust_parsing already turns most damage into bad-data messages; this is the rest.
-            self.mav.buf, self.mav.buf_index = bytearray(), 0
-            self.dropped += 1
-            return []
-        good = []
-        for msg in msgs:
-            if isinstance(msg, mavlink.MAVLink_bad_data) or msg.get_msgbuf()[0] != _MAVLINK2_MAGIC:
+        """Decode every whole frame in `data` (a partial frame waits for the next call)."""
+        buf = self._pending + data if self._pending else data
+        msgs: list[Any] = []
+        at = 0
+        size = len(buf)
+        while True:
+            start = buf.find(_MAGIC_V2, at)
+            if start < 0:
+                if at < size:
+                    self.dropped += 1
+                self._pending = b""
+                return msgs
+            if start > at:
+                self.dropped += 1  # bytes that are no MAVLink 2 frame (MAVLink 1, noise)
+            if size - start < _HEADER_AND_CRC:
+                self._pending = buf[start:]
+                return msgs
+            length = _HEADER_AND_CRC + buf[start + 1]
+            if buf[start + 2] & _SIGNED:
+                length += _SIGNATURE
+            if size - start < length:
+                self._pending = buf[start:]
+                return msgs
+            try:
+                msgs.append(self.mav.decode(bytearray(buf[start : start + length])))
+                at = start + length
+            except (mavlink.MAVError, IndexError, ValueError):
                 self.dropped += 1
-            else:
-                good.append(msg)
-        return good
+                at = start + 1  # resynchronise on the next magic byte
