@@ -1,0 +1,166 @@
+"""Pure renderers: a VehicleSnapshot and LinkStats in, Rich Text out (no I/O, no widgets)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from rich.text import Text
+
+from ..link import LinkState, LinkStats
+from ..vehicle import KGF_N, LogLine, VehicleSnapshot
+
+__all__ = [
+    "bar",
+    "render_attitude",
+    "render_log_line",
+    "render_motors",
+    "render_position",
+    "render_profile",
+    "render_status",
+    "render_units",
+    "sparkline",
+]
+
+_BLOCKS = "▁▂▃▄▅▆▇█"
+_LINK_STYLE = {
+    LinkState.CONNECTED: "bold green",
+    LinkState.WAITING: "yellow",
+    LinkState.CONNECTING: "yellow",
+    LinkState.LOST: "bold red",
+}
+_SEVERITY_STYLE = ("bold red", "bold red", "bold red", "red", "yellow", "cyan", "white", "dim")
+
+
+def sparkline(values: Sequence[float], width: int) -> str:
+    """The last `width` values as block characters, scaled to their own range."""
+    tail = [v for v in values[-width:] if math.isfinite(v)]
+    if not tail:
+        return " " * width
+    low, high = min(tail), max(tail)
+    span = high - low
+    if span < 1e-9:
+        return (_BLOCKS[0] * len(tail)).rjust(width)
+    chars = [_BLOCKS[min(7, int((v - low) / span * 7.999))] for v in tail]
+    return "".join(chars).rjust(width)
+
+
+def bar(value: float, full: float, width: int, mark: float | None = None) -> str:
+    """A horizontal bar of `width` cells for value/full, with '│' at `mark` when given."""
+    filled = 0 if full <= 0 else max(0, min(width, round(value / full * width)))
+    cells = ["█"] * filled + ["░"] * (width - filled)
+    if mark is not None and full > 0:
+        cells[max(0, min(width - 1, round(mark / full * width) - 1))] = "│"
+    return "".join(cells)
+
+
+def _deg(value: float | None) -> str:
+    return "    -" if value is None else f"{math.degrees(value):6.1f}"
+
+
+def render_status(link: LinkStats, snap: VehicleSnapshot, recording: str | None) -> Text:
+    """Two lines: the link, then the vehicle's mode, arming, state and allocator."""
+    text = Text()
+    text.append(f"● {link.state.value.upper():<10}", style=_LINK_STYLE[link.state])
+    age = "-" if link.heartbeat_age_s is None else f"{link.heartbeat_age_s:.1f}s"
+    text.append(f" hb {age:>5}  {link.rate_hz:5.0f} msg/s  drops {link.dropped}")
+    if recording:
+        text.append(f"  REC {recording}", style="bold red")
+    text.append("\n")
+    status = snap.status
+    text.append(f"{status.mode:<9}", style="bold")
+    text.append(
+        " ARMED " if status.armed else " disarmed ", style="bold red" if status.armed else "green"
+    )
+    text.append(f"{status.system_status:<9} {status.landed:<10}")
+    alloc = snap.allocation
+    if alloc.allocator:
+        time_us = "" if alloc.alloc_time_us is None else f" {alloc.alloc_time_us:5.0f} µs"
+        text.append(f" alloc {alloc.allocator}{time_us}", style="bold cyan")
+    return text
+
+
+def render_attitude(snap: VehicleSnapshot, spark_width: int = 14) -> Text:
+    """Roll, pitch, yaw: actual, setpoint, error (degrees), sparkline of the actual."""
+    att = snap.attitude
+    text = Text("axis    act     sp    err\n", style="bold")
+    rows = (
+        ("roll", att.roll_rad, att.roll_sp_rad),
+        ("pitch", att.pitch_rad, att.pitch_sp_rad),
+        ("yaw", att.yaw_rad, att.yaw_sp_rad),
+    )
+    for name, actual, setpoint in rows:
+        error = (
+            None
+            if setpoint is None
+            else math.atan2(math.sin(setpoint - actual), math.cos(setpoint - actual))
+        )
+        big = error is not None and abs(math.degrees(error)) > 5.0
+        text.append(f"{name:<5}{_deg(actual)} {_deg(setpoint)} ")
+        text.append(_deg(error), style="bold red" if big else "")
+        text.append(f" {sparkline(snap.history.get(name, ()), spark_width)}\n", style="cyan")
+    return text
+
+
+def render_position(snap: VehicleSnapshot, spark_width: int = 14) -> Text:
+    """North, east, down: actual, setpoint, error (metres), sparkline of the actual."""
+    pos = snap.position
+    text = Text("NED m   act     sp    err\n", style="bold")
+    for i, (name, key) in enumerate((("north", "x"), ("east", "y"), ("down", "z"))):
+        actual = pos.pos_ned_m[i]
+        setpoint = None if pos.pos_sp_ned_m is None else pos.pos_sp_ned_m[i]
+        sp_text = "    -" if setpoint is None else f"{setpoint:6.2f}"
+        err_text = "    -" if setpoint is None else f"{setpoint - actual:6.2f}"
+        text.append(f"{name:<5}{actual:6.2f} {sp_text} {err_text}")
+        text.append(f" {sparkline(snap.history.get(key, ()), spark_width)}\n", style="cyan")
+    return text
+
+
+def render_motors(snap: VehicleSnapshot, width: int = 16) -> Text:
+    """Eight thrust bars in kgf, the limit marked '│', saturated motors in red."""
+    alloc = snap.allocation
+    limit_n = snap.motor_limit_n
+    text = Text()
+    limit_text = "?" if limit_n is None else f"{limit_n / KGF_N:.2f}"
+    text.append(f"motors kgf (limit {limit_text})\n", style="bold")
+    if alloc.motor_thrust_n:
+        values_n = list(alloc.motor_thrust_n)
+        full = (limit_n or max(values_n) or 1.0) * 1.15
+        for motor, thrust in enumerate(values_n):
+            saturated = motor < len(alloc.motor_saturated) and alloc.motor_saturated[motor]
+            style = "bold red" if saturated else "green"
+            text.append(f"M{motor + 1} ")
+            text.append(bar(thrust, full, width, limit_n), style=style)
+            text.append(f" {thrust / KGF_N:4.2f}\n", style=style)
+    elif alloc.throttle:
+        for motor, throttle in enumerate(alloc.throttle):
+            text.append(f"M{motor + 1} {bar(throttle, 1.0, width)} {throttle:4.2f}\n")
+    else:
+        text.append("no motor data yet\n", style="dim")
+    return text
+
+
+def render_units(snap: VehicleSnapshot) -> Text:
+    """The four unit tilts: desired and measured (degrees)."""
+    alloc = snap.allocation
+    text = Text("unit tilt  desired measured\n", style="bold")
+    if not alloc.tilt_rad:
+        return text.append("no unit data yet\n", style="dim")
+    for unit, measured in enumerate(alloc.tilt_rad):
+        desired = alloc.tilt_sp_rad[unit] if unit < len(alloc.tilt_sp_rad) else None
+        text.append(f"U{unit + 1}        {_deg(desired)}   {_deg(measured)}\n")
+    return text
+
+
+def render_profile(snap: VehicleSnapshot, width: int = 16) -> Text:
+    """The profile's phase and progress."""
+    prof = snap.profile
+    phase = snap.allocation.profile_phase or prof.result
+    text = Text("profile ", style="bold")
+    text.append(f"{phase:<10} {bar(prof.progress_pct, 100.0, width)} {prof.progress_pct:3d}%")
+    return text
+
+
+def render_log_line(line: LogLine) -> Text:
+    """One STATUSTEXT line, coloured by severity."""
+    return Text(line.text, style=_SEVERITY_STYLE[min(max(line.severity, 0), 7)])
