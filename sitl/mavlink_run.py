@@ -101,7 +101,7 @@ def _prepare(client: MavClient, scenario: Scenario, vehicle: Vehicle) -> None:
         )
         _expect(ack, M.MAV_RESULT_IN_PROGRESS)
     _send_setpoint(client, scenario)
-    _expect(client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1))
+    _expect(client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1, keep=_is_control_step))
 
 
 def _fly(
@@ -118,11 +118,7 @@ def _fly(
         if time.monotonic() >= next_setpoint:
             _send_setpoint(client, scenario)
             next_setpoint = time.monotonic() + _SETPOINT_PERIOD_S
-        msg = client.wait(
-            lambda m: m.get_msgId() == M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP,
-            _STEP_TIMEOUT_S,
-            "OCTO_CONTROL_STEP",
-        )
+        msg = client.wait(_is_control_step, _STEP_TIMEOUT_S, "OCTO_CONTROL_STEP")
         if t0_us is None:
             t0_us, wall_start = msg.time_usec, time.perf_counter()
         index = round((msg.time_usec - t0_us) * 1e-6 / dt)
@@ -186,6 +182,10 @@ def _send_setpoint(client: MavClient, scenario: Scenario) -> None:
             0, 1, 1, M.MAV_FRAME_LOCAL_NED, _POSITION_ONLY, x, y, z, 0, 0, 0, 0, 0, 0, 0.0, 0
         )
     )
+
+
+def _is_control_step(msg: Any) -> bool:
+    return bool(msg.get_msgId() == M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP)
 
 
 def _expect(ack: Any, result: int = M.MAV_RESULT_ACCEPTED) -> None:

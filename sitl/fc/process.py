@@ -29,6 +29,7 @@ __all__ = ["FcConfig", "FlightController"]
 M = mavlink
 _RECONNECT_S = 0.5
 _MAX_SELECT_S = 0.02
+_FLUSH_S = 0.01  # GCS output goes out in datagrams at most this old: fewer wake-ups
 _LOCKSTEP = 1
 _ANY = Endpoint("udpin", "127.0.0.1", 0)
 
@@ -87,6 +88,7 @@ class FlightController:
         self.reporter.gcs = self.gcs
         self.sim: TcpStream | None = None
         self._next_connect_wall = 0.0
+        self._next_flush_wall = 0.0
         self._last_frame_wall = 0.0
         self._last_frame_us = -1
         self._silent = False
@@ -107,10 +109,16 @@ class FlightController:
         return None
 
     def broadcast(self, msg: Any) -> None:
-        """Send one message on every GCS link."""
+        """Queue one message on every GCS link (flushed within _FLUSH_S)."""
         data = self.codec.pack(msg)
         for link in self.links:
-            link.send(data)
+            link.queue(data)
+
+    def _flush(self, wall: float) -> None:
+        if wall >= self._next_flush_wall:
+            self._next_flush_wall = wall + _FLUSH_S
+            for link in self.links:
+                link.flush()
 
     def run(self, duration_s: float | None = None) -> None:
         """Serve until the wall-time duration ends (None: until interrupted)."""
@@ -124,6 +132,7 @@ class FlightController:
                 self._once()
         finally:
             for link in self.links:
+                link.flush()
                 link.close()
             if self.sim is not None:
                 self.sim.close()
@@ -149,6 +158,7 @@ class FlightController:
         self.status.dropped = self.codec.dropped + self.gcs.rejected + sim_dropped
         for msg in self.telemetry.due(wall):
             self.broadcast(msg)
+        self._flush(wall)
 
     # -- the simulator link ---------------------------------------------------------------
     def _connect(self, wall: float) -> None:

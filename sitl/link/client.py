@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import socket
 import time
+from collections import deque
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -26,6 +27,7 @@ class MavClient:
         self.codec = Codec(system_id, component_id)
         self.vehicle: tuple[str, int] | None = None
         self.statustext: list[str] = []
+        self._backlog: deque[Any] = deque()  # parsed, not yet yielded (one datagram, many)
 
     def close(self) -> None:
         """Close the socket."""
@@ -41,6 +43,8 @@ class MavClient:
         """Yield incoming messages until `timeout_s` of wall time has passed."""
         deadline = time.monotonic() + timeout_s
         while True:
+            while self._backlog:
+                yield self._backlog.popleft()
             remaining = deadline - time.monotonic()
             if remaining <= 0.0:
                 return
@@ -54,13 +58,28 @@ class MavClient:
                     self.vehicle = sender
                 if msg.get_msgId() == M.MAVLINK_MSG_ID_STATUSTEXT:
                     self.statustext.append(msg.text)
-                yield msg
+                self._backlog.append(msg)
 
-    def wait(self, match: Callable[[Any], bool], timeout_s: float, what: str) -> Any:
-        """The first message `match` accepts; TimeoutError naming `what` otherwise."""
-        for msg in self.messages(timeout_s):
-            if match(msg):
-                return msg
+    def wait(
+        self,
+        match: Callable[[Any], bool],
+        timeout_s: float,
+        what: str,
+        keep: Callable[[Any], bool] | None = None,
+    ) -> Any:
+        """The first message `match` accepts; TimeoutError naming `what` otherwise.
+
+        Messages `keep` accepts on the way are kept for the next reader instead of skipped.
+        """
+        kept: list[Any] = []
+        try:
+            for msg in self.messages(timeout_s):
+                if match(msg):
+                    return msg
+                if keep is not None and keep(msg):
+                    kept.append(msg)
+        finally:
+            self._backlog.extendleft(reversed(kept))
         raise TimeoutError(f"no {what} within {timeout_s:g} s")
 
     def wait_heartbeat(self, timeout_s: float = 10.0) -> Any:
@@ -74,7 +93,13 @@ class MavClient:
             "heartbeat",
         )
 
-    def command(self, command: int, *params: float, timeout_s: float = 3.0) -> Any:
+    def command(
+        self,
+        command: int,
+        *params: float,
+        timeout_s: float = 3.0,
+        keep: Callable[[Any], bool] | None = None,
+    ) -> Any:
         """COMMAND_LONG to system 1 / component 1; returns its first COMMAND_ACK."""
         values = [*params, *([0.0] * (7 - len(params)))]
         self.send(M.MAVLink_command_long_message(1, 1, command, 0, *values))
@@ -82,6 +107,7 @@ class MavClient:
             lambda m: m.get_msgId() == M.MAVLINK_MSG_ID_COMMAND_ACK and m.command == command,
             timeout_s,
             f"COMMAND_ACK for {command}",
+            keep,
         )
 
     def set_param(self, name: str, value: float, param_type: int, timeout_s: float = 3.0) -> Any:

@@ -12,6 +12,7 @@ from .endpoint import Endpoint
 __all__ = ["TcpStream", "UdpLink", "connect_tcp", "listen_tcp"]
 
 _RECV_BYTES = 65536
+_DATAGRAM_BYTES = 1200  # below any loopback or Ethernet MTU
 
 
 def listen_tcp(endpoint: Endpoint) -> socket.socket:
@@ -94,13 +95,30 @@ class UdpLink:
         self.codec = codec
         self.peers: list[tuple[str, int]] = [] if peer is None else [peer.address]
         self.name = str(peer) if peer is not None else f"udpin:{bind.host}:{bind.port}"
+        self._queued: list[bytes] = []
+        self._queued_bytes = 0
 
     def fileno(self) -> int:
         """For select()."""
         return self.sock.fileno()
 
-    def send(self, data: bytes) -> None:
-        """Send to every peer; a peer with no listener is not an error (ICMP is ignored)."""
+    def queue(self, data: bytes) -> None:
+        """Add frames to the next datagram (sent by `flush`, or now when it is full)."""
+        if self._queued_bytes + len(data) > _DATAGRAM_BYTES:
+            self.flush()
+        self._queued.append(data)
+        self._queued_bytes += len(data)
+
+    def flush(self) -> None:
+        """Send the queued frames as one datagram to every peer, as PX4 does on UDP.
+
+        A peer with no listener is not an error (its ICMP reply is ignored).
+        """
+        if not self._queued:
+            return
+        data = b"".join(self._queued)
+        self._queued.clear()
+        self._queued_bytes = 0
         for peer in self.peers:
             with contextlib.suppress(OSError):
                 self.sock.sendto(data, peer)
