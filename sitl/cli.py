@@ -114,6 +114,13 @@ def _parser() -> argparse.ArgumentParser:
         "--duration", type=float, metavar="S", help="stop after S seconds of wall time"
     )
     sim.add_argument(
+        "--sim-port",
+        type=int,
+        default=DEFAULT_SIM_PORT,
+        metavar="PORT",
+        help=f"physics TCP port (default {DEFAULT_SIM_PORT}; 0 picks a free one)",
+    )
+    sim.add_argument(
         "--scenario",
         choices=sorted(SCENARIOS),
         help="watch this scenario in one process instead of starting the processes",
@@ -291,7 +298,7 @@ def _cmd_sim(args: argparse.Namespace) -> int:
         fc_args += ["--udp-in", f"{endpoint.host}:{endpoint.port}"]
     if not args.headless:
         print("octo sim: the TUI comes with the ground-station issue; running headless.")
-    processes = SitlProcesses(physics_args, fc_args, sim_port=DEFAULT_SIM_PORT)
+    processes = SitlProcesses(physics_args, fc_args, sim_port=args.sim_port)
     with processes:
         streams = ", ".join(f"udp {e.host}:{e.port}" for e in outputs) or "none"
         listens = "".join(f"; listening on udp {e.host}:{e.port}" for e in inputs)

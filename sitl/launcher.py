@@ -5,8 +5,10 @@ from __future__ import annotations
 import os
 import re
 import signal
+import socket
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -25,8 +27,6 @@ def octo_command(*args: str) -> list[str]:
 
 def free_udp_port() -> int:
     """A UDP port free right now on loopback (for peers that must bind a known port)."""
-    import socket
-
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
         sock.bind(("127.0.0.1", 0))
         port: int = sock.getsockname()[1]
@@ -127,17 +127,15 @@ class SitlProcesses:
 
     def _drain(self, proc: subprocess.Popen[bytes]) -> None:
         """Keep copying the piped stderr so the child never blocks on a full pipe."""
-        import threading
 
         def copy() -> None:
             assert proc.stderr is not None
+            sink = self._sink or sys.stderr.buffer
             for line in proc.stderr:
-                sink = self._sink
-                if sink is not None:
+                try:
                     sink.write(line)
                     sink.flush()
-                else:
-                    sys.stderr.buffer.write(line)
-                    sys.stderr.flush()
+                except (ValueError, OSError):
+                    return  # the log was closed by stop(): the run is over
 
         threading.Thread(target=copy, daemon=True).start()

@@ -1,0 +1,69 @@
+"""The process pair as users start it (`octo sim --headless`) and the lockstep under a stall."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from sitl.launcher import SitlProcesses
+from sitl.link import MavClient, mavlink
+
+M = mavlink
+pytestmark = pytest.mark.timeout(90)
+
+
+def test_sim_headless_says_where_to_connect_and_flies_for_its_duration():
+    client = MavClient()
+    try:
+        done = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "sitl",
+                "sim",
+                "--headless",
+                "--duration",
+                "4",
+                "--sim-port",
+                "0",
+                "--udp-out",
+                f"127.0.0.1:{client.port}",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        heartbeat = client.wait_heartbeat(1.0)
+    finally:
+        client.close()
+    assert done.returncode == 0, done.stderr
+    assert f"streaming to udp 127.0.0.1:{client.port}" in done.stdout
+    assert "MAVProxy" in done.stdout and "MAVSDK" in done.stdout
+    assert heartbeat.type == M.MAV_TYPE_OCTOROTOR
+
+
+def test_a_stalled_fc_makes_physics_resend_and_the_run_continues(tmp_path):
+    client = MavClient()
+    processes = SitlProcesses(
+        ["--reply-timeout", "0.3"],
+        ["--udp-out", f"127.0.0.1:{client.port}"],
+        log_dir=tmp_path,
+    )
+    with processes:
+        client.wait(lambda m: m.get_type() == "HOME_POSITION", 15, "home")
+        fc = processes.procs["fc"]
+        os.killpg(fc.pid, signal.SIGSTOP)
+        time.sleep(1.0)
+        os.killpg(fc.pid, signal.SIGCONT)
+        before = client.wait(lambda m: m.get_type() == "ATTITUDE", 5, "ATTITUDE").time_boot_ms
+        time.sleep(0.5)
+        after = client.wait(lambda m: m.get_type() == "ATTITUDE", 5, "ATTITUDE").time_boot_ms
+    client.close()
+    log = (tmp_path / "sitl.log").read_text()
+    assert "no actuator reply" in log and "resending" in log
+    assert after > before  # sim time moves again: no deadlock
