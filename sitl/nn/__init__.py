@@ -1,0 +1,1 @@
+"""The MN allocator's offline side: dataset generation and Levenberg–Marquardt training."""

@@ -1,0 +1,68 @@
+"""MN's offline side: the LM Jacobian, a real (tiny) training run, and numpy/torch agreement."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch.func import jacrev
+
+from firmware_model.allocators.mn import MlpWeights
+from sitl.nn.dataset import Dataset, envelope_wrenches, targets_for
+from sitl.nn.train import _Mlp, train
+
+
+def _tiny_dataset(vehicle, count=300):
+    u_d = envelope_wrenches(count, seed=4, vehicle=vehicle)
+    return Dataset(
+        u_d,
+        targets_for(u_d, "mmx", vehicle),
+        np.full(count, -1),
+        {"flights": 0, "vehicle_sha256": vehicle.sha256},
+    )
+
+
+def test_autograd_jacobian_matches_torch_func():
+    net = _Mlp((6, 20, 10, 2), torch.Generator().manual_seed(1))
+    x = torch.randn(7, 6, dtype=torch.float64)
+    ours = net.jacobian(x)
+    reference = jacrev(lambda theta: net.forward(theta, x))(net.theta).reshape(14, -1)
+    torch.testing.assert_close(ours, reference, rtol=1e-12, atol=1e-12)
+
+
+def test_lm_training_lowers_the_loss_tenfold_in_seconds(vehicle):
+    dataset = _tiny_dataset(vehicle)
+    held_out = np.zeros(len(dataset.u_d), bool)
+    held_out[::5] = True
+    result = train(dataset, held_out, epochs=40, seed=3)
+    assert result.train_loss[-1] <= result.train_loss[0] / 10
+    assert result.val_loss[result.best_epoch] == min(result.val_loss)
+
+
+def test_training_is_deterministic_for_a_seed(vehicle):
+    dataset = _tiny_dataset(vehicle, 120)
+    held_out = np.zeros(len(dataset.u_d), bool)
+    held_out[::4] = True
+    a, b = (train(dataset, held_out, epochs=5, seed=9) for _ in range(2))
+    assert a.train_loss == b.train_loss and a.weights["layers"] == b.weights["layers"]
+
+
+def test_numpy_inference_matches_the_torch_network(vehicle):
+    dataset = _tiny_dataset(vehicle, 120)
+    held_out = np.zeros(len(dataset.u_d), bool)
+    held_out[::4] = True
+    result = train(dataset, held_out, epochs=3, seed=2)
+    weights = MlpWeights.from_dict(result.weights)
+    net = _Mlp((6, 20, 10, 2), torch.Generator())
+    theta = torch.cat(
+        [
+            torch.tensor(v, dtype=torch.float64).reshape(-1)
+            for layer in result.weights["layers"]
+            for v in (layer["W"], layer["b"])
+        ]
+    )
+    for u_d in dataset.u_d[:20]:
+        x = weights.normalise(u_d)
+        expected = net.forward(theta, torch.from_numpy(x[None, :]))[0].numpy()
+        np.testing.assert_allclose(
+            weights.predict(x), expected * weights.output_std + weights.output_mean, rtol=1e-12
+        )
