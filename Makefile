@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test sim lint format clean
+.PHONY: install test sim lint format clean dialect
 
 install: $(STAMP)
 
@@ -24,6 +24,10 @@ test: $(STAMP)
 
 sim: $(STAMP)
 	$(BIN)/octo sim
+
+# The MAVLink dialect module, from octogcs/dialect/octo.xml (commit the result).
+dialect: $(STAMP)
+	$(BIN)/python -m octogcs.dialect._generate
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
