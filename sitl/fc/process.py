@@ -30,6 +30,7 @@ M = mavlink
 _RECONNECT_S = 0.5
 _MAX_SELECT_S = 0.02
 _FLUSH_S = 0.01  # GCS output goes out in datagrams at most this old: fewer wake-ups
+_CHORES_S = 0.002  # link checks, failsafes and wall-time streams run at most this often
 _LOCKSTEP = 1
 _ANY = Endpoint("udpin", "127.0.0.1", 0)
 
@@ -89,6 +90,7 @@ class FlightController:
         self.sim: TcpStream | None = None
         self._next_connect_wall = 0.0
         self._next_flush_wall = 0.0
+        self._next_chores_wall = 0.0
         self._last_frame_wall = 0.0
         self._last_frame_us = -1
         self._silent = False
@@ -152,6 +154,9 @@ class FlightController:
                 for msg in source.receive():
                     self.gcs.handle(msg, time.monotonic())
         wall = time.monotonic()
+        if wall < self._next_chores_wall:
+            return  # in lockstep this loop turns thousands of times a second
+        self._next_chores_wall = wall + _CHORES_S
         self._check_sim(wall)
         self.commander.wall_tick(wall, self.gcs.last_heard_wall)
         sim_dropped = self.sim.codec.dropped if self.sim else 0

@@ -63,7 +63,9 @@ class RunStats:
     sim_time_s: float = 0.0
     wall_time_s: float = 0.0
     ended: str = ""
-    lockstep_wait_s: float = 0.0
+    lockstep_wait_s: float = 0.0  # since the first armed frame, like the next two
+    flying_frames: int = 0
+    flying_wall_s: float = 0.0
 
 
 class PhysicsServer:
@@ -98,10 +100,6 @@ class PhysicsServer:
                 sock, peer = self.server.accept()
                 self._say(f"FC connected from {peer[0]}:{peer[1]}: new run")
                 stats = self.run(TcpStream(sock, Codec(1, SIM_COMPONENT_ID)))
-                self._say(
-                    f"run ended ({stats.ended}): {stats.sim_time_s:.3f} s simulated in "
-                    f"{stats.wall_time_s:.3f} s, {stats.resends} resent frames"
-                )
                 done.append(stats)
         finally:
             self.server.close()
@@ -117,6 +115,7 @@ class PhysicsServer:
         sensors = SensorModel(cfg.home, cfg.vehicle.body.gravity_mps2)
         stats = RunStats()
         held = True  # on the stand until the FC first arms
+        flying_from: float | None = None
         throttle = np.zeros(_ROTORS)
         wall_start = time.perf_counter()
         frame = 0
@@ -136,7 +135,12 @@ class PhysicsServer:
                     break
                 armed = bool(reply.mode & _SAFETY_ARMED)
                 throttle = np.clip(np.array(reply.controls[:_ROTORS]), 0.0, 1.0)
+                if held and armed:
+                    flying_from = time.perf_counter()
+                    stats.lockstep_wait_s = 0.0
                 held = held and not armed
+                if not held:
+                    stats.flying_frames += 1
                 for _ in range(self.substeps):
                     if held:
                         physics.time_s += physics.dt_s
@@ -149,11 +153,30 @@ class PhysicsServer:
                     ahead_s = physics.time_s / cfg.speed - (time.perf_counter() - wall_start)
                     if ahead_s > 0.0:
                         time.sleep(ahead_s)
+        except KeyboardInterrupt:
+            stats.ended = "stopped"
+            raise
         finally:
             stream.close()
             stats.sim_time_s = physics.time_s
             stats.wall_time_s = time.perf_counter() - wall_start
+            if flying_from is not None:
+                stats.flying_wall_s = time.perf_counter() - flying_from
+            self._report(stats)
         return stats
+
+    def _report(self, stats: RunStats) -> None:
+        line = (
+            f"run ended ({stats.ended}): {stats.sim_time_s:.3f} s simulated in "
+            f"{stats.wall_time_s:.3f} s, {stats.frames} frames, {stats.resends} resent"
+        )
+        if stats.flying_frames:
+            per_frame_us = 1e6 / stats.flying_frames
+            line += (
+                f"; armed: {stats.flying_wall_s * per_frame_us:.0f} us a frame, of which "
+                f"{stats.lockstep_wait_s * per_frame_us:.0f} us waiting for the FC's reply"
+            )
+        self._say(line)
 
     def _exchange(
         self, stream: TcpStream, payload: bytes, time_us: int, stats: RunStats

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -67,3 +68,21 @@ def test_a_stalled_fc_makes_physics_resend_and_the_run_continues(tmp_path):
     log = (tmp_path / "sitl.log").read_text()
     assert "no actuator reply" in log and "resending" in log
     assert after > before  # sim time moves again: no deadlock
+
+
+def test_bench_sitl_reports_both_real_time_factors_from_one_run():
+    done = subprocess.run(
+        [sys.executable, "-m", "sitl", "bench", "sitl", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    assert report["scenario"] == "pitch45"
+    assert report["mavlink_sim_time_s"] == report["sim_time_s"]
+    assert report["inprocess_rtf"] > 0 and report["mavlink_rtf"] > 0
+    assert report["speed_ratio"] == pytest.approx(
+        report["mavlink_rtf"] / report["inprocess_rtf"], rel=0.01
+    )
+    assert isinstance(report["meets_targets"], bool)  # the targets are the bench's, not CI's
