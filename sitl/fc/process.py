@@ -15,7 +15,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import Vehicle, VehicleEstimate
+from firmware_model import ALLOCATORS, Vehicle, VehicleEstimate
 
 from ..geo import origin_from_fix
 from ..link import Codec, Endpoint, TcpStream, UdpLink, connect_tcp, mavlink
@@ -100,8 +100,6 @@ class FlightController:
         self.frames = 0
 
     def _validate(self, spec: ParamSpec, value: float) -> str | None:
-        from firmware_model import ALLOCATORS
-
         if spec.name == "CA_METHOD":
             name = {v: k for k, v in ALLOCATOR_IDS.items()}[int(value)]
             if name not in ALLOCATORS:
@@ -232,17 +230,18 @@ class FlightController:
             self.commander.simulator_connected()
         self._last_frame_us = time_us
         hsq, units = self._hsq, self._units
-        if hsq is None or units is None:
-            return
-        est = VehicleEstimate(
-            pos_ned_m=np.array(units.pos_ned),
-            vel_ned_mps=np.array(units.vel_ned),
-            q_wb=np.array(hsq.attitude_quaternion),
-            rates_body_rps=np.array([hsq.rollspeed, hsq.pitchspeed, hsq.yawspeed]),
-            unit_tilt_rad=np.array(units.tilt),
-            unit_rate_rps=np.array(units.unit_rate),
-        )
-        throttle = self.commander.on_estimate(time_us / 1e6, est)
+        if hsq is None or units is None or not hsq.time_usec == units.time_usec == time_us:
+            throttle = self.commander.throttle  # no state for this frame: hold, still reply
+        else:
+            est = VehicleEstimate(
+                pos_ned_m=np.array(units.pos_ned),
+                vel_ned_mps=np.array(units.vel_ned),
+                q_wb=np.array(hsq.attitude_quaternion),
+                rates_body_rps=np.array([hsq.rollspeed, hsq.pitchspeed, hsq.yawspeed]),
+                unit_tilt_rad=np.array(units.tilt),
+                unit_rate_rps=np.array(units.unit_rate),
+            )
+            throttle = self.commander.on_estimate(time_us / 1e6, est)
         controls = throttle.tolist() + [0.0] * 8
         mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
         self._actuator = self.sim.codec.pack(

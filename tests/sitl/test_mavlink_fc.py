@@ -232,3 +232,26 @@ def test_motor_failure_injection_is_accepted_for_motors_only(fresh_link):
     assert client.command(inject, motor, M.FAILURE_TYPE_OFF, 12).result == M.MAV_RESULT_DENIED
     gps = M.FAILURE_UNIT_SENSOR_GPS
     assert client.command(inject, gps, M.FAILURE_TYPE_OFF, 0).result == M.MAV_RESULT_UNSUPPORTED
+
+
+def test_offboard_setpoint_loss_falls_back_to_position_hold(fresh_link):
+    client, _ = fresh_link
+    assert client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+    assert client.command(M.MAV_CMD_NAV_TAKEOFF, *[0] * 6, 2.0).result == M.MAV_RESULT_ACCEPTED
+    client.wait(lambda m: m.get_type() == "LOCAL_POSITION_NED" and m.z < -1.9, 20, "2 m")
+    refused = client.command(M.MAV_CMD_DO_SET_MODE, 1, 6, 0)
+    assert refused.result == M.MAV_RESULT_DENIED  # no setpoints yet
+    level = [1.0, 0.0, 0.0, 0.0]
+    for _ in range(3):
+        client.send(M.MAVLink_set_attitude_target_message(0, 1, 1, 0b111, level, 0, 0, 0, 0.5))
+        time.sleep(0.1)
+    assert client.command(M.MAV_CMD_DO_SET_MODE, 1, 6, 0).result == M.MAV_RESULT_ACCEPTED
+    stopped = time.monotonic()
+    client.wait(
+        lambda m: m.get_type() == "STATUSTEXT" and "offboard setpoints lost" in m.text,
+        3,
+        "the offboard-loss failsafe",
+    )
+    assert time.monotonic() - stopped < 1.5
+    loiter = 4 << 16 | 3 << 24
+    client.wait(lambda m: m.get_type() == "HEARTBEAT" and m.custom_mode == loiter, 3, "LOITER")
