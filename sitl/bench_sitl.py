@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+import tempfile
+from pathlib import Path
 from typing import Any
 
 from firmware_model import load_vehicle
@@ -22,10 +25,13 @@ def bench_sitl(allocator: str = "fd", scenario_name: str = "pitch45") -> dict[st
     """Both runs of the scenario with the same seed; real-time factors and targets."""
     scenario, vehicle = get_scenario(scenario_name), load_vehicle()
     local = inprocess.run(scenario, vehicle, allocator, seed=0)
-    remote = run_mavlink(scenario, vehicle, allocator, seed=0)
+    with tempfile.TemporaryDirectory() as logs:
+        remote = run_mavlink(scenario, vehicle, allocator, seed=0, log_dir=Path(logs))
+        frame_us, wait_us = _physics_frame_times(Path(logs) / "sitl.log")
     local_rtf = local["sim_time_s"] / local["wall_time_s"]
     remote_rtf = remote["sim_time_s"] / remote["wall_time_s"]
     ratio = remote_rtf / local_rtf
+    steps = round(local["sim_time_s"] * vehicle.rates.control_hz)
     return {
         "scenario": scenario_name,
         "allocator": allocator,
@@ -36,10 +42,19 @@ def bench_sitl(allocator: str = "fd", scenario_name: str = "pitch45") -> dict[st
         "inprocess_rtf": round(local_rtf, 2),
         "mavlink_rtf": round(remote_rtf, 2),
         "speed_ratio": round(ratio, 3),
+        "inprocess_step_us": round(1e6 * local["wall_time_s"] / steps, 1),
+        "mavlink_frame_us": frame_us,
+        "mavlink_fc_reply_us": wait_us,
         "target_mavlink_rtf": MIN_MAVLINK_RTF,
         "target_speed_ratio": MIN_SPEED_RATIO,
         "meets_targets": remote_rtf >= MIN_MAVLINK_RTF and ratio >= MIN_SPEED_RATIO,
     }
+
+
+def _physics_frame_times(log: Path) -> tuple[float | None, float | None]:
+    """Per-frame wall time and FC-reply wait, from the physics' end-of-run line."""
+    match = re.search(r"armed: (\d+) us a frame, of which (\d+) us waiting", log.read_text())
+    return (float(match.group(1)), float(match.group(2))) if match else (None, None)
 
 
 def format_bench(report: dict[str, Any]) -> str:
@@ -53,6 +68,9 @@ def format_bench(report: dict[str, Any]) -> str:
             f"  MAVLink     {report['mavlink_wall_s']:8.3f} s wall  "
             f"{report['mavlink_rtf']:6.2f}x real time  "
             f"({report['speed_ratio']:.2f} of in-process)",
+            f"  per control step: in-process {report['inprocess_step_us']} us; MAVLink frame "
+            f"{report['mavlink_frame_us']} us, of which {report['mavlink_fc_reply_us']} us "
+            "from sending the frame to the FC's reply",
             f"  {verdict} the targets: >= {report['target_mavlink_rtf']:g}x through MAVLink, "
             f">= {report['target_speed_ratio']:g} of in-process",
         ]

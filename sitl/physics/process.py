@@ -182,9 +182,9 @@ class PhysicsServer:
         self, stream: TcpStream, payload: bytes, time_us: int, stats: RunStats
     ) -> Any | None:
         """Send a frame and wait for its actuator reply, resending on timeout."""
+        waited_from = time.perf_counter()  # the send counts: loopback may run the FC in it
         stream.send(payload)
-        waited_from = time.perf_counter()
-        deadline = waited_from + self.config.reply_timeout_s
+        deadline = time.perf_counter() + self.config.reply_timeout_s
         while not stream.closed:
             timeout = deadline - time.perf_counter()
             if timeout <= 0.0:
