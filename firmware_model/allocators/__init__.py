@@ -8,6 +8,7 @@ from .base import Allocation, AllocationFlags, AllocationInput, Allocator
 from .fd import ForceDecomposition
 from .mm import MinMaxChangeLP, MinMaxLP
 from .mmx import ExactMinMax
+from .mn import NeuralMinMax
 from .ns import NullspaceQP
 
 __all__ = [
@@ -20,6 +21,7 @@ __all__ = [
     "ForceDecomposition",
     "MinMaxChangeLP",
     "MinMaxLP",
+    "NeuralMinMax",
     "NullspaceQP",
     "make_allocator",
 ]
@@ -29,6 +31,7 @@ ALLOCATORS: dict[str, type[Allocator]] = {
     NullspaceQP.name: NullspaceQP,
     MinMaxLP.name: MinMaxLP,
     ExactMinMax.name: ExactMinMax,
+    NeuralMinMax.name: NeuralMinMax,
     MinMaxChangeLP.name: MinMaxChangeLP,
 }
 

@@ -19,11 +19,12 @@ from .dataset import Dataset, generate, print_progress
 from .report import evaluate, outside_box_wrenches
 from .train import train
 
-__all__ = ["DEFAULT_WEIGHTS_MODULE", "TrainOptions", "train_nn"]
+__all__ = ["DEFAULT_REPORT", "DEFAULT_WEIGHTS_MODULE", "TrainOptions", "train_nn"]
 
 DEFAULT_WEIGHTS_MODULE = (
     Path(__file__).resolve().parents[2] / "firmware_model" / "allocators" / "mn_default_weights.py"
 )
+DEFAULT_REPORT = DEFAULT_WEIGHTS_MODULE.with_name("mn_default_validation.json")
 _VALIDATION_FLIGHT_FRAC = 0.15
 _VALIDATION_ENVELOPE_EVERY = 7
 _OUTSIDE_SAMPLES = 2000
@@ -37,7 +38,7 @@ class TrainOptions:
     out_dir: Path
     target: str = "mmx"
     flights: int = 40
-    envelope: int = 20000
+    envelope: int = 12000
     epochs: int = 500
     tolerance: float = 1e-5
     seed: int = 0
@@ -117,6 +118,7 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
     (options.out_dir / "validation.json").write_text(json.dumps(report, indent=2))
     if options.write_default:
         write_default_module(result.weights)
+        DEFAULT_REPORT.write_text(json.dumps(report, indent=2) + "\n")
     return report
 
 

@@ -39,7 +39,7 @@ __all__ = [
 
 TARGETS = ("mmx", "mm")
 _FLIGHT_ALLOCATOR = "mmx"  # the flights must hold their attitude to be worth learning from
-_SAMPLE_EVERY = 5  # keep every 5th control step (50 Hz) of a flight
+_SAMPLE_EVERY = 10  # keep every 10th control step (25 Hz) of a flight
 _MM_SETTLE_SOLVES = 25  # slow-rate LP solves that let MM settle on a constant wrench
 
 
@@ -100,7 +100,7 @@ def flight_jobs(count: int, seed: int) -> list[FlightJob]:
 
 
 def fly(job: FlightJob, vehicle: Vehicle) -> Vec:
-    """The wrenches u_d the FC asked for during one flight (every 5th control step)."""
+    """The wrenches u_d the FC asked for during one flight (every 10th control step)."""
     profile = TrapezoidProfile(
         job.axis, math.radians(job.amplitude_deg), job.ramp_s, job.hold_s, job.ramp_s, 1.0
     )

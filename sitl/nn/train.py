@@ -4,7 +4,8 @@ torch has no LM: each epoch builds the Jacobian of the residuals from autograd's
 pre-activation gradients (exact, one backward pass per output), then takes damped Gauss–Newton
 steps (JᵀJ + μI) δ = −Jᵀr, as MATLAB's trainlm does: μ shrinks ×0.1 after a step that lowers
 the loss and grows ×10 until one does. The paper's "learning rate 0.01" has no meaning in LM;
-we read it as trainlm's initial damping μ0 = 0.01.
+we read it as trainlm's initial damping μ0 = 0.01. Training also stops, like trainlm's
+validation check, once the validation loss has not improved for `patience` epochs.
 """
 
 from __future__ import annotations
@@ -102,6 +103,7 @@ def train(
     mu0: float = 0.01,
     seed: int = 0,
     progress: Callable[[int, float, float], None] | None = None,
+    patience: int = 25,
 ) -> TrainResult:
     """Fit Z* = f(u_d) by LM on the rows not in `validation` (a boolean mask); keep the best
     epoch by validation loss. Losses are mean squared errors in normalised output units."""
@@ -155,6 +157,9 @@ def train(
         if train_hist[-1] < tolerance:
             stop = f"training loss below the tolerance {tolerance:g}"
             break
+        if epoch - best_epoch >= patience:
+            stop = f"validation loss not improved for {patience} epochs"
+            break
     layers = net.unpack(best_theta)
     x_low = ((x_all[train_rows] - x_mean) / x_std).min(0)
     x_high = ((x_all[train_rows] - x_mean) / x_std).max(0)
@@ -175,6 +180,7 @@ def train(
             "best_epoch": best_epoch,
             "stop_reason": stop,
             "mu0": mu0,
+            "patience": patience,
             "tolerance": tolerance,
             "train_rows": int(train_rows.sum()),
             "validation_rows": int(validation.sum()),

@@ -40,3 +40,19 @@ def test_at_30deg_min_max_lowers_the_peak_and_mm_tracks_mmx():
     mm = max(scenario("pitch45", "--allocator", "mm", "--amplitude", "30")["hold_unit_thrust_kgf"])
     assert mmx <= 0.95 * fd
     assert mm == pytest.approx(mmx, rel=0.02)
+
+
+def test_mn_holds_pitch45_below_every_limit_within_3pct_of_mmx():
+    mn = scenario("pitch45", "--allocator", "mn")
+    mmx = scenario("pitch45", "--allocator", "mmx")
+    assert not mn["diverged"]
+    assert max(mn["motor_saturated_s"]) == 0
+    assert max(mn["hold_unit_thrust_kgf"]) <= 1.03 * max(mmx["hold_unit_thrust_kgf"])
+
+
+def test_mn_flies_the_roll35_test_without_saturating_where_fd_does():
+    mn = scenario("roll35", "--allocator", "mn")
+    fd = scenario("roll35", "--allocator", "fd")
+    assert not mn["diverged"]
+    assert max(mn["motor_saturated_s"]) == 0
+    assert all(fd["motor_saturated_s"][m] > 0 for m in (2, 3, 6, 7))

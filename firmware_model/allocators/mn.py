@@ -1,0 +1,129 @@
+"""Neural-network min–max (MN, §5.2): a 6-20-10-2 tanh MLP maps u_d to Z*, with a guard.
+
+Because W N_W = 0, any Z meets the wrench; a wrong Z can only unbalance the units or push one
+past its limit. So the output is checked: an input outside the training envelope, a unit over
+its limit, or a peak thrust over 1 % above FD's own sends the call to the exact min–max (MMX),
+counted.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..effectiveness import Effectiveness
+from ..rotation import Vec
+from ..vehicle import Vehicle
+from .base import AllocationFlags, AllocationInput, Allocator
+from .mmx import ExactMinMax
+
+__all__ = ["WEIGHTS_FORMAT", "MlpWeights", "NeuralMinMax"]
+
+WEIGHTS_FORMAT = "octogcs-mn-1"
+_ENVELOPE_MARGIN = 0.05
+"""How far (in normalised units) past the training inputs' range MN still trusts itself."""
+_FD_TOLERANCE = 0.01
+"""MN may be this much worse than FD's peak (where FD is already optimal, as in hover)."""
+
+
+@dataclass(frozen=True)
+class MlpWeights:
+    """Layer matrices, input/output normalisation and the training-input box of one network."""
+
+    layers: tuple[tuple[Vec, Vec], ...]  # (W, b) per layer; hidden layers use tanh
+    input_mean: Vec
+    input_std: Vec
+    output_mean: Vec
+    output_std: Vec
+    input_low: Vec  # per normalised input: smallest value seen in training
+    input_high: Vec
+    metadata: dict[str, Any]
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> MlpWeights:
+        """Weights from the trainer's JSON structure (see `sitl.nn.train`)."""
+        if data.get("format") != WEIGHTS_FORMAT:
+            raise ValueError(f"not an MN weights file (format {data.get('format')!r})")
+        if data.get("activation") != "tanh":
+            raise ValueError(f"unsupported activation {data.get('activation')!r}")
+        layers = tuple(
+            (np.array(layer["W"], dtype=float), np.array(layer["b"], dtype=float))
+            for layer in data["layers"]
+        )
+        if layers[0][0].shape[1] != 6 or layers[-1][0].shape[0] != 2:
+            raise ValueError("MN weights must map 6 inputs to 2 outputs")
+        return cls(
+            layers=layers,
+            input_mean=np.array(data["input_mean"], dtype=float),
+            input_std=np.array(data["input_std"], dtype=float),
+            output_mean=np.array(data["output_mean"], dtype=float),
+            output_std=np.array(data["output_std"], dtype=float),
+            input_low=np.array(data["input_low"], dtype=float),
+            input_high=np.array(data["input_high"], dtype=float),
+            metadata=dict(data.get("metadata", {})),
+        )
+
+    def normalise(self, u_d: Vec) -> Vec:
+        """The network's input for a wrench."""
+        x: Vec = (u_d - self.input_mean) / self.input_std
+        return x
+
+    def inside(self, x: Vec) -> bool:
+        """Whether a normalised input lies in the (slightly widened) training box."""
+        return bool(
+            np.all(x >= self.input_low - _ENVELOPE_MARGIN)
+            and np.all(x <= self.input_high + _ENVELOPE_MARGIN)
+        )
+
+    def predict(self, x: Vec) -> Vec:
+        """Z = f_θ(u_d) for a normalised input, in newtons."""
+        h = x
+        for W, b in self.layers[:-1]:
+            h = np.tanh(W @ h + b)
+        W, b = self.layers[-1]
+        z: Vec = (W @ h + b) * self.output_std + self.output_mean
+        return z
+
+
+class NeuralMinMax(Allocator):
+    """Z from the MLP every control step; MMX answers (and is counted) when the guard trips."""
+
+    name = "mn"
+    description = "neural-network min-max: 6-20-10-2 MLP for Z, guarded, MMX fallback (§5.2)"
+
+    def __init__(
+        self, effectiveness: Effectiveness, vehicle: Vehicle, weights: MlpWeights | None = None
+    ) -> None:
+        super().__init__(effectiveness, vehicle)
+        if weights is None:
+            from .mn_default_weights import WEIGHTS
+
+            weights = MlpWeights.from_dict(WEIGHTS)
+        self.net = weights
+        self.exact = ExactMinMax(effectiveness, vehicle)
+        self.matches_vehicle = weights.metadata.get("vehicle_sha256") == vehicle.sha256
+        self.calls = 0
+        self.fallbacks = 0
+
+    def reset(self) -> None:
+        """Zero the counters too."""
+        super().reset()
+        self.calls = 0
+        self.fallbacks = 0
+
+    def _solve(self, u_d: Vec, inp: AllocationInput) -> tuple[Vec, Vec, AllocationFlags]:
+        self.calls += 1
+        x = self.net.normalise(u_d)
+        if self.net.inside(x):
+            p = self.eff.W_pinv @ u_d
+            Z = self.net.predict(x)
+            F = p + self.eff.N_W @ Z
+            peak = float(np.max(np.hypot(F[0::2], F[1::2])))
+            fd_peak = float(np.max(np.hypot(p[0::2], p[1::2])))
+            if peak <= inp.unit_limit_n and peak <= fd_peak * (1.0 + _FD_TOLERANCE):
+                return F, Z, AllocationFlags.NONE
+        self.fallbacks += 1
+        F, Z, flags = self.exact._solve(u_d, inp)
+        return F, Z, flags | AllocationFlags.FALLBACK
