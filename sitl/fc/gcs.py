@@ -23,6 +23,7 @@ _FTP_NAK = 129
 _FTP_ERR_FILE_NOT_FOUND = 10
 _POSITION_IGNORED = 0b111  # x, y, z ignore bits of SET_POSITION_TARGET_LOCAL_NED
 _YAW_IGNORED = 1 << 10
+_STATUSTEXT_BYTES = 50
 
 
 class GcsHandler:
@@ -43,6 +44,7 @@ class GcsHandler:
         self.system_id = system_id
         self.last_heard_wall: float | None = None
         self.rejected = 0
+        self._text_id = 0
         self.dispatch: dict[int, Callable[[Any, float], None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
             M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST: self._param_list,
@@ -76,8 +78,15 @@ class GcsHandler:
             self.say(M.MAV_SEVERITY_WARNING, f"Dropped bad {msg.get_type()}: {exc}")
 
     def say(self, severity: int, text: str) -> None:
-        """STATUSTEXT (50 characters a chunk is enough for ours; longer is cut)."""
-        self.send(M.MAVLink_statustext_message(severity, text[:50].encode(), 0, 0))
+        """STATUSTEXT; longer than 50 bytes, in MAVLink 2 chunks sharing one id."""
+        data = text.encode()
+        if len(data) <= _STATUSTEXT_BYTES:
+            self.send(M.MAVLink_statustext_message(severity, data, 0, 0))
+            return
+        self._text_id = self._text_id % 65535 + 1
+        chunks = [data[i : i + _STATUSTEXT_BYTES] for i in range(0, len(data), _STATUSTEXT_BYTES)]
+        for seq, chunk in enumerate(chunks):
+            self.send(M.MAVLink_statustext_message(severity, chunk, self._text_id, seq))
 
     def ack(self, command: int, result: int, progress: int = 0) -> None:
         """COMMAND_ACK."""
