@@ -17,7 +17,7 @@ from firmware_model import ALLOCATORS, VehicleFileError, load_vehicle
 from . import inprocess
 from .bench_sitl import bench_sitl, format_bench
 from .fc import FcConfig, FlightController
-from .fc.params import default_allocator
+from .fc.params import ALLOCATOR_IDS, default_allocator
 from .launcher import SitlProcesses
 from .link import Endpoint, parse_endpoint
 from .live import LiveView
@@ -126,6 +126,7 @@ def _parser() -> argparse.ArgumentParser:
         help="watch this scenario in one process instead of starting the processes",
     )
     _add_flight_options(sim)
+    sim.set_defaults(allocator=None)  # the FC's own default (CA_METHOD), fd for --scenario
     _add_speed(sim)
     _add_link_options(sim)
     sim.set_defaults(handler=_cmd_sim)
@@ -186,7 +187,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     fc.add_argument(
         "--allocator",
-        choices=sorted(ALLOCATORS),
+        choices=sorted(set(ALLOCATORS) & set(ALLOCATOR_IDS)),
         help=f"initial CA_METHOD (default: {default_allocator()}, the best one built)",
     )
     fc.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
@@ -291,7 +292,7 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     load_vehicle(args.vehicle)  # a bad file fails here, in one line, not in a child
     vehicle_args = ["--vehicle", args.vehicle] if args.vehicle else []
     physics_args = [*vehicle_args, "--seed", str(args.seed), "--speed", args.speed]
-    fc_args = [*vehicle_args, "--allocator", args.allocator]
+    fc_args = [*vehicle_args] + (["--allocator", args.allocator] if args.allocator else [])
     for endpoint in outputs:
         fc_args += ["--udp-out", f"{endpoint.host}:{endpoint.port}"]
     for endpoint in inputs:
@@ -318,13 +319,12 @@ def _watch_in_process(args: argparse.Namespace, speed: float) -> int:
     scenario = _scenario_from_args(args)
     vehicle = load_vehicle(args.vehicle)
     print(
-        f"octo sim: in-process {scenario.name} with {args.allocator} "
+        f"octo sim: in-process {scenario.name} with {args.allocator or 'fd'} "
         f"({scenario.description}); speed {args.speed}.",
         flush=True,
     )
-    result = inprocess.run(
-        scenario, vehicle, args.allocator, args.seed, LiveView(sys.stdout, speed)
-    )
+    allocator = args.allocator or "fd"
+    result = inprocess.run(scenario, vehicle, allocator, args.seed, LiveView(sys.stdout, speed))
     print(_summary(result))
     return 0
 

@@ -410,8 +410,13 @@ OCTO_ALLOCATOR_MN = 4
 enums["OCTO_ALLOCATOR"][4] = EnumEntry(
     "OCTO_ALLOCATOR_MN", """Min-max neural network, MLP 6-20-10-2 (paper 5.2)."""
 )
-OCTO_ALLOCATOR_ENUM_END = 5
-enums["OCTO_ALLOCATOR"][5] = EnumEntry("OCTO_ALLOCATOR_ENUM_END", """""")
+OCTO_ALLOCATOR_MMDT = 5
+enums["OCTO_ALLOCATOR"][5] = EnumEntry(
+    "OCTO_ALLOCATOR_MMDT",
+    """Min-max LP with the printed objective max|dT_i| (eq. 37 read literally).""",
+)
+OCTO_ALLOCATOR_ENUM_END = 6
+enums["OCTO_ALLOCATOR"][6] = EnumEntry("OCTO_ALLOCATOR_ENUM_END", """""")
 
 # OCTO_ALLOCATION_FLAGS
 enums["OCTO_ALLOCATION_FLAGS"] = Enum()

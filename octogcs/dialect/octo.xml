@@ -15,6 +15,7 @@
       <entry value="2" name="OCTO_ALLOCATOR_MM"><description>Linearised min-max LP (paper 5.1).</description></entry>
       <entry value="3" name="OCTO_ALLOCATOR_MMX"><description>Exact min-max second-order cone problem (this project).</description></entry>
       <entry value="4" name="OCTO_ALLOCATOR_MN"><description>Min-max neural network, MLP 6-20-10-2 (paper 5.2).</description></entry>
+      <entry value="5" name="OCTO_ALLOCATOR_MMDT"><description>Min-max LP with the printed objective max|dT_i| (eq. 37 read literally).</description></entry>
     </enum>
     <enum name="OCTO_ALLOCATION_FLAGS" bitmask="true">
       <description>Conditions the allocator reports (firmware_model AllocationFlags).</description>

@@ -32,7 +32,7 @@ __all__ = [
 
 REAL32 = mavlink.MAV_PARAM_TYPE_REAL32
 INT32 = mavlink.MAV_PARAM_TYPE_INT32
-ALLOCATOR_IDS = {"fd": 0, "ns": 1, "mm": 2, "mmx": 3, "mn": 4}  # OCTO_ALLOCATOR
+ALLOCATOR_IDS = {"fd": 0, "ns": 1, "mm": 2, "mmx": 3, "mn": 4, "mmdt": 5}  # OCTO_ALLOCATOR
 _PREFERENCE = ("mn", "mmx", "mm", "ns", "fd")  # DESIGN.md: MN by default, else the best built
 _AXES_XYZ = ("X", "Y", "Z")
 _AXES_RPY = ("R", "P", "Y")
@@ -110,9 +110,9 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             INT32,
             ALLOCATOR_IDS[default_allocator()],
             0,
-            4,
+            max(ALLOCATOR_IDS.values()),
             "",
-            "allocator: 0 FD, 1 NS, 2 MM, 3 MMX, 4 MN (OCTO_ALLOCATOR); only built ones accepted",
+            "allocator (OCTO_ALLOCATOR): 0 FD, 1 NS, 2 MM, 3 MMX, 4 MN, 5 MMDT; built ones only",
         ),
         ParamSpec(
             "MOT_CAP_KGF",
