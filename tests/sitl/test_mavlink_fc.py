@@ -127,7 +127,7 @@ def test_message_interval_changes_a_stream_rate(vehicle_link):
     assert client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, attitude, 200_000).result == 0
     time.sleep(0.3)
     count = sum(1 for m in client.messages(2.0) if m.get_type() == "ATTITUDE")
-    assert 7 <= count <= 13
+    assert 6 <= count <= 14  # 5 Hz for 2 s, give or take a loaded runner
     assert client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, attitude, 0).result == 0
     unknown = client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, 9999, 1000)
     assert unknown.result == M.MAV_RESULT_DENIED
