@@ -86,6 +86,15 @@ def _parser() -> argparse.ArgumentParser:
     profile.add_argument(
         "--settle", type=_finite, default=0.0, metavar="S", help="hold S s before --then"
     )
+    profile.add_argument(
+        "--start-delay", type=_finite, default=0.0, metavar="S", help="profile starts S s later"
+    )
+    profile.add_argument(
+        "--offboard",
+        metavar="N,E,D",
+        help="for a vehicle started airborne: hold this local NED position in OFFBOARD, "
+        "queue the profile, then arm",
+    )
     _link_options(profile, timeout=180.0)
 
     record = sub.add_parser("record", help="record the vehicle to an MCAP file")
@@ -145,8 +154,15 @@ def _run_headless(args: argparse.Namespace, session: GcsSession, command_line: l
 
     if args.command == "profile":
         spec = headless.spec_from(
-            args.preset, args.axis, args.amplitude, args.ramp, args.hold, args.ramp_down
+            args.preset,
+            args.axis,
+            args.amplitude,
+            args.ramp,
+            args.hold,
+            args.ramp_down,
+            args.start_delay,
         )
+        hold = None if args.offboard is None else headless.parse_ned(args.offboard)
         headless.run_profile(
             session,
             spec,
@@ -156,6 +172,7 @@ def _run_headless(args: argparse.Namespace, session: GcsSession, command_line: l
             settle_s=args.settle,
             timeout_s=args.timeout,
             command_line=command_line,
+            offboard_hold_ned_m=hold,
         )
     elif args.command == "record":
         headless.run_record(session, args.file, args.duration, args.timeout, command_line)

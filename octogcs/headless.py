@@ -12,7 +12,15 @@ from .recorder import recover
 from .services import PRESETS, ParamError, ProfileSpec, write_param_file
 from .session import GcsSession
 
-__all__ = ["interrupt_on_sigterm", "run_params", "run_profile", "run_record", "run_recover"]
+__all__ = [
+    "interrupt_on_sigterm",
+    "parse_ned",
+    "run_params",
+    "run_profile",
+    "run_record",
+    "run_recover",
+    "spec_from",
+]
 
 
 def _note(text: str) -> None:
@@ -51,6 +59,7 @@ def run_profile(
     settle_s: float = 0.0,
     timeout_s: float = 120.0,
     command_line: list[str] | None = None,
+    offboard_hold_ned_m: tuple[float, float, float] | None = None,
 ) -> None:
     """Fly one profile end to end on an open session (raises ProfileError with the reason)."""
     if record is not None:
@@ -59,7 +68,12 @@ def run_profile(
     if record is not None:
         _fetch_params_for_log(session)
     session.profile_commander(say=_note).run(
-        spec, allocator=allocator, then=then, settle_s=settle_s, timeout_s=timeout_s
+        spec,
+        allocator=allocator,
+        then=then,
+        settle_s=settle_s,
+        timeout_s=timeout_s,
+        offboard_hold_ned_m=offboard_hold_ned_m,
     )
 
 
@@ -70,6 +84,7 @@ def spec_from(
     ramp_s: float | None,
     hold_s: float | None,
     ramp_down_s: float | None,
+    start_delay_s: float = 0.0,
 ) -> ProfileSpec:
     """A preset with any flag overriding it; without a preset, pitch45's values fill in."""
     base = PRESETS[preset or "pitch45"]
@@ -79,7 +94,18 @@ def spec_from(
         ramp_up_s=base.ramp_up_s if ramp_s is None else ramp_s,
         hold_s=base.hold_s if hold_s is None else hold_s,
         ramp_down_s=(base.ramp_down_s if ramp_down_s is None else ramp_down_s),
+        start_delay_s=start_delay_s,
     )
+
+
+def parse_ned(text: str) -> tuple[float, float, float]:
+    """`N,E,D` in metres."""
+    parts = text.split(",")
+    try:
+        north, east, down = (float(part) for part in parts)
+    except ValueError:
+        raise ValueError(f"expected N,E,D in metres, got {text!r}") from None
+    return north, east, down
 
 
 def run_record(

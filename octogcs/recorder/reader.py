@@ -28,14 +28,14 @@ class LogRecord:
     data: dict[str, Any]
 
 
-def _open(path: Path) -> Any:
+def _open(path: Path | str) -> Any:
     try:
-        return path.open("rb")
+        return Path(path).open("rb")
     except OSError as exc:
         raise OSError(f"cannot read {path}: {exc.strerror}") from exc
 
 
-def iter_raw(path: Path) -> Iterator[Schema | Channel | Message | Metadata]:
+def iter_raw(path: Path | str) -> Iterator[Schema | Channel | Message | Metadata]:
     """Schemas, channels, messages and metadata in file order, up to the first damage."""
     with _open(path) as stream:
         reader = StreamReader(stream, skip_magic=False)
@@ -47,7 +47,7 @@ def iter_raw(path: Path) -> Iterator[Schema | Channel | Message | Metadata]:
             return  # the unfinished tail: an open chunk or a half-written record
 
 
-def iter_log(path: Path, topics: set[str] | None = None) -> Iterator[LogRecord]:
+def iter_log(path: Path | str, topics: set[str] | None = None) -> Iterator[LogRecord]:
     """Decoded messages in file order; a file without its summary is read up to the damage."""
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
@@ -70,7 +70,7 @@ def iter_log(path: Path, topics: set[str] | None = None) -> Iterator[LogRecord]:
             )
 
 
-def read_metadata(path: Path) -> dict[str, dict[str, str]]:
+def read_metadata(path: Path | str) -> dict[str, dict[str, str]]:
     """Every metadata record by name (finished files through the index, others by scanning)."""
     try:
         with _open(path) as stream:

@@ -9,8 +9,12 @@ from .params import ParamService
 
 __all__ = ["ALLOCATORS", "FORCE_DISARM", "VehicleActions"]
 
-ALLOCATORS = ("FD", "NS", "MM", "MMX", "MN")
-"""OCTO_ALLOCATOR names in value order (the FC parameter CA_METHOD)."""
+ALLOCATORS = tuple(
+    entry.name.removeprefix("OCTO_ALLOCATOR_")
+    for _value, entry in sorted(mavlink.enums["OCTO_ALLOCATOR"].items())
+    if not entry.name.endswith("_ENUM_END")
+)
+"""OCTO_ALLOCATOR names in value order (the FC parameter CA_METHOD), from the dialect."""
 FORCE_DISARM = 21196.0
 """COMPONENT_ARM_DISARM param2 that disarms in flight (PX4's magic number)."""
 

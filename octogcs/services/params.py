@@ -65,27 +65,26 @@ class ParamService:
         deadline = time.monotonic() + timeout_s
         with self.link.collect(lambda m: m.get_msgId() == _PARAM_VALUE) as inbox:
             self._send(mavlink.MAVLink_param_request_list_message(system, component))
-            while time.monotonic() < deadline:
-                got = _gather(inbox, quiet_s=min(self.timeout_s, deadline - time.monotonic()))
-                for msg in got:
-                    seen[msg.param_index] = msg
-                    count = msg.param_count
-                if count is not None and len(seen) >= count:
-                    break
-                if not got:
-                    missing = [i for i in range(count or 0) if i not in seen]
-                    if count is None:
-                        self._send(mavlink.MAVLink_param_request_list_message(system, component))
-                    for index in missing[:20]:
-                        self._send(
-                            mavlink.MAVLink_param_request_read_message(
-                                system, component, b"", index
-                            )
-                        )
+            while (count is None or len(seen) < count) and time.monotonic() < deadline:
+                try:
+                    msg = inbox.get(timeout=min(self.timeout_s, deadline - time.monotonic()))
+                except queue.Empty:
+                    self._request_missing(seen, count)
+                    continue
+                seen[msg.param_index] = msg
+                count = msg.param_count
         if count is None or len(seen) < count:
             have = len(seen)
             raise ParamError(f"received {have} of {count if count is not None else '?'} params")
         return dict(self.model.params)
+
+    def _request_missing(self, seen: dict[int, Any], count: int | None) -> None:
+        system, component = self._target()
+        if count is None:
+            self._send(mavlink.MAVLink_param_request_list_message(system, component))
+            return
+        for index in [i for i in range(count) if i not in seen][:20]:
+            self._send(mavlink.MAVLink_param_request_read_message(system, component, b"", index))
 
     def get(self, name: str) -> ParamValue:
         """Read one parameter by name."""
@@ -146,16 +145,6 @@ class ParamService:
 
 def _is_value_of(msg: Any, name: str) -> bool:
     return bool(msg.get_msgId() == _PARAM_VALUE and msg.param_id == name)
-
-
-def _gather(inbox: queue.Queue[Any], quiet_s: float) -> list[Any]:
-    """Everything that arrives until the inbox has been quiet for `quiet_s`."""
-    got = []
-    while True:
-        try:
-            got.append(inbox.get(timeout=max(quiet_s, 0.01)))
-        except queue.Empty:
-            return got
 
 
 def _await_echo(inbox: queue.Queue[Any], timeout_s: float) -> tuple[list[Any], Any | None]:

@@ -15,6 +15,7 @@ from .actions import VehicleActions
 from .commands import CommandError, result_name
 from .events import EventBus
 from .params import ParamError
+from .setpoints import PositionStreamer
 
 __all__ = ["AXES", "PRESETS", "ProfileCommander", "ProfileError", "ProfileSpec"]
 
@@ -98,8 +99,13 @@ class ProfileCommander:
         then: str = "land",
         settle_s: float = 0.0,
         timeout_s: float = 120.0,
+        offboard_hold_ned_m: tuple[float, float, float] | None = None,
     ) -> None:
-        """Wait, set the allocator, arm, take off, fly `spec`, settle, then land or hold."""
+        """Wait, set the allocator, get airborne, fly `spec`, settle, then land or hold.
+
+        With `offboard_hold_ned_m` (a vehicle that starts airborne, as the scenarios do):
+        stream that position, switch to OFFBOARD, queue the profile, then arm.
+        """
         if then not in ("land", "hold"):
             raise ValueError(f"then must be land or hold, got {then!r}")
         deadline = time.monotonic() + timeout_s
@@ -109,10 +115,16 @@ class ProfileCommander:
             if allocator is not None:
                 self.actions.set_allocator(allocator)
                 self.say(f"allocator {allocator.upper()}")
-            self._airborne(deadline)
-            self._fly(spec, deadline)
-            if settle_s > 0.0:
+            if offboard_hold_ned_m is None:
+                self._airborne(deadline)
+                self._fly(spec, deadline, arm_after=False)
                 self._sleep(settle_s, deadline)
+            else:
+                with PositionStreamer(self.link, offboard_hold_ned_m):
+                    self.actions.set_mode("OFFBOARD")
+                    self.say("offboard")
+                    self._fly(spec, deadline, arm_after=True)
+                    self._sleep(settle_s, deadline)
             if then == "land":
                 self.actions.land()
                 self.say("landing")
@@ -138,7 +150,7 @@ class ProfileCommander:
         )
         self.say("holding position")
 
-    def _fly(self, spec: ProfileSpec, deadline: float) -> None:
+    def _fly(self, spec: ProfileSpec, deadline: float, arm_after: bool) -> None:
         def wanted(msg: Any) -> bool:
             msg_id = msg.get_msgId()
             return msg_id == _STEP or (msg_id == _ACK and msg.command == PROFILE_COMMAND)
@@ -150,6 +162,9 @@ class ProfileCommander:
                 f"profile {spec.axis} {spec.amplitude_deg:g}° ramp {spec.ramp_up_s:g} s, "
                 f"hold {spec.hold_s:g} s, ramp down {spec.ramp_down_s:g} s"
             )
+            if arm_after:
+                self.actions.arm()
+                self.say("armed")
             self._follow(inbox, deadline)
 
     def _follow(self, inbox: queue.Queue[Any], deadline: float) -> None:
@@ -192,6 +207,8 @@ class ProfileCommander:
             time.sleep(_POLL_S)
 
     def _sleep(self, seconds: float, deadline: float) -> None:
+        if seconds <= 0.0:
+            return
         end = time.monotonic() + seconds
         if end > deadline:
             raise ProfileError("timed out while settling")

@@ -70,6 +70,9 @@ class OctoGcsApp(App[int]):
 
     def on_mount(self) -> None:
         """Start recording if asked, then redraw at 10 Hz."""
+        # Held, not queried: a modal or the parameter screen may be on top while we redraw.
+        self._panels = {panel.id: panel for panel in self.query(Static) if panel.id}
+        self._log = self.query_one(RichLog)
         if self.record_path is not None:
             self._start_recording(self.record_path)
         self.set_interval(_REFRESH_S, self.refresh_view)
@@ -80,7 +83,7 @@ class OctoGcsApp(App[int]):
         key = (text.plain, tuple(text.spans))
         if self._shown.get(widget_id) != key:
             self._shown[widget_id] = key
-            self.query_one(f"#{widget_id}", Static).update(text)
+            self._panels[widget_id].update(text)
 
     def refresh_view(self) -> None:
         """Redraw what changed from the model's latest snapshot."""
@@ -95,10 +98,9 @@ class OctoGcsApp(App[int]):
         self._put("profile", render.render_profile(snap))
         self._put("motors", render.render_motors(snap))
         self._put("units", render.render_units(snap))
-        log = self.query_one(RichLog)
         for line in snap.log:
             if line.time_s > self._log_seen_s:
-                log.write(render.render_log_line(line))
+                self._log.write(render.render_log_line(line))
                 self._log_seen_s = line.time_s
         if link.up and not self._params_requested:
             self._params_requested = True
@@ -106,7 +108,7 @@ class OctoGcsApp(App[int]):
 
     def note(self, text: str, error: bool = False) -> None:
         """A ground-station line in the log pane (and a toast for errors)."""
-        self.query_one(RichLog).write(Text(f"» {text}", style="bold red" if error else "green"))
+        self._log.write(Text(f"» {text}", style="bold red" if error else "green"))
         if error:
             self.notify(text, severity="error", timeout=6)
 

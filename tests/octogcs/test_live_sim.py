@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -15,6 +14,7 @@ import pytest
 from mcap.reader import make_reader
 from textual.pilot import Pilot
 
+from octogcs import cli
 from octogcs.recorder import iter_log
 from octogcs.session import GcsSession
 from octogcs.tui import OctoGcsApp
@@ -37,6 +37,10 @@ def sim(tmp_path_factory: pytest.TempPathFactory) -> Iterator[int]:
         log_dir=tmp_path_factory.mktemp("sitl"),
     )
     with processes:
+        # A loaded 2-core runner can starve the physics for 0.5 s, the FC's default
+        # simulator-loss timeout; the tests are not about that failsafe.
+        url = f"udpin:127.0.0.1:{port}"
+        assert cli.main(["params", "set", "COM_SIM_LOSS_T", "5", "--connect", url]) == 0
         yield port
 
 
@@ -76,18 +80,16 @@ def test_headless_profile_on_the_sim_records_a_valid_log(sim: int, tmp_path: Pat
     assert links and links[-1].data["dropped"] == 0
 
 
-def _pitch(text: str) -> float:
-    match = re.search(r"^pitch\s+(-?\d+\.\d)", text, re.MULTILINE)
-    assert match, text
-    return float(match.group(1))
-
-
 def test_tui_flies_the_sim_with_its_bindings(sim: int, tmp_path: Path) -> None:
     session = GcsSession(f"udpin:127.0.0.1:{sim}").start()
     app = OctoGcsApp(session, log_dir=tmp_path)
 
     async def script(pilot: Pilot[Any]) -> None:
         await wait_for(pilot, app, lambda t: "CONNECTED" in t and "disarmed" in t, 20.0)
+        await pilot.press("c")
+        await wait_for(pilot, app, lambda t: "Allocator (now" in t, 2.0)
+        await pilot.press("enter")  # the first entry, FD
+        await wait_for(pilot, app, lambda t: "alloc FD" in t, 5.0)
         await pilot.press("a")
         await wait_for(pilot, app, lambda t: "Arm the vehicle?" in t, 2.0)
         await pilot.press("y")
@@ -96,12 +98,13 @@ def test_tui_flies_the_sim_with_its_bindings(sim: int, tmp_path: Path) -> None:
         await wait_for(pilot, app, lambda t: "LOITER" in t and "IN_AIR" in t, 30.0)
         await pilot.press("p")
         await wait_for(pilot, app, lambda t: "Trapezoid profile" in t, 2.0)
-        form = (("#amplitude", "20"), ("#ramp", "1"), ("#hold", "1.5"), ("#ramp_down", "1"))
+        form = (("#amplitude", "20"), ("#ramp", "1"), ("#hold", "3"), ("#ramp_down", "1"))
         for field, value in form:
             app.screen.query_one(field).value = value  # type: ignore[attr-defined]
         await pilot.press("enter")
-        await wait_for(pilot, app, lambda t: _pitch(t) > 10.0, 20.0)
         await wait_for(pilot, app, lambda t: "profile done" in t, 30.0)
+        # What the pitch sparkline drew: the vehicle followed the 20° profile.
+        assert max(session.model.snapshot().history["pitch"]) > 18.0
         await pilot.press("t")
         await wait_for(pilot, app, lambda t: "refused" in t and "already flying" in t, 5.0)
         await pilot.press("l")

@@ -1,0 +1,90 @@
+"""Recorder throughput: MAVLink messages per second through encode, Foxglove and zstd MCAP."""
+
+from __future__ import annotations
+
+import math
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from ..dialect import mavlink
+from .writer import Recorder
+
+__all__ = ["bench_recorder", "sample_stream"]
+
+
+def sample_stream() -> list[Any]:
+    """One second of the FC's stream at its defaults: 250 control steps and the 10–20 Hz rest."""
+    mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    out: list[Any] = []
+    for step in range(250):
+        t = step / 250.0
+        q = [math.cos(t / 2), 0.0, math.sin(t / 2), 0.0]
+        out.append(
+            mavlink.MAVLink_octo_control_step_message(
+                int(t * 1e6),
+                q,
+                [0.0, 0.0, -2.0],
+                q,
+                [0.0, 0.0, -2.0],
+                [0.1] * 6,
+                [0.2, 0.3],
+                [9.0] * 4,
+                [0.5] * 4,
+                [0.49] * 4,
+                [8.1] * 8,
+                40.0,
+                0,
+                0,
+                0,
+                1,
+            )
+        )
+        if step % 12 == 0:
+            ms = int(t * 1000)
+            out.append(mavlink.MAVLink_attitude_message(ms, 0.01, t, 0.0, 0, 0, 0))
+            out.append(mavlink.MAVLink_attitude_quaternion_message(ms, *q, 0, 0, 0, [0.0] * 4))
+        if step % 25 == 0:
+            ms = int(t * 1000)
+            out.append(mavlink.MAVLink_local_position_ned_message(ms, 0, 0, -2, 0, 0, 0))
+            out.append(
+                mavlink.MAVLink_global_position_int_message(
+                    ms, 473977420, 85455940, 488000, 2000, 0, 0, 0, 0
+                )
+            )
+            out.append(
+                mavlink.MAVLink_actuator_output_status_message(int(t * 1e6), 255, [0.5] * 32)
+            )
+    for msg in out:
+        msg.pack(mav)
+    return out
+
+
+def bench_recorder(seconds_of_stream: int = 60, path: Path | None = None) -> dict[str, float]:
+    """Write `seconds_of_stream` seconds of the sample stream as fast as possible."""
+    stream = sample_stream()
+    with tempfile.TemporaryDirectory() as scratch:
+        target = path or Path(scratch) / "bench.mcap"
+        recorder = Recorder(target, {"bench": "recorder"})
+        start = time.perf_counter()
+        time_ns = time.time_ns()
+        for _second in range(seconds_of_stream):
+            for msg in stream:
+                time_ns += 250_000
+                recorder.on_message(msg, time_ns)
+        stats = recorder.stop()
+        elapsed = time.perf_counter() - start
+        size = target.stat().st_size
+    mavlink_in = len(stream) * seconds_of_stream
+    return {
+        "mavlink_messages": mavlink_in,
+        "records_written": stats.messages,
+        "seconds": round(elapsed, 3),
+        "mavlink_msgs_per_s": round(mavlink_in / elapsed),
+        "records_per_s": round(stats.messages / elapsed),
+        "stream_msgs_per_s_at_1x": len(stream),
+        "realtime_factor": round(mavlink_in / elapsed / len(stream), 1),
+        "bytes_per_message": round(size / stats.messages, 1),
+        "errors": stats.errors,
+    }
