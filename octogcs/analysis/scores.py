@@ -1,0 +1,91 @@
+"""The paper's Table 1 and 2 columns, and the thrust figures of §6, for one recorded flight."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from .series import FlightSeries
+
+__all__ = ["HOLD_PHASE", "PROFILE_PHASES", "LogScores", "score_log"]
+
+KGF_N = 9.80665
+PROFILE_PHASES = (1, 2, 3)  # OCTO_PROFILE_RAMP_UP, _HOLD, _RAMP_DOWN
+HOLD_PHASE = 2
+_DIVERGED_POS_M, _DIVERGED_ATT_DEG = 1.0, 30.0
+
+
+@dataclass(frozen=True)
+class LogScores:
+    """What `octogcs analyze` reports for one log (the `--format json` keys)."""
+
+    file: str
+    allocator: str
+    scenario: str
+    window_s: float
+    diverged: bool
+    pos_rmse_m: list[float]
+    att_rmse_deg: list[float]
+    att_max_err_deg: list[float]
+    max_unit_thrust_kgf: list[float]
+    mean_unit_thrust_kgf: list[float]
+    motor_saturated_s: list[float]
+    balance_hold: float | None
+    max_tilt_deg: list[float]
+    alloc_us: dict[str, float]
+    dropped_messages: int | None
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-able values."""
+        return asdict(self)
+
+
+def score_log(series: FlightSeries) -> LogScores:
+    """Errors over the profile (ramp up, hold, ramp down), or the whole log without one."""
+    in_profile = np.isin(series.profile_phase, PROFILE_PHASES)
+    window = in_profile if in_profile.any() else np.ones_like(in_profile)
+    hold = series.profile_phase == HOLD_PHASE
+    dt = float(np.median(np.diff(series.time_s))) if len(series.time_s) > 1 else 0.0
+    pos_err = (series.pos_ned_m - series.pos_sp_ned_m)[window]
+    att_err = np.degrees(_wrap(series.att_rpy_rad - series.att_sp_rpy_rad))[window]
+    unit = series.motor_thrust_n[:, 0::2] + series.motor_thrust_n[:, 1::2]
+    balance = None
+    if hold.any():
+        held = unit[hold]
+        balance = round(float(np.mean(held.max(axis=1) / held.mean(axis=1))), 4)
+    diverged = bool(
+        np.any(np.linalg.norm(pos_err, axis=1) > _DIVERGED_POS_M)
+        or np.any(np.abs(att_err) > _DIVERGED_ATT_DEG)
+    )
+    return LogScores(
+        file=series.file,
+        allocator=series.allocator,
+        scenario=series.scenario,
+        window_s=round(float(window.sum()) * dt, 3),
+        diverged=diverged,
+        pos_rmse_m=_rounded(np.sqrt(np.mean(pos_err**2, axis=0)), 5),
+        att_rmse_deg=_rounded(np.sqrt(np.mean(att_err**2, axis=0)), 4),
+        att_max_err_deg=_rounded(np.max(np.abs(att_err), axis=0), 4),
+        max_unit_thrust_kgf=_rounded(unit[window].max(axis=0) / KGF_N, 4),
+        mean_unit_thrust_kgf=_rounded(unit[window].mean(axis=0) / KGF_N, 4),
+        motor_saturated_s=_rounded(series.motor_saturated[window].sum(axis=0) * dt, 3),
+        balance_hold=balance,
+        max_tilt_deg=_rounded(np.degrees(np.abs(series.tilt_rad[window]).max(axis=0)), 2),
+        alloc_us={
+            "mean": round(float(series.alloc_time_us.mean()), 2),
+            "p99": round(float(np.percentile(series.alloc_time_us, 99)), 2),
+        },
+        dropped_messages=series.dropped_messages,
+    )
+
+
+def _wrap(angle_rad: np.ndarray) -> np.ndarray:
+    wrapped: np.ndarray = (angle_rad + math.pi) % (2 * math.pi) - math.pi
+    return wrapped
+
+
+def _rounded(values: np.ndarray, digits: int) -> list[float]:
+    return [round(float(v), digits) for v in values]

@@ -1,0 +1,106 @@
+"""Time series of one recorded flight, read from its MCAP log (finished or not)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..dialect import mavlink
+from ..recorder.reader import iter_log
+from ..recorder.writer import EVENT_TOPIC, LINK_TOPIC
+from ..vehicle._rotation import quat_to_euler
+
+__all__ = ["FlightSeries", "LogError", "load_series"]
+
+Array = NDArray[np.float64]
+_STEP = "/mavlink/OCTO_CONTROL_STEP"
+_ALLOCATOR_NAMES = {
+    value: entry.name.removeprefix("OCTO_ALLOCATOR_").lower()
+    for value, entry in mavlink.enums["OCTO_ALLOCATOR"].items()
+    if entry.name.startswith("OCTO_ALLOCATOR_") and entry.name != "OCTO_ALLOCATOR_ENUM_END"
+}
+
+
+class LogError(ValueError):
+    """A log the analyser cannot use, with a reason a user can act on."""
+
+
+@dataclass
+class FlightSeries:
+    """Per-control-step arrays (sim time) plus what the log says about the flight."""
+
+    file: str
+    time_s: Array  # control step times
+    att_rpy_rad: Array  # n×3
+    att_sp_rpy_rad: Array  # n×3
+    pos_ned_m: Array  # n×3
+    pos_sp_ned_m: Array  # n×3
+    motor_thrust_n: Array  # n×8
+    motor_saturated: NDArray[np.bool_]  # n×8
+    tilt_rad: Array  # n×4
+    alloc_time_us: Array
+    profile_phase: NDArray[np.int64]
+    allocator: str
+    scenario: str
+    dropped_messages: int | None
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+
+def load_series(path: Path | str) -> FlightSeries:
+    """Collect a log's OCTO_CONTROL_STEP stream, profile events and link statistics."""
+    steps: list[dict[str, Any]] = []
+    events: list[dict[str, Any]] = []
+    dropped: int | None = None
+    try:
+        for record in iter_log(path, {_STEP, EVENT_TOPIC, LINK_TOPIC}):
+            if record.topic == _STEP:
+                steps.append(record.data)
+            elif record.topic == EVENT_TOPIC:
+                events.append(record.data)
+            else:
+                dropped = int(record.data.get("dropped", 0))
+    except OSError as exc:
+        raise LogError(str(exc)) from exc
+    if not steps:
+        raise LogError(f"{path}: no OCTO_CONTROL_STEP messages: not an octogcs flight log")
+    steps.sort(key=lambda s: s["time_usec"])
+    time_s = np.array([s["time_usec"] for s in steps], dtype=float) / 1e6
+
+    def rows(key: str) -> Array:
+        return np.array([s[key] for s in steps], dtype=float)
+
+    saturated = np.array([[bool(s["motor_saturated"] >> m & 1) for m in range(8)] for s in steps])
+    allocators = [s["allocator"] for s in steps]
+    allocator = _ALLOCATOR_NAMES.get(max(set(allocators), key=allocators.count), "unknown")
+    return FlightSeries(
+        file=str(path),
+        time_s=time_s,
+        att_rpy_rad=np.array([quat_to_euler(s["q"]) for s in steps]),
+        att_sp_rpy_rad=np.array([quat_to_euler(s["q_sp"]) for s in steps]),
+        pos_ned_m=rows("pos_ned"),
+        pos_sp_ned_m=rows("pos_sp_ned"),
+        motor_thrust_n=rows("motor_thrust"),
+        motor_saturated=saturated,
+        tilt_rad=rows("tilt"),
+        alloc_time_us=rows("alloc_time"),
+        profile_phase=np.array([s["profile_phase"] for s in steps], dtype=np.int64),
+        allocator=allocator,
+        scenario=_scenario_name(events),
+        dropped_messages=dropped,
+        events=events,
+    )
+
+
+def _scenario_name(events: list[dict[str, Any]]) -> str:
+    """`<axis><amplitude>` from the last profile start event (pitch45, roll35, …)."""
+    for event in reversed(events):
+        if event.get("kind") == "profile" and event.get("name") == "start":
+            fields = event.get("fields", {})
+            amplitude = fields.get("amplitude_deg")
+            if "axis" in fields and amplitude is not None:
+                return f"{fields['axis']}{abs(float(amplitude)):g}"
+    return "unknown"
