@@ -5,10 +5,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
-from firmware_model.rotation import quat_to_rot
-
 from ..geo import GeoOrigin
 from ..link import mavlink
 from .model import PhysicsTruth
@@ -17,7 +13,7 @@ __all__ = ["HIL_SENSOR_FIELDS", "SensorModel"]
 
 # PX4 accepts a group only with all its bits: accel, gyro, mag, baro (abs, alt, temperature).
 HIL_SENSOR_FIELDS = 0b111 | 0b111 << 3 | 0b111 << 6 | 1 << 9 | 1 << 11 | 1 << 12
-_MAG_NED_GAUSS = np.array([0.216, 0.015, 0.428])  # Earth's field near the default home
+_MAG_NED_GAUSS = [0.216, 0.015, 0.428]  # Earth's field near the default home, gauss
 _SEA_LEVEL_HPA = 1013.25
 _SEA_LEVEL_C = 15.0
 _LAPSE_C_PER_M = 0.0065
@@ -38,37 +34,38 @@ class SensorModel:
 
     def __init__(self, origin: GeoOrigin, gravity_mps2: float) -> None:
         self.origin = origin
-        self.gravity = np.array([0.0, 0.0, gravity_mps2])
-        self._last: tuple[float, np.ndarray] | None = None
+        self.gravity_mps2 = gravity_mps2
+        self._last: tuple[float, list[float]] | None = None
 
-    def specific_force_body(self, truth: PhysicsTruth) -> np.ndarray:
-        """What an accelerometer reads: R^T (a − g), FRD; at rest (0, 0, −g)."""
-        if self._last is None or truth.time_s <= self._last[0]:
-            accel = np.zeros(3)
-        else:
-            accel = (truth.vel_ned_mps - self._last[1]) / (truth.time_s - self._last[0])
-        self._last = (truth.time_s, truth.vel_ned_mps)
-        force: np.ndarray = quat_to_rot(truth.q_wb).T @ (accel - self.gravity)
-        return force
+    def _specific_force_ned(self, time_s: float, vel: list[float]) -> list[float]:
+        """a − g in NED, a from the velocity change since the last frame (0 at the first)."""
+        last = self._last
+        self._last = (time_s, vel)
+        if last is None or time_s <= last[0]:
+            return [0.0, 0.0, -self.gravity_mps2]
+        dt = time_s - last[0]
+        return [
+            (vel[0] - last[1][0]) / dt,
+            (vel[1] - last[1][1]) / dt,
+            (vel[2] - last[1][2]) / dt - self.gravity_mps2,
+        ]
 
     def frame(self, truth: PhysicsTruth, with_gps: bool) -> list[Any]:
         """The messages of one sensor frame; HIL_SENSOR id 0 goes last, as it drives the clock."""
         time_us = round(truth.time_s * 1e6)
-        R = quat_to_rot(truth.q_wb)
-        accel = self.specific_force_body(truth)
-        gyro = truth.rates_body_rps
-        mag = R.T @ _MAG_NED_GAUSS
-        north, east, down = (float(v) for v in truth.pos_ned_m)
+        q = truth.q_wb.tolist()
+        gyro = truth.rates_body_rps.tolist()
+        vel = truth.vel_ned_mps.tolist()
+        accel = _to_body(q, self._specific_force_ned(truth.time_s, vel))  # R^T (a − g), FRD
+        mag = _to_body(q, _MAG_NED_GAUSS)
+        north, east, down = truth.pos_ned_m.tolist()
         lat, lon, alt = self.origin.to_global(north, east, down)
-        vn, ve, vd = (float(v) for v in truth.vel_ned_mps)
-        q = [float(v) for v in truth.q_wb]
+        vn, ve, vd = vel
         msgs: list[Any] = [
             mavlink.MAVLink_hil_state_quaternion_message(
                 time_us,
                 q,
-                float(gyro[0]),
-                float(gyro[1]),
-                float(gyro[2]),
+                *gyro,
                 round(lat * 1e7),
                 round(lon * 1e7),
                 round(alt * 1000.0),
@@ -77,7 +74,7 @@ class SensorModel:
                 _int16(vd * _CM),
                 0,
                 min(65535, round(math.hypot(vn, ve) * _CM)),
-                *(_int16(a / self.gravity[2] * 1000.0) for a in accel),
+                *(_int16(a / self.gravity_mps2 * 1000.0) for a in accel),
             ),
             mavlink.MAVLink_octo_unit_state_message(
                 time_us,
@@ -85,8 +82,8 @@ class SensorModel:
                 truth.tilt_rate_rps.tolist(),
                 truth.unit_rate_rps.tolist(),
                 truth.motor_thrust_n.tolist(),
-                truth.pos_ned_m.tolist(),
-                truth.vel_ned_mps.tolist(),
+                [north, east, down],
+                vel,
             ),
         ]
         if with_gps:
@@ -114,9 +111,9 @@ class SensorModel:
         msgs.append(
             mavlink.MAVLink_hil_sensor_message(
                 time_us,
-                *(float(v) for v in accel),
-                *(float(v) for v in gyro),
-                *(float(v) for v in mag),
+                *accel,
+                *gyro,
+                *mag,
                 _pressure_hpa(alt),
                 0.0,
                 alt,
@@ -126,3 +123,14 @@ class SensorModel:
             )
         )
         return msgs
+
+
+def _to_body(q: list[float], v: list[float]) -> list[float]:
+    """R(q)^T v for q = [w, x, y, z] body → NED: a NED vector in body axes (plain floats)."""
+    w, x, y, z = q
+    vx, vy, vz = v
+    return [
+        (1 - 2 * (y * y + z * z)) * vx + 2 * (x * y + w * z) * vy + 2 * (x * z - w * y) * vz,
+        2 * (x * y - w * z) * vx + (1 - 2 * (x * x + z * z)) * vy + 2 * (y * z + w * x) * vz,
+        2 * (x * z + w * y) * vx + 2 * (y * z - w * x) * vy + (1 - 2 * (x * x + y * y)) * vz,
+    ]
