@@ -23,6 +23,8 @@ __all__ = [
 ]
 
 _BLOCKS = "▁▂▃▄▅▆▇█"
+_ATT_SPAN_DEG = 2.0  # sparkline scales are never finer than this
+_POS_SPAN_M = 0.2
 _LINK_STYLE = {
     LinkState.CONNECTED: "bold green",
     LinkState.WAITING: "yellow",
@@ -32,16 +34,26 @@ _LINK_STYLE = {
 _SEVERITY_STYLE = ("bold red", "bold red", "bold red", "red", "yellow", "cyan", "white", "dim")
 
 
-def sparkline(values: Sequence[float], width: int) -> str:
-    """The last `width` values as block characters, scaled to their own range."""
-    tail = [v for v in values[-width:] if math.isfinite(v)]
-    if not tail:
+def sparkline(values: Sequence[float], width: int, min_span: float) -> str:
+    """All of `values` (oldest first) averaged into `width` cells of block characters.
+
+    The scale is the values' own range but never narrower than `min_span`, so sensor noise
+    stays flat instead of filling the cells.
+    """
+    finite = [v for v in values if math.isfinite(v)]
+    if not finite:
         return " " * width
-    low, high = min(tail), max(tail)
-    span = high - low
-    if span < 1e-9:
-        return (_BLOCKS[0] * len(tail)).rjust(width)
-    chars = [_BLOCKS[min(7, int((v - low) / span * 7.999))] for v in tail]
+    cells = min(width, len(finite))
+    size = len(finite) / cells
+    means = [
+        sum(chunk) / len(chunk)
+        for chunk in (finite[round(i * size) : round((i + 1) * size)] for i in range(cells))
+        if chunk
+    ]
+    low, high = min(means), max(means)
+    middle, span = (low + high) / 2.0, max(high - low, min_span)
+    low = middle - span / 2.0
+    chars = [_BLOCKS[max(0, min(7, int((v - low) / span * 7.999)))] for v in means]
     return "".join(chars).rjust(width)
 
 
@@ -98,7 +110,8 @@ def render_attitude(snap: VehicleSnapshot, spark_width: int = 14) -> Text:
         big = error is not None and abs(math.degrees(error)) > 5.0
         text.append(f"{name:<5}{_deg(actual)} {_deg(setpoint)} ")
         text.append(_deg(error), style="bold red" if big else "")
-        text.append(f" {sparkline(snap.history.get(name, ()), spark_width)}\n", style="cyan")
+        history = snap.history.get(name, ())
+        text.append(f" {sparkline(history, spark_width, _ATT_SPAN_DEG)}\n", style="cyan")
     return text
 
 
@@ -112,7 +125,8 @@ def render_position(snap: VehicleSnapshot, spark_width: int = 14) -> Text:
         sp_text = "    -" if setpoint is None else f"{setpoint:6.2f}"
         err_text = "    -" if setpoint is None else f"{setpoint - actual:6.2f}"
         text.append(f"{name:<5}{actual:6.2f} {sp_text} {err_text}")
-        text.append(f" {sparkline(snap.history.get(key, ()), spark_width)}\n", style="cyan")
+        history = snap.history.get(key, ())
+        text.append(f" {sparkline(history, spark_width, _POS_SPAN_M)}\n", style="cyan")
     return text
 
 

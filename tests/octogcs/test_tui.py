@@ -170,3 +170,12 @@ def test_layout_at_80x24_matches_the_snapshot(tmp_path: Path) -> None:
     if os.environ.get("OCTOGCS_UPDATE_SNAPSHOTS") or not SNAPSHOT.exists():
         SNAPSHOT.write_text(text + "\n")
     assert text + "\n" == SNAPSHOT.read_text()
+
+
+def test_sparkline_averages_history_and_keeps_noise_flat() -> None:
+    from octogcs.tui.render import sparkline
+
+    assert sparkline([0.0, 1.0, 2.0, 3.0], 4, min_span=0.1) == "▁▃▆█"
+    assert sparkline([45.0, 45.05, 44.95] * 10, 5, min_span=2.0) == "▄▄▄▄▄"
+    assert len(sparkline(list(range(120)), 14, min_span=1.0)) == 14
+    assert sparkline([], 3, min_span=1.0) == "   "
