@@ -27,7 +27,8 @@ def bench_sitl(allocator: str = "fd", scenario_name: str = "pitch45") -> dict[st
     local = inprocess.run(scenario, vehicle, allocator, seed=0)
     with tempfile.TemporaryDirectory() as logs:
         remote = run_mavlink(scenario, vehicle, allocator, seed=0, log_dir=Path(logs))
-        frame_us, wait_us = _physics_frame_times(Path(logs) / "sitl.log")
+        log = (Path(logs) / "sitl.log").read_text()
+    frame_us, wait_us = _number(_FRAME, log, 1), _number(_FRAME, log, 2)
     local_rtf = local["sim_time_s"] / local["wall_time_s"]
     remote_rtf = remote["sim_time_s"] / remote["wall_time_s"]
     ratio = remote_rtf / local_rtf
@@ -45,16 +46,25 @@ def bench_sitl(allocator: str = "fd", scenario_name: str = "pitch45") -> dict[st
         "inprocess_step_us": round(1e6 * local["wall_time_s"] / steps, 1),
         "mavlink_frame_us": frame_us,
         "mavlink_fc_reply_us": wait_us,
+        "physics_cpu_us": _number(_PHYSICS_CPU, log, 1),
+        "physics_cpu_wait_us": _number(_PHYSICS_CPU, log, 2),
+        "fc_cpu_us": _number(_FC_CPU, log, 1),
+        "fc_cpu_wait_us": _number(_FC_CPU, log, 2),
         "target_mavlink_rtf": MIN_MAVLINK_RTF,
         "target_speed_ratio": MIN_SPEED_RATIO,
         "meets_targets": remote_rtf >= MIN_MAVLINK_RTF and ratio >= MIN_SPEED_RATIO,
     }
 
 
-def _physics_frame_times(log: Path) -> tuple[float | None, float | None]:
-    """Per-frame wall time and FC-reply wait, from the physics' end-of-run line."""
-    match = re.search(r"armed: (\d+) us a frame, of which (\d+) us waiting", log.read_text())
-    return (float(match.group(1)), float(match.group(2))) if match else (None, None)
+_FRAME = re.compile(r"armed: (\d+) us a frame, of which (\d+) us waiting")
+_PHYSICS_CPU = re.compile(r"physics on a CPU (\d+) us, waiting for one (\d+) us")
+_FC_CPU = re.compile(r"FC on a CPU (\d+) us, waiting for one (\d+) us")
+
+
+def _number(pattern: re.Pattern[str], log: str, group: int) -> float | None:
+    """A number from the processes' end-of-run lines (None if absent, e.g. no schedstat)."""
+    match = pattern.search(log)
+    return float(match.group(group)) if match else None
 
 
 def format_bench(report: dict[str, Any]) -> str:
@@ -71,6 +81,9 @@ def format_bench(report: dict[str, Any]) -> str:
             f"  per control step: in-process {report['inprocess_step_us']} us; MAVLink frame "
             f"{report['mavlink_frame_us']} us, of which {report['mavlink_fc_reply_us']} us "
             "from sending the frame to the FC's reply",
+            f"  per frame on a CPU / waiting for a CPU: physics {report['physics_cpu_us']} / "
+            f"{report['physics_cpu_wait_us']} us, FC {report['fc_cpu_us']} / "
+            f"{report['fc_cpu_wait_us']} us",
             f"  {verdict} the targets: >= {report['target_mavlink_rtf']:g}x through MAVLink, "
             f">= {report['target_speed_ratio']:g} of in-process",
         ]

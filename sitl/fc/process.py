@@ -17,6 +17,7 @@ import numpy as np
 
 from firmware_model import ALLOCATORS, Vehicle, VehicleEstimate
 
+from ..cpu import SchedSample, sched_sample
 from ..geo import origin_from_fix
 from ..link import Codec, Endpoint, TcpStream, UdpLink, connect_tcp, mavlink
 from .commander import Commander
@@ -98,6 +99,8 @@ class FlightController:
         self._units: Any = None
         self._actuator = b""
         self.frames = 0
+        self._run_frames = 0  # armed frames of this run
+        self._sched_from: SchedSample | None = None
 
     def _validate(self, spec: ParamSpec, value: float) -> str | None:
         if spec.name == "CA_METHOD":
@@ -131,6 +134,7 @@ class FlightController:
             while end is None or time.monotonic() < end:
                 self._once()
         finally:
+            self._report_cpu()
             for link in self.links:
                 link.flush()
                 link.close()
@@ -173,6 +177,8 @@ class FlightController:
         self._last_frame_wall = wall
         self._last_frame_us = -1
         self._silent = False
+        self._run_frames = 0
+        self._sched_from = None
         self.status.home = None
         self.commander.simulator_connected()
         self.reporter.say(M.MAV_SEVERITY_INFO, f"Simulator connected ({self.config.sim})")
@@ -249,10 +255,26 @@ class FlightController:
         )
         self.sim.send(self._actuator)
         self.frames += 1
+        if self.commander.armed:
+            if self._sched_from is None:
+                self._sched_from = sched_sample()  # count from the first armed frame
+            self._run_frames += 1
         if self.commander.stepped and self.telemetry.control_step_due():
             step = self.telemetry.control_step()
             if step is not None:
                 self.broadcast(step)
+
+    def _report_cpu(self) -> None:
+        """Frames of the current run, with CPU and run-queue time per frame (for the bench)."""
+        now = sched_sample()
+        if now is None or self._sched_from is None or not self._run_frames:
+            return
+        used = now - self._sched_from
+        per_frame_us = 1e6 / self._run_frames
+        self._say(
+            f"{self._run_frames} frames this run; FC on a CPU {used.cpu_s * per_frame_us:.0f} us, "
+            f"waiting for one {used.runqueue_s * per_frame_us:.0f} us a frame"
+        )
 
     def _say(self, text: str) -> None:
         self.log.write(f"octo fc: {text}\n")

@@ -20,6 +20,7 @@ import numpy as np
 
 from firmware_model import Vehicle
 
+from ..cpu import SchedSample, sched_sample
 from ..geo import DEFAULT_HOME, GeoOrigin
 from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink
 from .ground import rest_on_ground, spin_down
@@ -66,6 +67,7 @@ class RunStats:
     lockstep_wait_s: float = 0.0  # since the first armed frame, like the next two
     flying_frames: int = 0
     flying_wall_s: float = 0.0
+    sched: SchedSample | None = None  # CPU and run-queue time while flying
 
 
 class PhysicsServer:
@@ -116,6 +118,7 @@ class PhysicsServer:
         stats = RunStats()
         held = True  # on the stand until the FC first arms
         flying_from: float | None = None
+        sched_from: SchedSample | None = None
         throttle = np.zeros(_ROTORS)
         wall_start = time.perf_counter()
         frame = 0
@@ -137,6 +140,7 @@ class PhysicsServer:
                 throttle = np.clip(np.array(reply.controls[:_ROTORS]), 0.0, 1.0)
                 if held and armed:
                     flying_from = time.perf_counter()
+                    sched_from = sched_sample()
                     stats.lockstep_wait_s = 0.0
                 held = held and not armed
                 if not held:
@@ -162,6 +166,9 @@ class PhysicsServer:
             stats.wall_time_s = time.perf_counter() - wall_start
             if flying_from is not None:
                 stats.flying_wall_s = time.perf_counter() - flying_from
+            now = sched_sample()
+            if sched_from is not None and now is not None:
+                stats.sched = now - sched_from
             self._report(stats)
         return stats
 
@@ -176,6 +183,11 @@ class PhysicsServer:
                 f"; armed: {stats.flying_wall_s * per_frame_us:.0f} us a frame, of which "
                 f"{stats.lockstep_wait_s * per_frame_us:.0f} us waiting for the FC's reply"
             )
+            if stats.sched is not None:
+                line += (
+                    f"; physics on a CPU {stats.sched.cpu_s * per_frame_us:.0f} us, waiting "
+                    f"for one {stats.sched.runqueue_s * per_frame_us:.0f} us a frame"
+                )
         self._say(line)
 
     def _exchange(
