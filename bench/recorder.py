@@ -51,11 +51,13 @@ def bench_live(timeout_s: float) -> dict[str, float]:
         steps = [r.data["time_usec"] for r in iter_log(log, {"/mavlink/OCTO_CONTROL_STEP"})]
         gaps = sum(1 for a, b in itertools.pairwise(steps) if b - a != steps[1] - steps[0])
         link = list(iter_log(log, {"/gcs/link"}))[-1].data
-        mavlink_count = sum(1 for r in iter_log(log) if r.topic.startswith("/mavlink/"))
+        times = [r.log_time_ns for r in iter_log(log) if r.topic.startswith("/mavlink/")]
+        span_s = (max(times) - min(times)) / 1e9
     return {
         "wall_s": round(elapsed, 2),
-        "mavlink_messages": mavlink_count,
-        "mavlink_msgs_per_s": round(mavlink_count / elapsed),
+        "mavlink_messages": len(times),
+        "recorded_span_s": round(span_s, 2),
+        "mavlink_msgs_per_s": round(len(times) / span_s),
         "control_steps": len(steps),
         "control_step_gaps": gaps,
         "link_dropped": link["dropped"],
