@@ -1,6 +1,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from firmware_model import UnitControllers
 from firmware_model.rotation import rot_y
@@ -68,3 +69,21 @@ def test_throttle_follows_the_inverse_thrust_curve(vehicle, eff):
     )
     expected = math.sqrt(8.0 / vehicle.rotor.max_thrust_n)
     np.testing.assert_allclose(motors.throttle, expected)
+
+
+def test_closed_form_tilt_error_equals_the_matrix_form_of_eq_15(vehicle, eff):
+    """½ vee(R_desᵀR_meas − R_measᵀR_des)_y with R_des = R_frame·Rodrigues (eqs. 13–15)."""
+    from firmware_model.rotation import euler_to_rot, vee
+
+    rng = np.random.default_rng(8)
+    units = UnitControllers(vehicle, eff)
+    for _ in range(200):
+        tilt = rng.uniform(-3.0, 3.0, 4)
+        f_body = _unit_forces(eff, rng.uniform(0.1, 30.0, 4), rng.uniform(-3.0, 3.0, 4))
+        R_wb = euler_to_rot(*rng.uniform(-1.0, 1.0, 3))
+        desired = units.desired_tilt(f_body, tilt)
+        for i in range(4):
+            R_frame = R_wb @ eff.joint_rot[i]
+            R_des, R_meas = R_frame @ desired[i], R_frame @ rot_y(tilt[i])
+            expected = 0.5 * vee(R_des.T @ R_meas - R_meas.T @ R_des)[1]
+            assert units._tilt_error(i, *f_body[i], tilt[i]) == pytest.approx(expected, abs=1e-12)
