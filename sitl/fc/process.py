@@ -34,6 +34,12 @@ _FLUSH_S = 0.01  # GCS output goes out in datagrams at most this old: fewer wake
 _CHORES_S = 0.002  # link checks, failsafes and wall-time streams run at most this often
 _LOCKSTEP = 1
 _ANY = Endpoint("udpin", "127.0.0.1", 0)
+_SIM_MESSAGES = (
+    M.MAVLINK_MSG_ID_HIL_SENSOR,
+    M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION,
+    M.MAVLINK_MSG_ID_OCTO_UNIT_STATE,
+    M.MAVLINK_MSG_ID_HIL_GPS,
+)
 
 
 @dataclass(frozen=True)
@@ -173,7 +179,8 @@ class FlightController:
         sock = connect_tcp(self.config.sim, timeout_s=0.2)
         if sock is None:
             return
-        self.sim = TcpStream(sock, Codec(self.config.system_id, self.config.component_id))
+        codec = Codec(self.config.system_id, self.config.component_id, fast=_SIM_MESSAGES)
+        self.sim = TcpStream(sock, codec)
         self._last_frame_wall = wall
         self._last_frame_us = -1
         self._silent = False

@@ -24,7 +24,7 @@ class MavClient:
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, _RCVBUF_BYTES)
         self.sock.bind(("127.0.0.1", 0))
         self.port: int = self.sock.getsockname()[1]
-        self.codec = Codec(system_id, component_id)
+        self.codec = Codec(system_id, component_id, fast=(M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP,))
         self.vehicle: tuple[str, int] | None = None
         self.statustext: list[str] = []
         self._backlog: deque[Any] = deque()  # parsed, not yet yielded (one datagram, many)

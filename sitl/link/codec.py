@@ -7,9 +7,12 @@ on the lockstep link. MAVLink 1 frames and damaged bytes are skipped and counted
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 from octogcs.dialect import mavlink
+
+from ._fast import fast_decoders
 
 __all__ = ["Codec", "mavlink"]
 
@@ -20,12 +23,16 @@ _SIGNED = 0x01
 
 
 class Codec:
-    """One system/component's sender and one stream's parser."""
+    """One system/component's sender and one stream's parser.
 
-    def __init__(self, system_id: int, component_id: int) -> None:
+    Messages in `fast` are decoded into plain records (see `_fast`), the rest by pymavlink.
+    """
+
+    def __init__(self, system_id: int, component_id: int, fast: Iterable[int] = ()) -> None:
         self.mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self.dropped = 0
         self._pending = b""
+        self._fast = fast_decoders(fast)
 
     def pack(self, msg: Any) -> bytes:
         """Encode one message with the next sequence number."""
@@ -57,9 +64,16 @@ class Codec:
             if size - start < length:
                 self._pending = buf[start:]
                 return msgs
+            frame = buf[start : start + length]
+            msg_id = frame[7] | frame[8] << 8 | frame[9] << 16
+            fast = self._fast.get(msg_id) if not frame[2] & _SIGNED else None
             try:
-                msgs.append(self.mav.decode(bytearray(buf[start : start + length])))
-                at = start + length
+                msg = fast(frame) if fast is not None else self.mav.decode(bytearray(frame))
             except (mavlink.MAVError, IndexError, ValueError):
+                msg = None
+            if msg is None:
                 self.dropped += 1
                 at = start + 1  # resynchronise on the next magic byte
+            else:
+                msgs.append(msg)
+                at = start + length

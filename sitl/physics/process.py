@@ -101,7 +101,10 @@ class PhysicsServer:
                     continue
                 sock, peer = self.server.accept()
                 self._say(f"FC connected from {peer[0]}:{peer[1]}: new run")
-                stats = self.run(TcpStream(sock, Codec(1, SIM_COMPONENT_ID)))
+                codec = Codec(
+                    1, SIM_COMPONENT_ID, fast=(mavlink.MAVLINK_MSG_ID_HIL_ACTUATOR_CONTROLS,)
+                )
+                stats = self.run(TcpStream(sock, codec))
                 done.append(stats)
         finally:
             self.server.close()

@@ -99,3 +99,21 @@ def test_origin_from_fix_inverts_to_global():
     assert origin.lat_deg == pytest.approx(DEFAULT_HOME.lat_deg, abs=1e-9)
     assert origin.lon_deg == pytest.approx(DEFAULT_HOME.lon_deg, abs=1e-9)
     assert origin.alt_m == pytest.approx(DEFAULT_HOME.alt_m)
+
+
+def test_fast_decoding_matches_pymavlink_and_rejects_a_bad_crc(vehicle):
+    physics = OctoPhysics(vehicle, seed=1)
+    physics.reset_hover(np.array([1.0, 2.0, -3.0]), 0.1, 0.1)
+    frame = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2).frame(physics.truth(), True)
+    sender = Codec(1, 51)
+    data = b"".join(sender.pack(m) for m in frame)
+    fast = Codec(1, 1, fast=[m.get_msgId() for m in frame])
+    slow = Codec(1, 1)
+    for quick, reference in zip(fast.parse(data), slow.parse(data), strict=True):
+        assert quick.get_type() == reference.get_type()
+        assert quick.get_srcComponent() == 51
+        for name in reference.get_fieldnames():
+            assert getattr(quick, name) == getattr(reference, name), name
+    damaged = bytearray(data)
+    damaged[20] ^= 0x01
+    assert len(fast.parse(bytes(damaged))) == len(frame) - 1 and fast.dropped >= 1
