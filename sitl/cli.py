@@ -307,7 +307,7 @@ def _cmd_sim(args: argparse.Namespace) -> int:
             f"octo sim: physics on tcp 127.0.0.1:{processes.sim_port}, FC system 1 "
             f"streaming to {streams}{listens}.\n"
             f"  QGroundControl: UDP 14550 (its default).  MAVProxy: mavproxy.py "
-            f"--master=udpin:127.0.0.1:14550.  MAVSDK: System().connect('udp://:14540')\n"
+            f"--master=udpin:127.0.0.1:14550.  MAVSDK: udpin://127.0.0.1:14540\n"
             f"  Ctrl-C stops both.",
             flush=True,
         )
