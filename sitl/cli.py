@@ -16,6 +16,7 @@ from firmware_model import ALLOCATORS, VehicleFileError, load_vehicle
 
 from . import inprocess
 from .bench_sitl import bench_sitl, format_bench
+from .cli_offline import add_bench_alloc, add_train_nn
 from .fc import FcConfig, FlightController
 from .fc.params import ALLOCATOR_IDS, default_allocator
 from .launcher import SitlProcesses
@@ -207,6 +208,8 @@ def _parser() -> argparse.ArgumentParser:
         "--allocator", default="fd", choices=sorted(ALLOCATORS), help="allocator (default fd)"
     )
     bench_sitl.set_defaults(handler=_cmd_bench_sitl)
+    add_bench_alloc(bench_sub)
+    add_train_nn(sub)
     return parser
 
 

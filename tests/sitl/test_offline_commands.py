@@ -1,0 +1,60 @@
+"""`octo bench alloc` and `octo train-nn` through the real CLI (structure, not speed)."""
+
+from __future__ import annotations
+
+import json
+
+from .octo_cli import octo
+
+
+def test_bench_alloc_reports_every_allocator_against_fd_and_mmx():
+    done = octo("bench", "alloc", "--rounds", "1", "--json")
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    rows = result["allocators"]
+    assert set(rows) >= {"fd", "ns", "mm", "mmx", "mn"}
+    assert result["wrenches"] > 5000
+    assert rows["fd"]["ratio_to_fd"] == 1.0
+    assert rows["mmx"]["peak_vs_mmx_mean"] == 1.0
+    assert rows["fd"]["peak_vs_mmx_mean"] > 1.0
+    for row in rows.values():
+        assert 0 < row["p50_us"] <= row["p99_us"]
+        assert row["peak_vs_mmx_worst"] >= row["peak_vs_mmx_mean"] >= 1.0 - 1e-9
+
+
+def test_train_nn_writes_weights_report_and_dataset(tmp_path):
+    out = tmp_path / "mn"
+    done = octo(
+        "train-nn",
+        "--flights",
+        "2",
+        "--envelope",
+        "300",
+        "--epochs",
+        "5",
+        "--jobs",
+        "2",
+        "--out",
+        str(out),
+    )
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    assert report["training"]["best_epoch"] >= 1
+    assert report["held_out_flights"]["samples"] > 0
+    weights = json.loads((out / "mn_weights.json").read_text())
+    assert weights["format"] == "octogcs-mn-1" and weights["metadata"]["flights"] == 2
+    assert (out / "validation.json").exists() and (out / "dataset.npz").exists()
+
+
+def test_train_nn_refuses_bad_requests_in_one_line(tmp_path):
+    other = tmp_path / "other.toml"
+    from firmware_model import default_vehicle_path
+
+    other.write_text(default_vehicle_path().read_text())
+    for args, message in (
+        (["--flights", "0"], "must be a whole number"),
+        (["--default", "--vehicle", str(other)], "shipped vehicle"),
+    ):
+        done = octo("train-nn", *args)
+        assert done.returncode == 2 and message in done.stderr
+        assert "Traceback" not in done.stderr
