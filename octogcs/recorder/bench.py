@@ -44,7 +44,11 @@ def sample_stream() -> list[Any]:
         if step % 12 == 0:
             ms = int(t * 1000)
             out.append(mavlink.MAVLink_attitude_message(ms, 0.01, t, 0.0, 0, 0, 0))
-            out.append(mavlink.MAVLink_attitude_quaternion_message(ms, *q, 0, 0, 0, [0.0] * 4))
+            out.append(
+                mavlink.MAVLink_attitude_quaternion_message(
+                    ms, q[0], q[1], q[2], q[3], 0, 0, 0, [0.0] * 4
+                )
+            )
         if step % 25 == 0:
             ms = int(t * 1000)
             out.append(mavlink.MAVLink_local_position_ned_message(ms, 0, 0, -2, 0, 0, 0))

@@ -3,17 +3,13 @@
 from __future__ import annotations
 
 from ..dialect import mavlink
-from ..vehicle import custom_mode_of
+from ..vehicle import custom_mode_of, enum_members
 from .commands import CommandOutcome, CommandService
 from .params import ParamService
 
 __all__ = ["ALLOCATORS", "FORCE_DISARM", "VehicleActions"]
 
-ALLOCATORS = tuple(
-    entry.name.removeprefix("OCTO_ALLOCATOR_")
-    for _value, entry in sorted(mavlink.enums["OCTO_ALLOCATOR"].items())
-    if not entry.name.endswith("_ENUM_END")
-)
+ALLOCATORS = tuple(enum_members("OCTO_ALLOCATOR").values())
 """OCTO_ALLOCATOR names in value order (the FC parameter CA_METHOD), from the dialect."""
 FORCE_DISARM = 21196.0
 """COMPONENT_ARM_DISARM param2 that disarms in flight (PX4's magic number)."""

@@ -9,7 +9,7 @@ from typing import Any
 
 from ..dialect import mavlink
 from ..link import Link, LinkError
-from ..vehicle import VehicleModel
+from ..vehicle import MAV_RESULT_CANCELLED, VehicleModel, enum_label
 from .events import EventBus
 
 __all__ = ["CommandError", "CommandOutcome", "CommandService", "command_name", "result_name"]
@@ -21,17 +21,13 @@ _REASON_WAIT_S = 0.5
 
 
 def command_name(command: int) -> str:
-    """`NAV_TAKEOFF` for 22 (the MAV_CMD entry without its prefix)."""
-    entry = mavlink.enums["MAV_CMD"].get(command)
-    return entry.name.removeprefix("MAV_CMD_") if entry is not None else f"command {command}"
+    """`NAV_TAKEOFF` for 22."""
+    return enum_label("MAV_CMD", command)
 
 
 def result_name(result: int) -> str:
     """`DENIED` for 2."""
-    entry = mavlink.enums["MAV_RESULT"].get(result)
-    if entry is None or entry.name.endswith("ENUM_END"):
-        return "CANCELLED" if result == 6 else f"result {result}"
-    return entry.name.removeprefix("MAV_RESULT_")
+    return "CANCELLED" if result == MAV_RESULT_CANCELLED else enum_label("MAV_RESULT", result)
 
 
 class CommandError(RuntimeError):
@@ -80,7 +76,7 @@ class CommandService:
 
         def wanted(msg: Any) -> bool:
             msg_id = msg.get_msgId()
-            return (msg_id == _ACK and msg.command == command) or msg_id == _STATUSTEXT
+            return bool((msg_id == _ACK and msg.command == command) or msg_id == _STATUSTEXT)
 
         with self.link.collect(wanted) as inbox:
             ack, texts, attempts = self._exchange(command, values, inbox)

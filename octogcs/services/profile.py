@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from ..dialect import mavlink
-from ..vehicle import MAV_RESULT_CANCELLED, PROFILE_COMMAND
+from ..vehicle import PROFILE_COMMAND, enum_label
 from .actions import VehicleActions
 from .commands import CommandError, result_name
 from .events import EventBus
@@ -153,7 +153,7 @@ class ProfileCommander:
     def _fly(self, spec: ProfileSpec, deadline: float, arm_after: bool) -> None:
         def wanted(msg: Any) -> bool:
             msg_id = msg.get_msgId()
-            return msg_id == _STEP or (msg_id == _ACK and msg.command == PROFILE_COMMAND)
+            return bool(msg_id == _STEP or (msg_id == _ACK and msg.command == PROFILE_COMMAND))
 
         with self.link.collect(wanted) as inbox:
             self.actions.commands.send(PROFILE_COMMAND, *spec.command_params())
@@ -191,7 +191,7 @@ class ProfileCommander:
                     self.events.emit("profile", "progress", progress_pct=msg.progress)
                     self.say(f"profile {msg.progress}%")
                 continue
-            result = "CANCELLED" if msg.result == MAV_RESULT_CANCELLED else result_name(msg.result)
+            result = result_name(msg.result)
             self.events.emit("profile", "end", result=result)
             if msg.result != mavlink.MAV_RESULT_ACCEPTED:
                 log = self.model.snapshot().log
@@ -216,5 +216,4 @@ class ProfileCommander:
 
 
 def _phase_name(phase: int) -> str:
-    entry = mavlink.enums["OCTO_PROFILE_PHASE"].get(phase)
-    return entry.name.removeprefix("OCTO_PROFILE_").lower() if entry is not None else str(phase)
+    return enum_label("OCTO_PROFILE_PHASE", phase, "OCTO_PROFILE_").lower()

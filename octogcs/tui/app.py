@@ -72,7 +72,7 @@ class OctoGcsApp(App[int]):
         """Start recording if asked, then redraw at 10 Hz."""
         # Held, not queried: a modal or the parameter screen may be on top while we redraw.
         self._panels = {panel.id: panel for panel in self.query(Static) if panel.id}
-        self._log = self.query_one(RichLog)
+        self._log_pane = self.query_one(RichLog)
         if self.record_path is not None:
             self._start_recording(self.record_path)
         self.set_interval(_REFRESH_S, self.refresh_view)
@@ -100,7 +100,7 @@ class OctoGcsApp(App[int]):
         self._put("units", render.render_units(snap))
         for line in snap.log:
             if line.time_s > self._log_seen_s:
-                self._log.write(render.render_log_line(line))
+                self._log_pane.write(render.render_log_line(line))
                 self._log_seen_s = line.time_s
         if link.up and not self._params_requested:
             self._params_requested = True
@@ -108,7 +108,7 @@ class OctoGcsApp(App[int]):
 
     def note(self, text: str, error: bool = False) -> None:
         """A ground-station line in the log pane (and a toast for errors)."""
-        self._log.write(Text(f"» {text}", style="bold red" if error else "green"))
+        self._log_pane.write(Text(f"» {text}", style="bold red" if error else "green"))
         if error:
             self.notify(text, severity="error", timeout=6)
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from ..dialect import mavlink
 from ._rotation import quat_to_euler, wrap_pi
+from .enums import enum_label
 from .modes import mode_name
 from .params import ParamEncoding, ParamValue, decode_param
 from .state import (
@@ -42,11 +43,6 @@ _RESULTS = {
     mavlink.MAV_RESULT_DENIED: "denied",
     MAV_RESULT_CANCELLED: "cancelled",
 }
-
-
-def _enum_short(enum_name: str, value: int, prefix: str) -> str:
-    entry = mavlink.enums.get(enum_name, {}).get(value)
-    return entry.name.removeprefix(prefix) if entry is not None else str(value)
 
 
 class VehicleModel:
@@ -145,7 +141,7 @@ class VehicleModel:
             system_id=msg.get_srcSystem(),
             mode=mode_name(msg.custom_mode),
             armed=bool(msg.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED),
-            system_status=_enum_short("MAV_STATE", msg.system_status, "MAV_STATE_"),
+            system_status=enum_label("MAV_STATE", msg.system_status),
             autopilot=msg.autopilot,
         )
 
@@ -157,7 +153,7 @@ class VehicleModel:
         self.status = replace(self.status, prearm_ok=ok if known else None, battery_v=volts)
 
     def _extended_sys_state(self, msg: Any) -> None:
-        landed = _enum_short("MAV_LANDED_STATE", msg.landed_state, "MAV_LANDED_STATE_")
+        landed = enum_label("MAV_LANDED_STATE", msg.landed_state)
         self.status = replace(self.status, landed=landed)
 
     def _attitude(self, msg: Any) -> None:
@@ -207,7 +203,7 @@ class VehicleModel:
         phase = msg.profile_phase
         self.allocation = replace(
             self.allocation,
-            allocator=_enum_short("OCTO_ALLOCATOR", msg.allocator, "OCTO_ALLOCATOR_"),
+            allocator=enum_label("OCTO_ALLOCATOR", msg.allocator),
             alloc_time_us=msg.alloc_time,
             motor_thrust_n=tuple(msg.motor_thrust),
             motor_saturated=saturated,
@@ -216,7 +212,7 @@ class VehicleModel:
             flags=msg.flags,
             profile_phase=None
             if phase == mavlink.OCTO_PROFILE_NONE
-            else _enum_short("OCTO_PROFILE_PHASE", phase, "OCTO_PROFILE_"),
+            else enum_label("OCTO_PROFILE_PHASE", phase, "OCTO_PROFILE_"),
         )
 
     def _statustext(self, msg: Any) -> None:
@@ -236,5 +232,5 @@ class VehicleModel:
         self.params[msg.param_id] = ParamValue(msg.param_id, value, msg.param_type, msg.param_index)
         self.param_count = msg.param_count
         if msg.param_id == "CA_METHOD":
-            name = _enum_short("OCTO_ALLOCATOR", int(value), "OCTO_ALLOCATOR_")
+            name = enum_label("OCTO_ALLOCATOR", int(value))
             self.allocation = replace(self.allocation, allocator=name)
