@@ -93,3 +93,32 @@ def test_headless_profile_refused_exits_nonzero_with_reason(
     assert result.returncode == 1
     last = result.stderr.strip().splitlines()[-1]
     assert last.startswith("octogcs: error: ") and "not today" in last
+
+
+def test_tui_with_a_bad_url_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert "cannot open" in _one_line_error(capsys, ["--connect", "nonsense"], 1)
+
+
+def test_record_finishes_the_file_on_sigterm(
+    vehicle: FakeVehicle, gcs_port: int, tmp_path: Path
+) -> None:
+    import signal
+
+    from mcap.reader import make_reader
+
+    path = tmp_path / "term.mcap"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "octogcs", "record", str(path)]
+        + ["--connect", f"udpin:127.0.0.1:{gcs_port}", "--timeout", "10"],
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stderr is not None
+    assert "recording to" in proc.stderr.readline()
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=10) == 0
+    assert "wrote" in proc.stderr.read()
+    with path.open("rb") as stream:
+        summary = make_reader(stream).get_summary()
+    assert summary is not None and summary.statistics is not None
+    assert summary.statistics.message_count > 10

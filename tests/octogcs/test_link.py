@@ -63,3 +63,18 @@ def test_link_without_vehicle_is_waiting_then_unknown_url_fails(gcs_port: int) -
     with Link(f"udpin:127.0.0.1:{gcs_port}") as link:
         assert not link.wait_vehicle(0.3)
         assert link.stats().state is LinkState.WAITING
+
+
+def test_link_reports_lost_then_connected_again(gcs_port: int) -> None:
+    first = FakeVehicle(gcs_port).start()
+    with Link(f"udpin:127.0.0.1:{gcs_port}", heartbeat_timeout_s=0.6) as link:
+        assert link.wait_vehicle(5.0)
+        first.stop()
+        time.sleep(1.0)
+        assert link.stats().state is LinkState.LOST
+        second = FakeVehicle(gcs_port).start()
+        try:
+            time.sleep(0.5)
+            assert link.stats().state is LinkState.CONNECTED
+        finally:
+            second.stop()
