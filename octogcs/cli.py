@@ -11,7 +11,7 @@ from pathlib import Path
 from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, LinkError
 from .services import PRESETS, CommandError, ParamError, ProfileError
 from .services.actions import ALLOCATORS
-from .services.profile import AXES
+from .services.profile import AXES, PRESET_MOTOR_CAP_KGF
 from .session import DEFAULT_URL, GcsSession
 
 __all__ = ["main"]
@@ -78,6 +78,12 @@ def _parser() -> argparse.ArgumentParser:
     profile.add_argument("--ramp-down", type=_finite, metavar="S")
     profile.add_argument(
         "--allocator", type=str.upper, choices=ALLOCATORS, help="set CA_METHOD first"
+    )
+    profile.add_argument(
+        "--motor-cap",
+        type=_positive,
+        metavar="KGF",
+        help="set MOT_CAP_KGF first (with --preset: the scenario's, 1.7 or 1.4 kgf)",
     )
     profile.add_argument("--record", type=Path, metavar="FILE.mcap")
     profile.add_argument(
@@ -163,6 +169,9 @@ def _run_headless(args: argparse.Namespace, session: GcsSession, command_line: l
             args.start_delay,
         )
         hold = None if args.offboard is None else headless.parse_ned(args.offboard)
+        cap = args.motor_cap
+        if cap is None and args.preset is not None:
+            cap = PRESET_MOTOR_CAP_KGF[args.preset]
         headless.run_profile(
             session,
             spec,
@@ -173,6 +182,7 @@ def _run_headless(args: argparse.Namespace, session: GcsSession, command_line: l
             timeout_s=args.timeout,
             command_line=command_line,
             offboard_hold_ned_m=hold,
+            motor_cap_kgf=cap,
         )
     elif args.command == "record":
         headless.run_record(session, args.file, args.duration, args.timeout, command_line)

@@ -60,6 +60,7 @@ def run_profile(
     timeout_s: float = 120.0,
     command_line: list[str] | None = None,
     offboard_hold_ned_m: tuple[float, float, float] | None = None,
+    motor_cap_kgf: float | None = None,
 ) -> None:
     """Fly one profile end to end on an open session (raises ProfileError with the reason)."""
     if record is not None:
@@ -74,6 +75,7 @@ def run_profile(
         settle_s=settle_s,
         timeout_s=timeout_s,
         offboard_hold_ned_m=offboard_hold_ned_m,
+        motor_cap_kgf=motor_cap_kgf,
     )
 
 

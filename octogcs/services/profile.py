@@ -17,7 +17,14 @@ from .events import EventBus
 from .params import ParamError
 from .setpoints import PositionStreamer
 
-__all__ = ["AXES", "PRESETS", "ProfileCommander", "ProfileError", "ProfileSpec"]
+__all__ = [
+    "AXES",
+    "PRESETS",
+    "PRESET_MOTOR_CAP_KGF",
+    "ProfileCommander",
+    "ProfileError",
+    "ProfileSpec",
+]
 
 AXES = ("roll", "pitch", "yaw")
 _ACK = mavlink.MAVLINK_MSG_ID_COMMAND_ACK
@@ -75,6 +82,8 @@ PRESETS: dict[str, ProfileSpec] = {
     "roll35": ProfileSpec("roll", 35.0, 5.0, 10.0, 5.0),
 }
 """The paper's two scenarios (§6.1 simulation, §6.2 flight test)."""
+PRESET_MOTOR_CAP_KGF: dict[str, float] = {"pitch45": 1.7, "roll35": 1.4}
+"""The per-motor cap each scenario flies with (MOT_CAP_KGF): 1.7 kgf, and 1.4 kgf for roll35."""
 
 Progress = Callable[[str], None]
 
@@ -100,6 +109,7 @@ class ProfileCommander:
         settle_s: float = 0.0,
         timeout_s: float = 120.0,
         offboard_hold_ned_m: tuple[float, float, float] | None = None,
+        motor_cap_kgf: float | None = None,
     ) -> None:
         """Wait, set the allocator, get airborne, fly `spec`, settle, then land or hold.
 
@@ -115,6 +125,9 @@ class ProfileCommander:
             if allocator is not None:
                 self.actions.set_allocator(allocator)
                 self.say(f"allocator {allocator.upper()}")
+            if motor_cap_kgf is not None:
+                self.actions.params.set("MOT_CAP_KGF", motor_cap_kgf)
+                self.say(f"motor cap {motor_cap_kgf:g} kgf")
             if offboard_hold_ned_m is None:
                 self._airborne(deadline)
                 self._fly(spec, deadline, arm_after=False)

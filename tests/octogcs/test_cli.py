@@ -82,7 +82,7 @@ def test_headless_profile_exits_zero_and_records(
 def test_headless_profile_refused_exits_nonzero_with_reason(
     vehicle: FakeVehicle, gcs_port: int
 ) -> None:
-    vehicle.refuse_profile = "not today"
+    vehicle.refuse_profile = "not today"  # after the preset's 1.4 kgf cap was set
     result = subprocess.run(
         [sys.executable, "-m", "octogcs", "profile", "--preset", "roll35"]
         + ["--connect", f"udpin:127.0.0.1:{gcs_port}", "--timeout", "20"],
@@ -93,6 +93,8 @@ def test_headless_profile_refused_exits_nonzero_with_reason(
     assert result.returncode == 1
     last = result.stderr.strip().splitlines()[-1]
     assert last.startswith("octogcs: error: ") and "not today" in last
+    assert "motor cap 1.4 kgf" in result.stderr
+    assert vehicle.params[1].value == pytest.approx(1.4)
 
 
 def test_tui_with_a_bad_url_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
