@@ -108,6 +108,25 @@ class OctoPhysics:
         throttle: Vec = self.state[_OM] / self.max_speed_rps
         return throttle
 
+    def spin_down(self) -> None:
+        """Stop the rotors (a vehicle sitting disarmed)."""
+        self.state[_OM] = 0.0
+
+    def rest_on_ground(self, ground_z_m: float = 0.0) -> bool:
+        """Contact with flat ground: at or below it while not climbing, the body stops there,
+        level at its heading. True while in contact (the simplest contact that lets a vehicle
+        sit, take off and land)."""
+        state = self.state
+        if state[_P][2] < ground_z_m or state[_V][2] < 0.0:
+            return False
+        w, x, y, z = state[_Q]
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        state[2] = ground_z_m
+        state[_V] = 0.0
+        state[_W] = 0.0
+        state[_Q] = np.array([math.cos(yaw / 2.0), 0.0, 0.0, math.sin(yaw / 2.0)])
+        return True
+
     def step(self, throttle: Vec) -> None:
         """Advance one physics period with the throttles held (zero-order hold)."""
         u = [min(1.0, max(0.0, v)) if v == v else 0.0 for v in np.asarray(throttle).tolist()]

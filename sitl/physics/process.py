@@ -23,7 +23,6 @@ from firmware_model import Vehicle
 from ..cpu import SchedSample, sched_sample
 from ..geo import DEFAULT_HOME, GeoOrigin
 from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink
-from .ground import rest_on_ground, spin_down
 from .model import OctoPhysics
 from .sensors import SensorModel
 
@@ -116,7 +115,7 @@ class PhysicsServer:
         physics = OctoPhysics(cfg.vehicle, cfg.seed)
         physics.reset_hover(np.array(cfg.start_pos_ned_m), cfg.pos_sigma_m, cfg.att_sigma_rad)
         if not cfg.airborne:
-            spin_down(physics)
+            physics.spin_down()
         sensors = SensorModel(cfg.home, cfg.vehicle.body.gravity_mps2)
         stats = RunStats()
         held = True  # on the stand until the FC first arms
@@ -153,7 +152,7 @@ class PhysicsServer:
                         physics.time_s += physics.dt_s
                         continue
                     physics.step(throttle if armed else np.zeros(_ROTORS))
-                    rest_on_ground(physics)
+                    physics.rest_on_ground()
                 frame += 1
                 stats.frames = frame
                 if math.isfinite(cfg.speed):
