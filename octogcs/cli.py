@@ -1,4 +1,4 @@
-"""`octogcs`: the TUI by default; headless `profile`, `record`, `params` and `recover`."""
+"""`octogcs`: the TUI by default; headless `profile`, `record`, `params`, `analyze`, `recover`."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from .analysis.report import FORMATS
 from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, LinkError
 from .services import PRESETS, CommandError, ParamError, ProfileError
 from .services.actions import ALLOCATORS
@@ -122,6 +123,11 @@ def _parser() -> argparse.ArgumentParser:
             action.add_argument(operand)
         _link_options(action, timeout=30.0)
 
+    analyze = sub.add_parser("analyze", help="the paper's tables for recorded flights")
+    analyze.add_argument("logs", nargs="+", metavar="LOG.mcap")
+    analyze.add_argument("--format", choices=FORMATS, default="table")
+    analyze.add_argument("--plot", metavar="DIR", help="write PNG figures (needs matplotlib)")
+
     fix = sub.add_parser("recover", help="rewrite an unfinished MCAP file into a valid one")
     fix.add_argument("source", type=Path, metavar="BROKEN.mcap")
     fix.add_argument("-o", "--output", type=Path, required=True, metavar="FIXED.mcap")
@@ -135,6 +141,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     command_line = ["octogcs", *(sys.argv[1:] if argv is None else argv)]
     try:
+        if args.command == "analyze":
+            from .analysis.command import analyze
+
+            return analyze(args.logs, args.format, args.plot)
         if args.command == "recover":
             from .headless import run_recover
 

@@ -124,3 +124,8 @@ def test_record_finishes_the_file_on_sigterm(
         summary = make_reader(stream).get_summary()
     assert summary is not None and summary.statistics is not None
     assert summary.statistics.message_count > 10
+
+
+def test_analyze_is_wired_into_the_cli(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["analyze", "missing.mcap"]) == 1
+    assert "missing.mcap" in capsys.readouterr().err
