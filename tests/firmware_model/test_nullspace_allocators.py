@@ -114,3 +114,51 @@ def test_degenerate_and_hostile_inputs_never_give_nan(vehicle, eff, name):
         result = _settle(allocator, vehicle, u_d, seconds=0.1)
         assert np.all(np.isfinite(result.F)) and np.all(np.isfinite(result.tilt_rad))
     assert result.flags != AllocationFlags.NONE or name == "mmx"
+
+
+@pytest.mark.parametrize("name", ["fd", "ns", "mm", "mmdt", "mmx", "mn"])
+def test_hostile_wrench_sequences_never_raise_or_give_nan(vehicle, eff, name):
+    """Zero, tiny, huge and random wrenches with random states, in one long sequence (a
+    degenerate LP here once raised 'Singular matrix' in flight)."""
+    allocator = make_allocator(name, eff, vehicle)
+    mg = vehicle.body.mass_kg * vehicle.body.gravity_mps2
+    stream = np.random.default_rng(0)
+    for k in range(3000):
+        mode = k % 5
+        u_d = [
+            np.zeros(6),
+            np.array([0, 0, -mg * stream.uniform(0, 3), 0, 0, 0]),
+            stream.normal(0, 300, 6),
+            np.array([0, 0, stream.uniform(-1, 1) * 1e-3, 0, 0, 0]),
+            np.array(
+                [*stream.normal(0, 50, 2), stream.uniform(-200, 50), *stream.normal(0, 20, 3)]
+            ),
+        ][mode]
+        inp = AllocationInput(
+            0.02 * k,
+            stream.uniform(-4, 4, 4),
+            np.abs(stream.normal(0, 20, 4)) * stream.integers(0, 2),
+            2 * vehicle.motor_limit_n,
+        )
+        result = allocator.allocate(u_d, inp)
+        assert np.all(np.isfinite(result.F)) and np.all(np.isfinite(result.tilt_rad))
+
+
+def test_lp_solver_survives_degenerate_problems():
+    """Integer-valued constraint rows with many ties at the start used to make it cycle."""
+    stream = np.random.default_rng(1)
+    for k in range(600):
+        n, m = 4, int(stream.integers(6, 20))
+        A = stream.standard_normal((m, n))
+        if k % 2:
+            A = np.round(A)
+        A = np.vstack([A, np.eye(n), -np.eye(n)])
+        x0 = stream.standard_normal(n)
+        b = A @ x0 + np.abs(stream.standard_normal(len(A))) * (stream.random(len(A)) < 0.5)
+        b[-2 * n :] = np.abs(b[-2 * n :]) + 5
+        c = stream.standard_normal(n)
+        result = solve_lp(c, A, b, x0)
+        reference = linprog(c, A_ub=A, b_ub=b, bounds=[(None, None)] * n, method="highs")
+        assert result.optimal
+        assert c @ result.x == pytest.approx(reference.fun, abs=1e-7)
+        assert np.all(A @ result.x <= b + 1e-6)
