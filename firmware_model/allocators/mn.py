@@ -1,9 +1,9 @@
 """Neural-network min–max (MN, §5.2): a 6-20-10-2 tanh MLP maps u_d to Z*, with a guard.
 
 Because W N_W = 0, any Z meets the wrench; a wrong Z can only unbalance the units or push one
-past its limit. So the output is checked: an input outside the training envelope, a unit over
-its limit, or a peak thrust over 1 % above FD's own sends the call to the exact min–max (MMX),
-counted.
+past its limit. So the output is checked: weights trained for another vehicle file, an input
+outside the training envelope, a unit over its limit, or a peak thrust over 1 % above FD's own
+sends the call to the exact min–max (MMX), counted.
 """
 
 from __future__ import annotations
@@ -116,7 +116,8 @@ class NeuralMinMax(Allocator):
     def _solve(self, u_d: Vec, inp: AllocationInput) -> tuple[Vec, Vec, AllocationFlags]:
         self.calls += 1
         x = self.net.normalise(u_d)
-        if self.net.inside(x):
+        # Weights trained for another vehicle file know nothing of this one: MMX answers.
+        if self.matches_vehicle and self.net.inside(x):
             p = self.eff.W_pinv @ u_d
             Z = self.net.predict(x)
             F = p + self.eff.N_W @ Z

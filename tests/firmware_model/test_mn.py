@@ -68,3 +68,11 @@ def test_weights_from_elsewhere_are_refused_with_a_reason():
         MlpWeights.from_dict({"format": "keras"})
     with pytest.raises(ValueError, match="activation"):
         MlpWeights.from_dict(WEIGHTS | {"activation": "relu"})
+
+
+def test_weights_for_another_vehicle_are_never_trusted(vehicle, eff):
+    other = dataclasses.replace(vehicle, sha256="0" * 64)
+    mn = NeuralMinMax(eff, other)
+    assert not mn.matches_vehicle
+    result = mn.allocate(_still(vehicle, 0, 30), _input(vehicle))
+    assert result.flags & AllocationFlags.FALLBACK and mn.fallbacks == 1
