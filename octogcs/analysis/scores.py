@@ -44,9 +44,14 @@ class LogScores:
 
 
 def score_log(series: FlightSeries) -> LogScores:
-    """Errors over the profile (ramp up, hold, ramp down), or the whole log without one."""
+    """Errors over the profile (ramp up, hold, ramp down), or the whole log without one.
+
+    "Diverged" is `octo scenario`'s definition — position error over 1 m or a total attitude
+    error over 30° — from the profile's start to the end of the log (the settling included).
+    """
     in_profile = np.isin(series.profile_phase, PROFILE_PHASES)
     window = in_profile if in_profile.any() else np.ones_like(in_profile)
+    since_start = np.cumsum(in_profile) > 0 if in_profile.any() else np.ones_like(in_profile)
     hold = series.profile_phase == HOLD_PHASE
     dt = float(np.median(np.diff(series.time_s))) if len(series.time_s) > 1 else 0.0
     pos_err = (series.pos_ned_m - series.pos_sp_ned_m)[window]
@@ -56,9 +61,10 @@ def score_log(series: FlightSeries) -> LogScores:
     if hold.any():
         held = unit[hold]
         balance = round(float(np.mean(held.max(axis=1) / held.mean(axis=1))), 4)
+    all_pos_err = (series.pos_ned_m - series.pos_sp_ned_m)[since_start]
     diverged = bool(
-        np.any(np.linalg.norm(pos_err, axis=1) > _DIVERGED_POS_M)
-        or np.any(np.abs(att_err) > _DIVERGED_ATT_DEG)
+        np.any(np.linalg.norm(all_pos_err, axis=1) > _DIVERGED_POS_M)
+        or np.any(series.att_error_angle_deg[since_start] > _DIVERGED_ATT_DEG)
     )
     return LogScores(
         file=series.file,

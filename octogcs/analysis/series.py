@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,6 +38,7 @@ class FlightSeries:
     time_s: Array  # control step times
     att_rpy_rad: Array  # n×3
     att_sp_rpy_rad: Array  # n×3
+    att_error_angle_deg: Array  # angle of the rotation from setpoint to attitude
     pos_ned_m: Array  # n×3
     pos_sp_ned_m: Array  # n×3
     motor_thrust_n: Array  # n×8
@@ -81,6 +83,7 @@ def load_series(path: Path | str) -> FlightSeries:
         time_s=time_s,
         att_rpy_rad=np.array([quat_to_euler(s["q"]) for s in steps]),
         att_sp_rpy_rad=np.array([quat_to_euler(s["q_sp"]) for s in steps]),
+        att_error_angle_deg=np.array([_angle_between_deg(s["q"], s["q_sp"]) for s in steps]),
         pos_ned_m=rows("pos_ned"),
         pos_sp_ned_m=rows("pos_sp_ned"),
         motor_thrust_n=rows("motor_thrust"),
@@ -93,6 +96,13 @@ def load_series(path: Path | str) -> FlightSeries:
         dropped_messages=dropped,
         events=events,
     )
+
+
+def _angle_between_deg(q: list[float], q_sp: list[float]) -> float:
+    """Rotation angle between two attitudes (|⟨q, q_sp⟩| = cos(angle / 2))."""
+    dot = abs(sum(a * b for a, b in zip(q, q_sp, strict=True)))
+    dot /= math.sqrt(sum(a * a for a in q) * sum(b * b for b in q_sp)) or 1.0
+    return math.degrees(2.0 * math.acos(min(1.0, dot)))
 
 
 def _scenario_name(events: list[dict[str, Any]]) -> str:
