@@ -17,7 +17,7 @@ from .flight_core import FlightCore, FlightOutput
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
 from .unit_controller import MotorCommands, UnitControllers
-from .vehicle import KGF_N, Vehicle, VehicleFileError, default_vehicle_path, load_vehicle
+from .vehicle import KGF_N, Vehicle, VehicleFileError, default_vehicle_path, parse_vehicle
 
 __all__ = [
     "ALLOCATORS",
@@ -42,7 +42,7 @@ __all__ = [
     "VehicleFileError",
     "WrenchCommand",
     "default_vehicle_path",
-    "load_vehicle",
     "make_allocator",
+    "parse_vehicle",
     "unit_thrust_and_tilt",
 ]

@@ -26,7 +26,7 @@ __all__ = [
     "Vehicle",
     "VehicleFileError",
     "default_vehicle_path",
-    "load_vehicle",
+    "parse_vehicle",
 ]
 
 KGF_N = 9.80665
@@ -218,13 +218,9 @@ def default_vehicle_path() -> Path:
     return Path(__file__).with_name("vehicles") / "default.toml"
 
 
-def load_vehicle(path: str | Path | None = None) -> Vehicle:
-    """Read and validate a vehicle file (the shipped default when path is None)."""
-    file = Path(path) if path is not None else default_vehicle_path()
-    try:
-        raw = file.read_bytes()
-    except OSError as exc:
-        raise VehicleFileError(f"cannot read vehicle file {file}: {exc.strerror}") from exc
+def parse_vehicle(raw: bytes, source: str) -> Vehicle:
+    """Validate the bytes of a vehicle file; `source` names it in errors (reading is sitl's)."""
+    file = Path(source)
     try:
         table = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

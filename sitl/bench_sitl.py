@@ -7,11 +7,10 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from firmware_model import load_vehicle
-
 from . import inprocess
 from .mavlink_run import run_mavlink
 from .scenarios import get_scenario
+from .vehicle_file import load_vehicle
 
 __all__ = ["MIN_MAVLINK_RTF", "MIN_SPEED_RATIO", "bench_sitl", "format_bench"]
 

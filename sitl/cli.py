@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
-from firmware_model import ALLOCATORS, VehicleFileError, load_vehicle
+from firmware_model import ALLOCATORS, VehicleFileError
 
 from . import inprocess
 from .bench_sitl import bench_sitl, format_bench
@@ -25,6 +25,7 @@ from .live import LiveView
 from .mavlink_run import run_mavlink
 from .physics.process import PhysicsConfig, PhysicsServer
 from .scenarios import SCENARIOS, Scenario, get_scenario
+from .vehicle_file import load_vehicle
 
 __all__ = ["DEFAULT_GCS_OUT", "DEFAULT_SIM_PORT", "main"]
 

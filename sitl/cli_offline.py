@@ -8,10 +8,11 @@ import os
 from pathlib import Path
 from typing import Any
 
-from firmware_model import default_vehicle_path, load_vehicle
+from firmware_model import default_vehicle_path
 
 from .bench_alloc import bench_alloc, format_alloc_table, record
 from .nn.dataset import TARGETS
+from .vehicle_file import load_vehicle
 
 __all__ = ["add_bench_alloc", "add_train_nn"]
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from firmware_model import Effectiveness, Vehicle, load_vehicle
+from firmware_model import Effectiveness, Vehicle
+from sitl.vehicle_file import load_vehicle
 
 
 @pytest.fixture(scope="session")

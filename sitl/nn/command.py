@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import load_vehicle
 from firmware_model.allocators.mn import MlpWeights
 
+from ..vehicle_file import load_vehicle
 from .dataset import Dataset, generate, print_progress
 from .report import evaluate, outside_box_wrenches
 from .train import train

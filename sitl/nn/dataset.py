@@ -18,13 +18,13 @@ from firmware_model import (
     Effectiveness,
     TrapezoidProfile,
     Vehicle,
-    load_vehicle,
     make_allocator,
 )
 from firmware_model.rotation import Vec, euler_to_rot
 
 from .. import inprocess
 from ..scenarios import get_scenario
+from ..vehicle_file import load_vehicle
 
 __all__ = [
     "TARGETS",

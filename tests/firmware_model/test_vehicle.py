@@ -1,6 +1,7 @@
 import pytest
 
-from firmware_model import KGF_N, VehicleFileError, default_vehicle_path, load_vehicle
+from firmware_model import KGF_N, VehicleFileError, default_vehicle_path
+from sitl.vehicle_file import load_vehicle
 
 
 def _variant(tmp_path, old, new):
