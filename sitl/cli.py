@@ -10,13 +10,14 @@ import sys
 import time
 from collections.abc import Sequence
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 from firmware_model import ALLOCATORS, VehicleFileError
 
 from . import inprocess
 from .bench_sitl import bench_sitl, format_bench
-from .cli_offline import add_bench_alloc, add_train_nn
+from .cli_offline import add_bench_alloc, add_bench_recorder, add_train_nn
 from .fc import FcConfig, FlightController
 from .fc.params import ALLOCATOR_IDS, default_allocator
 from .launcher import SitlProcesses
@@ -96,6 +97,12 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="fly it through the physics and FC processes over MAVLink (lockstep)",
     )
+    scenario.add_argument(
+        "--live",
+        action="store_true",
+        help="in one process, paced by --speed, printing the state twice a second",
+    )
+    _add_speed(scenario)
     scenario.add_argument("--json", action="store_true", help="print one JSON object")
     scenario.set_defaults(handler=_cmd_scenario)
 
@@ -103,10 +110,9 @@ def _parser() -> argparse.ArgumentParser:
         "sim",
         help="start the physics and FC processes (a vehicle ground stations can fly)",
         description=(
-            "Start `octo physics` and `octo fc` on loopback. The TUI arrives with the ground-"
-            "station issue; until then run with --headless and connect QGroundControl, "
-            "MAVProxy or MAVSDK. With --scenario NAME, watch that scenario in one process "
-            "instead (the pre-MAVLink live view)."
+            "Start `octo physics` and `octo fc` on loopback and open the octogcs TUI on them "
+            "(their output goes to logs/sitl.log). With --headless, print where to connect "
+            "QGroundControl, MAVProxy or MAVSDK instead."
         ),
     )
     sim.add_argument(
@@ -122,13 +128,8 @@ def _parser() -> argparse.ArgumentParser:
         metavar="PORT",
         help=f"physics TCP port (default {DEFAULT_SIM_PORT}; 0 picks a free one)",
     )
-    sim.add_argument(
-        "--scenario",
-        choices=sorted(SCENARIOS),
-        help="watch this scenario in one process instead of starting the processes",
-    )
     _add_flight_options(sim)
-    sim.set_defaults(allocator=None)  # the FC's own default (CA_METHOD), fd for --scenario
+    sim.set_defaults(allocator=None)  # the FC's own default (CA_METHOD)
     _add_speed(sim)
     _add_link_options(sim)
     sim.set_defaults(handler=_cmd_sim)
@@ -210,6 +211,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     bench_sitl.set_defaults(handler=_cmd_bench_sitl)
     add_bench_alloc(bench_sub)
+    add_bench_recorder(bench_sub)
     add_train_nn(sub)
     return parser
 
@@ -275,6 +277,10 @@ def _scenario_from_args(args: argparse.Namespace) -> Scenario:
 
 def _cmd_scenario(args: argparse.Namespace) -> int:
     scenario = _scenario_from_args(args)
+    if args.live:
+        if args.mavlink or args.json:
+            raise CliError("--live flies in one process and prints as it goes: no --mavlink/--json")
+        return _watch_in_process(args, scenario)
     vehicle = load_vehicle(args.vehicle)
     if args.mavlink:
         result = run_mavlink(scenario, vehicle, args.allocator, args.seed)
@@ -288,9 +294,7 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
-    speed = _parse_speed(args.speed)
-    if args.scenario is not None:
-        return _watch_in_process(args, speed)
+    _parse_speed(args.speed)
     _check_duration(args.duration)
     outputs, inputs = _links(args)
     load_vehicle(args.vehicle)  # a bad file fails here, in one line, not in a child
@@ -302,7 +306,7 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     for endpoint in inputs:
         fc_args += ["--udp-in", f"{endpoint.host}:{endpoint.port}"]
     if not args.headless:
-        print("octo sim: the TUI comes with the ground-station issue; running headless.")
+        return _sim_with_tui(physics_args, fc_args, args.sim_port, outputs)
     processes = SitlProcesses(physics_args, fc_args, sim_port=args.sim_port)
     with processes:
         streams = ", ".join(f"udp {e.host}:{e.port}" for e in outputs) or "none"
@@ -319,16 +323,28 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     return 0
 
 
-def _watch_in_process(args: argparse.Namespace, speed: float) -> int:
-    scenario = _scenario_from_args(args)
+def _sim_with_tui(
+    physics_args: list[str], fc_args: list[str], sim_port: int, outputs: tuple[Endpoint, ...]
+) -> int:
+    """The processes with their stderr in logs/sitl.log, and the TUI on the FC's first stream."""
+    from octogcs.tui import run_tui
+
+    if not outputs:
+        raise CliError("the TUI needs a --udp-out stream to listen on")
+    processes = SitlProcesses(physics_args, fc_args, log_dir=Path("logs"), sim_port=sim_port)
+    with processes:
+        return run_tui(f"udpin:{outputs[0].host}:{outputs[0].port}")
+
+
+def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
     vehicle = load_vehicle(args.vehicle)
     print(
-        f"octo sim: in-process {scenario.name} with {args.allocator or 'fd'} "
+        f"octo scenario: in-process {scenario.name} with {args.allocator} "
         f"({scenario.description}); speed {args.speed}.",
         flush=True,
     )
-    allocator = args.allocator or "fd"
-    result = inprocess.run(scenario, vehicle, allocator, args.seed, LiveView(sys.stdout, speed))
+    observer = LiveView(sys.stdout, _parse_speed(args.speed))
+    result = inprocess.run(scenario, vehicle, args.allocator, args.seed, observer)
     print(_summary(result))
     return 0
 

@@ -1,4 +1,4 @@
-"""The offline `octo` commands: `octo bench alloc` and `octo train-nn`."""
+"""The offline `octo` commands: `octo bench alloc`, `octo bench recorder`, `octo train-nn`."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from .bench_alloc import bench_alloc, format_alloc_table, record
 from .nn.dataset import TARGETS
 from .vehicle_file import load_vehicle
 
-__all__ = ["add_bench_alloc", "add_train_nn"]
+__all__ = ["add_bench_alloc", "add_bench_recorder", "add_train_nn"]
 
 
 def add_bench_alloc(bench_sub: Any) -> None:
@@ -37,6 +37,35 @@ def add_bench_alloc(bench_sub: Any) -> None:
     )
     parser.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
     parser.set_defaults(handler=_cmd_bench_alloc)
+
+
+def add_bench_recorder(bench_sub: Any) -> None:
+    """`octo bench recorder [--json] [--seconds N]`: octogcs's MCAP writer, flat out."""
+    parser = bench_sub.add_parser(
+        "recorder",
+        help="messages per second the octogcs MCAP recorder writes",
+        description="Feed N seconds of the FC's full-rate stream to the recorder, flat out.",
+    )
+    parser.add_argument(
+        "--seconds",
+        type=_positive_int,
+        default=60,
+        metavar="N",
+        help="seconds of stream to write (default 60)",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(handler=_cmd_bench_recorder)
+
+
+def _cmd_bench_recorder(args: argparse.Namespace) -> int:
+    from octogcs.recorder.bench import bench_recorder
+
+    result = bench_recorder(args.seconds)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print("\n".join(f"{key:<28}{value:,.1f}" for key, value in result.items()))
+    return 0
 
 
 def add_train_nn(sub: Any) -> None:

@@ -58,3 +58,10 @@ def test_train_nn_refuses_bad_requests_in_one_line(tmp_path):
         done = octo("train-nn", *args)
         assert done.returncode == 2 and message in done.stderr
         assert "Traceback" not in done.stderr
+
+
+def test_bench_recorder_reports_messages_per_second():
+    done = octo("bench", "recorder", "--seconds", "2", "--json")
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["mavlink_msgs_per_s"] > 0 and result["errors"] == 0

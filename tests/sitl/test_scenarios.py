@@ -102,6 +102,8 @@ def test_same_seed_gives_the_same_flight():
         (["scenario", "hover", "--seed", "-3"], "--seed"),
         (["scenario", "hover", "--vehicle", "/no/such.toml"], "cannot read vehicle file"),
         (["sim", "--speed", "fast"], "--speed"),
+        (["scenario", "hover", "--live", "--speed", "0"], "--speed"),
+        (["scenario", "hover", "--live", "--json"], "--live"),
     ],
 )
 def test_bad_flags_get_one_readable_line(args, message):
@@ -118,8 +120,8 @@ def test_unknown_scenario_and_allocator_are_refused_by_the_parser():
         assert done.returncode == 2 and "invalid choice" in done.stderr
 
 
-def test_sim_flies_and_prints_live_lines():
-    done = octo("sim", "--scenario", "hover", "--speed", "max")
+def test_live_scenario_flies_and_prints_live_lines():
+    done = octo("scenario", "hover", "--live", "--speed", "max")
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert "in-process" in lines[0]
