@@ -98,6 +98,11 @@ def _parser() -> argparse.ArgumentParser:
         help="fly it through the physics and FC processes over MAVLink (lockstep)",
     )
     scenario.add_argument(
+        "--log",
+        metavar="FILE.mcap",
+        help="with --mavlink: let `octogcs profile` fly it and record this MCAP log",
+    )
+    scenario.add_argument(
         "--live",
         action="store_true",
         help="in one process, paced by --speed, printing the state twice a second",
@@ -282,8 +287,11 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
             raise CliError("--live flies in one process and prints as it goes: no --mavlink/--json")
         return _watch_in_process(args, scenario)
     vehicle = load_vehicle(args.vehicle)
+    if args.log is not None and not args.mavlink:
+        raise CliError("--log records what the ground station sees: it needs --mavlink")
     if args.mavlink:
-        result = run_mavlink(scenario, vehicle, args.allocator, args.seed)
+        log_file = None if args.log is None else Path(args.log)
+        result = run_mavlink(scenario, vehicle, args.allocator, args.seed, log_file=log_file)
     else:
         result = inprocess.run(scenario, vehicle, args.allocator, args.seed)
     if args.json:

@@ -1,14 +1,17 @@
 """`octo scenario NAME --mavlink`: the scenario flown by the real physics and FC processes.
 
-This module is the scenario's own ground station (until the headless GCS lands): it starts
-both processes on loopback, streams an offboard position target, queues the profile
-(MAV_CMD_USER_1, starting `start_s` after arming), arms, and scores every OCTO_CONTROL_STEP
-with the same FlightMetrics as the in-process run, so both print the same JSON.
+It starts both processes on loopback and scores every OCTO_CONTROL_STEP with the same
+FlightMetrics as the in-process run, so both print the same JSON. Without a log, its own client
+commands the flight: it streams an offboard position target, queues the profile
+(MAV_CMD_USER_1, starting `start_s` after arming) and arms. With `log_file`, the headless
+ground station `octogcs profile` commands it and records the MCAP log, as a user's would.
 """
 
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -30,7 +33,7 @@ from firmware_model.rotation import quat_to_rot
 
 from .fc.params import REAL32
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
-from .launcher import SitlProcesses
+from .launcher import SitlProcesses, free_udp_port
 from .link import MavClient, mavlink
 from .metrics import FlightMetrics
 from .physics import PhysicsTruth
@@ -43,6 +46,7 @@ _SETPOINT_PERIOD_S = 0.1
 _SETUP_TIMEOUT_S = 20.0
 _STEP_TIMEOUT_S = 5.0
 _POSITION_ONLY = 0b100111111000  # x, y, z and yaw used
+_GCS_EXIT_TIMEOUT_S = 60.0
 
 
 def run_mavlink(
@@ -51,8 +55,12 @@ def run_mavlink(
     allocator: str,
     seed: int = 0,
     log_dir: Path | None = None,
+    log_file: Path | None = None,
 ) -> dict[str, Any]:
-    """Fly `scenario` through `octo physics` + `octo fc`; returns the `octo scenario` JSON."""
+    """Fly `scenario` through `octo physics` + `octo fc`; returns the `octo scenario` JSON.
+
+    With `log_file`, `octogcs profile` flies it and records it there (pitch45/roll35 presets
+    or the scenario's own profile)."""
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     client = MavClient()
@@ -67,12 +75,61 @@ def run_mavlink(
         "--vehicle", vehicle.source, "--allocator", allocator,
         "--udp-out", f"127.0.0.1:{client.port}",
     ]  # fmt: skip
+    gcs_port = free_udp_port()
+    if log_file is not None:
+        fc_args += ["--udp-out", f"127.0.0.1:{gcs_port}"]
+    gcs: subprocess.Popen[bytes] | None = None
     try:
         with SitlProcesses(physics_args, fc_args, log_dir=log_dir):
-            _prepare(client, scenario, vehicle)
-            return _fly(client, scenario, vehicle, allocator, seed)
+            if log_file is None:
+                _prepare(client, scenario, vehicle)
+            else:
+                client.wait_heartbeat(_SETUP_TIMEOUT_S)
+                gcs = subprocess.Popen(
+                    _octogcs_profile(scenario, vehicle, allocator, log_file, gcs_port),
+                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                )  # fmt: skip
+            result = _fly(client, scenario, vehicle, allocator, seed)
+            if gcs is not None:
+                _wait_gcs(gcs)
+            return result
     finally:
+        if gcs is not None and gcs.poll() is None:
+            gcs.kill()
+            gcs.wait()
         client.close()
+
+
+def _octogcs_profile(
+    scenario: Scenario, vehicle: Vehicle, allocator: str, log_file: Path, port: int
+) -> list[str]:
+    """The `octogcs profile` command line that flies `scenario` from its airborne start."""
+    profile = scenario.profile
+    if profile is None:
+        raise ValueError(f"--log needs a scenario with a profile; {scenario.name!r} has none")
+    x, y, z = scenario.hold_pos_ned_m
+    return [
+        sys.executable, "-m", "octogcs", "profile",
+        "--axis", profile.axis, "--amplitude", f"{math.degrees(profile.amplitude_rad):g}",
+        "--ramp", f"{profile.ramp_up_s:g}", "--hold", f"{profile.hold_s:g}",
+        "--ramp-down", f"{profile.ramp_down_s:g}", "--start-delay", f"{profile.start_s:g}",
+        "--offboard", f"{x},{y},{z}", "--allocator", allocator.upper(),
+        "--motor-cap", f"{vehicle.limits.motor_thrust_cap_kgf:g}",
+        "--settle", "0", "--then", "hold", "--record", str(log_file),
+        "--connect", f"udpin:127.0.0.1:{port}", "--timeout", "300",
+    ]  # fmt: skip
+
+
+def _wait_gcs(gcs: subprocess.Popen[bytes]) -> None:
+    """The ground station must finish its profile and close its log cleanly."""
+    try:
+        _, stderr = gcs.communicate(timeout=_GCS_EXIT_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        gcs.kill()
+        raise RuntimeError("octogcs profile did not finish after the flight") from None
+    if gcs.returncode != 0:
+        reason = stderr.decode(errors="replace").strip().splitlines()
+        raise RuntimeError(f"octogcs profile failed: {reason[-1] if reason else gcs.returncode}")
 
 
 def _prepare(client: MavClient, scenario: Scenario, vehicle: Vehicle) -> None:

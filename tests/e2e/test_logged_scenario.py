@@ -1,0 +1,31 @@
+"""`octo scenario --mavlink --log`: octogcs flies and records it; the log analyses like the run."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+
+def test_logged_mavlink_scenario_analyses_like_its_own_scores(tmp_path):
+    log = tmp_path / "pitch45-mmx.mcap"
+    done = subprocess.run(
+        [sys.executable, "-m", "sitl", "scenario", "pitch45", "--mavlink", "--allocator", "mmx",
+         "--log", str(log), "--json"],
+        capture_output=True, text=True, timeout=240,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    scores = json.loads(done.stdout)
+    analysed = subprocess.run(
+        [sys.executable, "-m", "octogcs", "analyze", str(log), "--format", "json"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert analysed.returncode == 0, analysed.stderr
+    (entry,) = json.loads(analysed.stdout)
+    assert entry["allocator"] == "mmx" and entry["scenario"] == "pitch45"
+    assert not entry["diverged"] and not scores["diverged"]
+    assert entry["dropped_messages"] == 0
+    assert max(entry["motor_saturated_s"]) == 0 == max(scores["motor_saturated_s"])
+    for unit in range(4):
+        assert abs(entry["max_unit_thrust_kgf"][unit] - scores["max_unit_thrust_kgf"][unit]) < 0.02
+        assert abs(entry["max_tilt_deg"][unit] - scores["max_tilt_deg"][unit]) < 0.5
