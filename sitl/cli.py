@@ -17,7 +17,7 @@ from firmware_model import ALLOCATORS, VehicleFileError
 
 from . import inprocess
 from .bench_sitl import bench_sitl, format_bench
-from .cli_offline import add_bench_alloc, add_bench_recorder, add_train_nn
+from .cli_offline import add_bench_alloc, add_bench_recorder, add_paper, add_train_nn
 from .fc import FcConfig, FlightController
 from .fc.params import ALLOCATOR_IDS, default_allocator
 from .launcher import SitlProcesses
@@ -218,6 +218,7 @@ def _parser() -> argparse.ArgumentParser:
     add_bench_alloc(bench_sub)
     add_bench_recorder(bench_sub)
     add_train_nn(sub)
+    add_paper(sub)
     return parser
 
 

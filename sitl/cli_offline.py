@@ -1,4 +1,4 @@
-"""The offline `octo` commands: `octo bench alloc`, `octo bench recorder`, `octo train-nn`."""
+"""The batch `octo` commands: `octo bench alloc|recorder`, `octo train-nn`, `octo paper`."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from .bench_alloc import bench_alloc, format_alloc_table, record
 from .nn.dataset import TARGETS
 from .vehicle_file import load_vehicle
 
-__all__ = ["add_bench_alloc", "add_bench_recorder", "add_train_nn"]
+__all__ = ["add_bench_alloc", "add_bench_recorder", "add_paper", "add_train_nn"]
 
 
 def add_bench_alloc(bench_sub: Any) -> None:
@@ -127,6 +127,38 @@ def add_train_nn(sub: Any) -> None:
     )
     parser.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
     parser.set_defaults(handler=_cmd_train_nn)
+
+
+def add_paper(sub: Any) -> None:
+    """`octo paper [--out DIR] [--seed N]`: §6 of the paper, through the whole system."""
+    parser = sub.add_parser(
+        "paper",
+        help="fly both paper scenarios with every allocator, record, analyse, write report.md",
+        description=(
+            "Fly pitch45 and roll35 with fd, ns, mm, mmx and mn through the physics and FC "
+            "processes, flown and recorded by octogcs; analyse the logs and write report.md "
+            "with Tables 1 and 2 beside the paper's and each claim of section 6 checked."
+        ),
+    )
+    parser.add_argument(
+        "--out",
+        default="logs/paper",
+        metavar="DIR",
+        help="where logs, figures and report.md go (default logs/paper)",
+    )
+    parser.add_argument("--seed", type=int, default=0, metavar="N", help="seed (default 0)")
+    parser.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
+    parser.set_defaults(handler=_cmd_paper)
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from .paper import run_paper
+
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    report = run_paper(load_vehicle(args.vehicle), Path(args.out), args.seed)
+    print(f"octo paper: wrote {report}")
+    return 0
 
 
 def _positive_int(text: str) -> int:

@@ -27,12 +27,14 @@ class LogScores:
     scenario: str
     window_s: float
     diverged: bool
+    diverged_at_s: float | None  # sim time of the log when "diverged" first held
     pos_rmse_m: list[float]
     att_rmse_deg: list[float]
     att_max_err_deg: list[float]
     max_unit_thrust_kgf: list[float]
     mean_unit_thrust_kgf: list[float]
     motor_saturated_s: list[float]
+    motor_first_saturated_at_s: list[float | None]  # sim time, within the profile
     balance_hold: float | None
     max_tilt_deg: list[float]
     alloc_us: dict[str, float]
@@ -61,23 +63,30 @@ def score_log(series: FlightSeries) -> LogScores:
     if hold.any():
         held = unit[hold]
         balance = round(float(np.mean(held.max(axis=1) / held.mean(axis=1))), 4)
-    all_pos_err = (series.pos_ned_m - series.pos_sp_ned_m)[since_start]
-    diverged = bool(
-        np.any(np.linalg.norm(all_pos_err, axis=1) > _DIVERGED_POS_M)
-        or np.any(series.att_error_angle_deg[since_start] > _DIVERGED_ATT_DEG)
+    off_course = since_start & (
+        (np.linalg.norm(series.pos_ned_m - series.pos_sp_ned_m, axis=1) > _DIVERGED_POS_M)
+        | (series.att_error_angle_deg > _DIVERGED_ATT_DEG)
     )
+    diverged = bool(off_course.any())
+    diverged_at = round(float(series.time_s[np.argmax(off_course)]), 3) if diverged else None
+    first_saturated: list[float | None] = []
+    for motor in range(series.motor_saturated.shape[1]):
+        hits = np.flatnonzero(series.motor_saturated[:, motor] & window)
+        first_saturated.append(round(float(series.time_s[hits[0]]), 3) if hits.size else None)
     return LogScores(
         file=series.file,
         allocator=series.allocator,
         scenario=series.scenario,
         window_s=round(float(window.sum()) * dt, 3),
         diverged=diverged,
+        diverged_at_s=diverged_at,
         pos_rmse_m=_rounded(np.sqrt(np.mean(pos_err**2, axis=0)), 5),
         att_rmse_deg=_rounded(np.sqrt(np.mean(att_err**2, axis=0)), 4),
         att_max_err_deg=_rounded(np.max(np.abs(att_err), axis=0), 4),
         max_unit_thrust_kgf=_rounded(unit[window].max(axis=0) / KGF_N, 4),
         mean_unit_thrust_kgf=_rounded(unit[window].mean(axis=0) / KGF_N, 4),
         motor_saturated_s=_rounded(series.motor_saturated[window].sum(axis=0) * dt, 3),
+        motor_first_saturated_at_s=first_saturated,
         balance_hold=balance,
         max_tilt_deg=_rounded(np.degrees(np.abs(series.tilt_rad[window]).max(axis=0)), 2),
         alloc_us={

@@ -1,0 +1,231 @@
+"""`octo paper`: both of the paper's experiments, every allocator, through the whole system.
+
+Each flight runs through `octo physics` + `octo fc` with `octogcs profile` flying and recording
+it; the logs are then scored by `octogcs analyze`'s code, and `report.md` puts our Tables 1 and
+2 beside the paper's and marks each claim of §6 reproduced or not.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from firmware_model import ALLOCATORS, Vehicle
+from octogcs.analysis import LogScores, load_series, score_log
+from octogcs.analysis.plots import plot_log
+from octogcs.analysis.series import LogError
+
+from .bench_alloc import PAPER_MS, bench_alloc, record
+from .mavlink_run import run_mavlink
+from .scenarios import get_scenario
+
+__all__ = ["PaperRun", "run_paper"]
+
+PAPER_ALLOCATORS = ("fd", "ns", "mm", "mmx", "mn")
+PAPER_TABLE_2 = {
+    "fd": {
+        "pos_rmse_m": [0.041, 0.2625, 0.1571],
+        "att_rmse_deg": [1.785, 3.211, 2.609],
+        "att_max_err_deg": [13.62, 8.384, 6.977],
+    },
+    "mn": {
+        "pos_rmse_m": [0.0245, 0.069, 0.120],
+        "att_rmse_deg": [1.504, 1.512, 2.101],
+        "att_max_err_deg": [6.276, 2.402, 3.251],
+    },
+}
+_TABLE_2_COLUMNS = (
+    ("pos_rmse_m", "position RMSE", "m", ("x", "y", "z")),
+    ("att_rmse_deg", "attitude RMSE", "deg", ("roll", "pitch", "yaw")),
+    ("att_max_err_deg", "max attitude error", "deg", ("roll", "pitch", "yaw")),
+)
+
+
+@dataclass(frozen=True)
+class PaperRun:
+    """One scored flight of the report."""
+
+    scenario: str
+    allocator: str
+    log: Path
+    scores: LogScores
+    unit_limit_kgf: float
+
+
+def run_paper(
+    vehicle: Vehicle, out_dir: Path, seed: int = 0, say: Callable[[str], None] = print
+) -> Path:
+    """Fly, record, analyse and write `out_dir/report.md`; returns its path."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "figures").mkdir(exist_ok=True)
+    started = time.perf_counter()
+    runs: list[PaperRun] = []
+    for scenario_name in ("pitch45", "roll35"):
+        scenario = get_scenario(scenario_name)
+        for allocator in PAPER_ALLOCATORS:
+            log = out_dir / f"{scenario_name}-{allocator}.mcap"
+            say(f"octo paper: {scenario_name} with {allocator} → {log}")
+            run_mavlink(scenario, vehicle, allocator, seed, log_dir=out_dir, log_file=log)
+            try:
+                series = load_series(log)
+            except LogError as exc:
+                raise RuntimeError(f"{log}: {exc}") from exc
+            cap_kgf = scenario.motor_cap_kgf or vehicle.limits.motor_thrust_cap_kgf
+            plot_log(series, out_dir / "figures", cap_kgf)
+            runs.append(PaperRun(scenario_name, allocator, log, score_log(series), 2 * cap_kgf))
+    say("octo paper: timing the allocators (Table 1)")
+    timing = bench_alloc(vehicle, record(vehicle, seed=seed))
+    report = out_dir / "report.md"
+    report.write_text(_report(runs, timing, time.perf_counter() - started, seed))
+    return report
+
+
+def _find(runs: list[PaperRun], scenario: str, allocator: str) -> LogScores:
+    return next(r.scores for r in runs if r.scenario == scenario and r.allocator == allocator)
+
+
+def _first(scores: LogScores, unit: int) -> float:
+    """When either rotor of a unit (0-based) first hit its limit; infinity if never."""
+    times = scores.motor_first_saturated_at_s[2 * unit : 2 * unit + 2]
+    return min((t for t in times if t is not None), default=float("inf"))
+
+
+def _time(value: float) -> str:
+    return "never" if value == float("inf") else f"{value:.2f}"
+
+
+def _claims(runs: list[PaperRun]) -> list[tuple[str, bool, str]]:
+    """Each claim of §6, whether this simulator reproduces it, and the evidence."""
+    fd = _find(runs, "pitch45", "fd")
+    fd_roll, mn_roll = _find(runs, "roll35", "fd"), _find(runs, "roll35", "mn")
+    limit = next(r.unit_limit_kgf for r in runs if r.scenario == "pitch45")
+
+    fd_first = [_first(fd, u) for u in range(4)]
+    lost = fd.diverged_at_s if fd.diverged_at_s is not None else float("inf")
+    claims = [
+        ("§6.1: FD diverges on the 45° pitch trapezoid", fd.diverged,
+         f"diverged at {fd.diverged_at_s} s"),
+        ("§6.1: under FD units 1 and 3 saturate; units 2 and 4 not before control is lost",
+         max(fd_first[0], fd_first[2]) < lost <= min(fd_first[1], fd_first[3]),
+         "first saturated per unit (s): " + " ".join(_time(t) for t in fd_first)
+         + f"; control lost at {fd.diverged_at_s} s"),
+    ]  # fmt: skip
+    for allocator in ("ns", "mm", "mmx", "mn"):
+        scores = _find(runs, "pitch45", allocator)
+        claims.append((f"§6.1: {allocator.upper()} holds pitch45", not scores.diverged,
+                       f"diverged: {scores.diverged}"))  # fmt: skip
+    for allocator in ("mm", "mmx", "mn"):
+        scores = _find(runs, "pitch45", allocator)
+        claims.append((
+            f"§6.1: {allocator.upper()} keeps every motor below its limit and tilts to ≥ 80°",
+            max(scores.motor_saturated_s) == 0 and min(scores.max_tilt_deg[0::2]) >= 80,
+            f"max saturated {max(scores.motor_saturated_s):.2f} s, tilt 1/3 "
+            f"{scores.max_tilt_deg[0]:.1f}/{scores.max_tilt_deg[2]:.1f}°",
+        ))  # fmt: skip
+    ns = _find(runs, "pitch45", "ns")
+    claims.append((
+        "§6.1: NS holds with units 1 and 3 near the limit, 2 and 4 near half thrust",
+        min(ns.max_unit_thrust_kgf[0::2]) > 0.95 * limit
+        and max(ns.mean_unit_thrust_kgf[1::2]) < 0.75 * limit,
+        "max unit thrust " + " ".join(f"{v:.2f}" for v in ns.max_unit_thrust_kgf)
+        + f" kgf (limit {limit:g})",
+    ))  # fmt: skip
+    roll_first = [_first(fd_roll, u) for u in range(4)]
+    claims.append((
+        "§6.2: under the 1.4 kgf cap FD saturates units 2 and 4, before units 1 and 3",
+        max(roll_first[1], roll_first[3]) < min(roll_first[0], roll_first[2]),
+        "first saturated per unit (s): " + " ".join(_time(t) for t in roll_first),
+    ))  # fmt: skip
+    claims.append(("§6.2: MN flies roll35 without saturating", max(mn_roll.motor_saturated_s) == 0,
+                   f"max saturated {max(mn_roll.motor_saturated_s):.2f} s"))  # fmt: skip
+    better = [
+        getattr(mn_roll, key)[k] < getattr(fd_roll, key)[k]
+        for key, *_ in _TABLE_2_COLUMNS
+        for k in range(3)
+    ]
+    claims.append(("§6.2: MN beats FD on every Table 2 column", all(better),
+                   f"{sum(better)} of 9 columns"))  # fmt: skip
+    return claims
+
+
+def _report(runs: list[PaperRun], timing: dict[str, Any], elapsed_s: float, seed: int) -> str:
+    lines = [
+        "# The paper's results in this simulator",
+        "",
+        f"Li et al., Drones 2025, §6, reproduced by `octo paper` (seed {seed}, "
+        f"{elapsed_s / 60:.1f} min). Every flight ran through `octo physics` + `octo fc` in "
+        "lockstep, flown and recorded by `octogcs profile`, scored by `octogcs analyze` over "
+        "the profile (ramp up, hold, ramp down). Figures: `figures/`.",
+        "",
+        "## Claims of §6",
+        "",
+        "| claim | reproduced | evidence |",
+        "|---|---|---|",
+    ]
+    lines += [
+        f"| {claim} | {'yes' if ok else '**no**'} | {evidence} |"
+        for claim, ok, evidence in _claims(runs)
+    ]
+    lines += ["", "## Table 1: compute time per allocator call", ""]
+    lines += [
+        "| allocator | mean µs | p99 µs | × FD (ours) | × FD (paper) |",
+        "|---|---|---|---|---|",
+    ]
+    for name, row in timing["allocators"].items():
+        if name not in PAPER_ALLOCATORS:
+            continue
+        paper = PAPER_MS.get(name)
+        paper_ratio = "-" if paper is None else f"≥ {paper / PAPER_MS['fd']:g}"
+        lines.append(
+            f"| {name} | {row['mean_us']:.1f} | {row['p99_us']:.1f} | "
+            f"{row['ratio_to_fd']:.2f} | {paper_ratio} |"
+        )
+    lines += [
+        "",
+        f"{timing['wrenches']} calls recorded from pitch45; times vary from run to run, ratios "
+        "much less. The paper's FD is '< 0.1 ms', so its ratios are lower bounds; NS and MM "
+        "solve at 50 Hz here, so their mean includes one solve in five calls.",
+        "",
+        "## Table 2: roll35 under the 1.4 kgf cap, FD vs MN",
+        "",
+        "| | FD (ours) | FD (paper, flight) | MN (ours) | MN (paper, flight) |",
+        "|---|---|---|---|---|",
+    ]
+    ours = {a: _find(runs, "roll35", a) for a in ("fd", "mn")}
+    for key, title, unit, axes in _TABLE_2_COLUMNS:
+        for k, axis in enumerate(axes):
+            lines.append(
+                f"| {title} {axis} ({unit}) | {getattr(ours['fd'], key)[k]:.4g} | "
+                f"{PAPER_TABLE_2['fd'][key][k]:g} | {getattr(ours['mn'], key)[k]:.4g} | "
+                f"{PAPER_TABLE_2['mn'][key][k]:g} |"
+            )
+    lines += [
+        "",
+        "The paper's numbers are from a real flight (wind, sensor noise, a real estimator); "
+        "ours from the simulator with an ideal estimator, so only the comparison between the "
+        "two allocators is meaningful, not the absolute values.",
+        "",
+        "## Every flight",
+        "",
+        "| scenario | allocator | diverged | max unit thrust 1–4 (kgf) | motors saturated (s) "
+        "| balance over hold | max tilt 1–4 (°) | att RMSE r p y (°) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for run in runs:
+        s = run.scores
+        balance = "-" if s.balance_hold is None else f"{s.balance_hold:.3f}"
+        lines.append(
+            f"| {run.scenario} | {run.allocator} | {'yes' if s.diverged else 'no'} | "
+            + " ".join(f"{v:.2f}" for v in s.max_unit_thrust_kgf)
+            + f" | {sum(s.motor_saturated_s):.2f} | {balance} | "
+            + " ".join(f"{v:.0f}" for v in s.max_tilt_deg)
+            + " | "
+            + " ".join(f"{v:.2f}" for v in s.att_rmse_deg)
+            + " |"
+        )
+    lines += ["", "Allocators available but not in the paper: "
+              + ", ".join(sorted(set(ALLOCATORS) - set(PAPER_ALLOCATORS))) + "."]  # fmt: skip
+    return "\n".join(lines) + "\n"

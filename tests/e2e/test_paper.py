@@ -1,0 +1,19 @@
+"""`octo paper`: every claim of §6 reproduced through the whole system (about two minutes)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+
+def test_octo_paper_reproduces_every_claim(tmp_path):
+    out = tmp_path / "paper"
+    done = subprocess.run([sys.executable, "-m", "sitl", "paper", "--out", str(out)],
+                          capture_output=True, text=True, timeout=900)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    report = (out / "report.md").read_text()
+    claims = [line for line in report.splitlines() if line.startswith("| §6")]
+    assert len(claims) == 13
+    assert all("| yes |" in line for line in claims), "\n".join(claims)
+    assert len(list((out / "figures").glob("*.png"))) == 10
+    assert "## Table 1" in report and "## Table 2" in report
