@@ -61,6 +61,12 @@ class Effectiveness:
         N_W = vt[6:].T.copy()
         return cls(joint_pos, arm, lateral, joint_rot, Q, E, W, W_pinv, N_W)
 
+    @property
+    def unit_blocks(self) -> Vec:
+        """4×2×2: each unit's rows of N_W, how Z moves that unit's [Fs_i, Fc_i]."""
+        blocks: Vec = self.N_W.reshape(UNIT_COUNT, 2, 2)
+        return blocks
+
     def wrench(self, F: Vec) -> Vec:
         """u_d = W F: body force and moment of the stacked [Fs_i, Fc_i] (eq. 24)."""
         return self.W @ F

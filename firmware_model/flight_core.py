@@ -54,7 +54,7 @@ class FlightCore:
             time_s=time_s,
             tilt_rad=est.unit_tilt_rad,
             thrust_n=self._last_thrust_n,
-            unit_limit_n=2.0 * self.vehicle.motor_limit_n,
+            unit_limit_n=self.vehicle.unit_limit_n,
         )
         start_ns = time.perf_counter_ns()
         allocation = self.allocator.allocate(wrench.u_d, inp)

@@ -181,6 +181,16 @@ class Vehicle:
         """The per-motor limit in force: the FC cap, never above the design limit."""
         return min(self.limits.motor_thrust_cap_kgf, self.rotor.max_thrust_kgf) * KGF_N
 
+    @property
+    def unit_limit_n(self) -> float:
+        """Largest thrust one unit (two rotors) can give under the cap."""
+        return 2.0 * self.motor_limit_n
+
+    @property
+    def design_unit_limit_n(self) -> float:
+        """Largest thrust one unit can give at the rotors' design limit."""
+        return 2.0 * self.rotor.max_thrust_n
+
     def with_motor_cap(self, cap_kgf: float) -> Vehicle:
         """The same vehicle with another FC per-motor cap (the paper's 1.4 kgf flight)."""
         if not 0.0 < cap_kgf <= self.rotor.max_thrust_kgf:

@@ -37,7 +37,7 @@ class RecordedCall:
 def record(vehicle: Vehicle, scenario_name: str = "pitch45", seed: int = 0) -> list[RecordedCall]:
     """Every allocator call of one in-process flight of the scenario, in order."""
     calls: list[RecordedCall] = []
-    unit_limit_n = 2.0 * vehicle.motor_limit_n
+    unit_limit_n = vehicle.unit_limit_n
 
     def keep(sample: inprocess.Sample) -> None:
         allocation = sample.output.allocation

@@ -6,7 +6,7 @@ from abc import abstractmethod
 
 import numpy as np
 
-from ..effectiveness import UNIT_COUNT, Effectiveness, unit_thrust_and_tilt
+from ..effectiveness import Effectiveness, unit_thrust_and_tilt
 from ..rotation import Vec
 from ..vehicle import KGF_N, Vehicle
 from .base import AllocationFlags, AllocationInput, Allocator
@@ -45,7 +45,7 @@ class SlowNullspaceAllocator(Allocator):
         self.period_s = 1.0 / params.slow_rate_hz
         self.nullspace_limit_n = params.nullspace_limit_n
         self.min_thrust_n = params.min_unit_thrust_kgf * KGF_N
-        self.blocks = np.stack([effectiveness.N_W[2 * i : 2 * i + 2] for i in range(UNIT_COUNT)])
+        self.blocks = effectiveness.unit_blocks
         self.Z = np.zeros(2)
         self._next_solve_s: float | None = None
         self._last: tuple[Vec, Vec] | None = None

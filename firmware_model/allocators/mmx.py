@@ -30,7 +30,7 @@ class ExactMinMax(Allocator):
 
     def __init__(self, effectiveness: Effectiveness, vehicle: Vehicle) -> None:
         super().__init__(effectiveness, vehicle)
-        self.blocks = np.stack([effectiveness.N_W[2 * i : 2 * i + 2] for i in range(UNIT_COUNT)])
+        self.blocks = effectiveness.unit_blocks
         self.block_scale = _common_orthogonal_scale(self.blocks)
         self.uses_circle = self.block_scale is not None
 

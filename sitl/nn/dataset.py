@@ -129,7 +129,7 @@ def envelope_wrenches(count: int, seed: int, vehicle: Vehicle, max_tilt_deg: flo
     rng = np.random.default_rng(seed)
     eff = Effectiveness.from_geometry(vehicle.geometry)
     exact = make_allocator("mmx", eff, vehicle)
-    limit = 2.0 * vehicle.rotor.max_thrust_n
+    limit = vehicle.design_unit_limit_n
     inp = AllocationInput(0.0, np.zeros(4), np.zeros(4), limit)
     mass, g = vehicle.body.mass_kg, vehicle.body.gravity_mps2
     kept: list[Vec] = []
@@ -151,7 +151,7 @@ def targets_for(u_d: Vec, target: str, vehicle: Vehicle) -> Vec:
     if target not in TARGETS:
         raise ValueError(f"target must be one of {', '.join(TARGETS)}, got {target!r}")
     eff = Effectiveness.from_geometry(vehicle.geometry)
-    limit = 2.0 * vehicle.rotor.max_thrust_n
+    limit = vehicle.design_unit_limit_n
     hover = np.full(4, vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 4.0)
     allocator = make_allocator(target, eff, vehicle)
     period = 1.0 / vehicle.allocation.slow_rate_hz

@@ -19,7 +19,7 @@ def evaluate(weights: MlpWeights, u_d: Vec, vehicle: Vehicle) -> dict[str, Any]:
     eff = Effectiveness.from_geometry(vehicle.geometry)
     exact = make_allocator("mmx", eff, vehicle)
     guarded = NeuralMinMax(eff, vehicle, weights)
-    inp = AllocationInput(0.0, np.zeros(4), np.zeros(4), 2.0 * vehicle.rotor.max_thrust_n)
+    inp = AllocationInput(0.0, np.zeros(4), np.zeros(4), vehicle.design_unit_limit_n)
     raw_excess, guarded_excess, inside = [], [], 0
     for wrench in u_d:
         best = exact.allocate(wrench, inp).thrust_n.max()
