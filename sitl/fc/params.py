@@ -154,7 +154,7 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
         ParamSpec(
             "COM_SIM_LOSS_T",
             REAL32,
-            0.5,
+            2.0,  # a closed connection is seen at once; this is for a stalled simulator
             0.1,
             5.0,
             "s",

@@ -149,15 +149,16 @@ class FlightController:
 
     def _once(self) -> None:
         wall = time.monotonic()
+        self._drop_sim_if_closed()
         if self.sim is None and wall >= self._next_connect_wall:
             self._connect(wall)
-        readable: list[Any] = [*self.links]
-        if self.sim is not None:
-            readable.append(self.sim)
+        sim = self.sim
+        readable: list[Any] = [*self.links] if sim is None else [*self.links, sim]
         ready, _, _ = select.select(readable, [], [], _MAX_SELECT_S)
         for source in ready:
-            if source is self.sim:
-                self._on_sim(self.sim.receive(), time.monotonic())
+            if source is sim:
+                self._on_sim(sim.receive(), time.monotonic())
+                self._drop_sim_if_closed()  # EOF or a failed reply: never select on it again
             else:
                 for msg in source.receive():
                     self.gcs.handle(msg, time.monotonic())
@@ -175,13 +176,16 @@ class FlightController:
 
     # -- the simulator link ---------------------------------------------------------------
     def _connect(self, wall: float) -> None:
+        """One attempt; a connection is a new run on a fresh stream and codec."""
         self._next_connect_wall = wall + _RECONNECT_S
         sock = connect_tcp(self.config.sim, timeout_s=0.2)
         if sock is None:
             return
         codec = Codec(self.config.system_id, self.config.component_id, fast=_SIM_MESSAGES)
         self.sim = TcpStream(sock, codec)
-        self._last_frame_wall = wall
+        self._hsq = self._units = None  # nothing of the previous run is this run's state
+        self._actuator = b""
+        self._last_frame_wall = time.monotonic()
         self._last_frame_us = -1
         self._silent = False
         self._run_frames = 0
@@ -190,14 +194,25 @@ class FlightController:
         self.commander.simulator_connected()
         self.reporter.say(M.MAV_SEVERITY_INFO, f"Simulator connected ({self.config.sim})")
 
+    def _drop_sim_if_closed(self) -> None:
+        """A closed stream (EOF, reset, failed send) is dropped and reported at once.
+
+        Every path that closes the simulator stream leads here before the next select(),
+        so the loop never hands a closed socket (fileno -1) to select().
+        """
+        sim = self.sim
+        if sim is None or not sim.closed:
+            return
+        self.sim = None
+        self.status.sim_fresh = False
+        self._silent = False
+        self._next_connect_wall = time.monotonic()  # a restarted physics is found at once
+        self.commander.simulator_lost("connection closed")
+
     def _check_sim(self, wall: float) -> None:
+        self._drop_sim_if_closed()
         if self.sim is None:
             self.status.sim_fresh = False
-            return
-        if self.sim.closed:
-            self.sim = None
-            self.status.sim_fresh = False
-            self.commander.simulator_lost("connection closed")
             return
         silent_s = wall - self._last_frame_wall
         self.status.sim_fresh = silent_s <= self.params["COM_SIM_LOSS_T"]
@@ -235,6 +250,7 @@ class FlightController:
         if self._silent:
             self._silent = False
             self.commander.failsafe = None
+            self.commander.home_set = self.status.home is not None  # same run, same home
             self.reporter.say(M.MAV_SEVERITY_INFO, "Simulator data resumed")
         if time_us == self._last_frame_us:  # a resent frame: same answer, no second step
             self.sim.send(self._actuator)

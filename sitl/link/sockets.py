@@ -51,7 +51,9 @@ class TcpStream:
         self.closed = False
 
     def fileno(self) -> int:
-        """For select()."""
+        """For select(); a closed stream must be dropped, not selected on (its fd is gone)."""
+        if self.closed:
+            raise ValueError("TcpStream is closed: drop it and connect a new one")
         return self.sock.fileno()
 
     def send(self, data: bytes) -> None:
@@ -64,7 +66,9 @@ class TcpStream:
             self.close()
 
     def receive(self) -> list[Any]:
-        """Read what is there (call when readable) and decode it."""
+        """Read what is there (call when readable) and decode it; EOF or an error closes."""
+        if self.closed:
+            return []
         try:
             data = self.sock.recv(_RECV_BYTES)
         except OSError:

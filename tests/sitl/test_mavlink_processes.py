@@ -86,3 +86,53 @@ def test_bench_sitl_reports_both_real_time_factors_from_one_run():
         report["mavlink_rtf"] / report["inprocess_rtf"], rel=0.01
     )
     assert isinstance(report["meets_targets"], bool)  # the targets are the bench's, not CI's
+
+
+def _statustext(needle):
+    return lambda m: m.get_type() == "STATUSTEXT" and needle in m.text
+
+
+@pytest.mark.timeout(30)
+def test_fc_survives_stalled_and_restarted_physics_and_still_answers(tmp_path):
+    """Two stalls longer than COM_SIM_LOSS_T, then kill/restart cycles: the FC never crashes.
+
+    A closed simulator socket once stayed in the FC's select() set and crashed it with
+    "file descriptor cannot be a negative integer (-1)".
+    """
+    client = MavClient()
+    processes = SitlProcesses(
+        ["--speed", "2"],
+        ["--allocator", "fd", "--udp-out", f"127.0.0.1:{client.port}"],
+        log_dir=tmp_path,
+    )
+    try:
+        with processes:
+            client.wait(lambda m: m.get_type() == "HOME_POSITION", 15, "home")
+            value = client.set_param("COM_SIM_LOSS_T", 0.3, M.MAV_PARAM_TYPE_REAL32).param_value
+            assert value == pytest.approx(0.3)
+            for _ in range(2):
+                physics = processes.procs["physics"].pid
+                os.killpg(physics, signal.SIGSTOP)
+                try:
+                    client.wait(_statustext("simulator lost (silent"), 3, "stall failsafe")
+                finally:
+                    os.killpg(physics, signal.SIGCONT)
+                client.wait(_statustext("Simulator data resumed"), 3, "resume")
+            arm = client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+            assert arm.result == M.MAV_RESULT_ACCEPTED, client.statustext[-3:]
+            for _ in range(4):
+                processes.kill("physics")
+                client.wait(_statustext("simulator lost (connection closed)"), 1, "loss")
+                processes.start_physics()
+                client.wait(_statustext("Simulator connected"), 3, "reconnect")
+                assert processes.procs["fc"].poll() is None
+            client.wait(lambda m: m.get_type() == "HOME_POSITION", 5, "home of the new run")
+            hb = client.wait_heartbeat(3)
+            assert hb.system_status != M.MAV_STATE_CRITICAL
+            arm = client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+            assert arm.result == M.MAV_RESULT_ACCEPTED, client.statustext[-3:]
+            assert processes.procs["fc"].poll() is None
+    finally:
+        client.close()
+    log = (tmp_path / "sitl.log").read_text()
+    assert "negative integer" not in log and "Traceback" not in log
