@@ -11,7 +11,6 @@ from typing import Any
 import numpy as np
 
 from firmware_model import (
-    KGF_N,
     FlightCore,
     FlightOutput,
     ProfilePhase,
@@ -89,14 +88,4 @@ def run(
         for _ in range(substeps):
             physics.step(output.motors.throttle)
     wall_time_s = time.perf_counter() - wall_start
-    return {
-        "scenario": scenario.name,
-        "allocator": allocator,
-        "seed": seed,
-        "sim_time_s": round(metrics.last_time_s + control_dt, 4),
-        "wall_time_s": round(wall_time_s, 3),
-        **metrics.result(),
-        "vehicle": vehicle.source,
-        "vehicle_sha256": vehicle.sha256,
-        "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),
-    }
+    return metrics.report(scenario.name, allocator, seed, wall_time_s, vehicle)

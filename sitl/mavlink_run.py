@@ -20,7 +20,6 @@ import numpy as np
 
 from firmware_model import (
     AXES,
-    KGF_N,
     Allocation,
     AllocationFlags,
     FlightOutput,
@@ -187,17 +186,7 @@ def _fly(
         if not metrics.add(truth, pos_sp, R_sp, output, in_hold):
             break
     wall_time_s = time.perf_counter() - wall_start
-    return {
-        "scenario": scenario.name,
-        "allocator": allocator,
-        "seed": seed,
-        "sim_time_s": round(metrics.last_time_s + dt, 4),
-        "wall_time_s": round(wall_time_s, 3),
-        **metrics.result(),
-        "vehicle": vehicle.source,
-        "vehicle_sha256": vehicle.sha256,
-        "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),
-    }
+    return metrics.report(scenario.name, allocator, seed, wall_time_s, vehicle)
 
 
 def _sample(msg: Any, time_s: float) -> tuple[PhysicsTruth, FlightOutput, np.ndarray, np.ndarray]:

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import KGF_N, FlightOutput
+from firmware_model import KGF_N, FlightOutput, Vehicle
 from firmware_model.rotation import Vec, quat_to_rot, rot_to_euler
 
 from .physics import PhysicsTruth
@@ -91,6 +91,22 @@ class FlightMetrics:
             self.end_reason = "lost control"
             return False
         return True
+
+    def report(
+        self, scenario: str, allocator: str, seed: int, wall_time_s: float, vehicle: Vehicle
+    ) -> dict[str, Any]:
+        """The whole `octo scenario --json` object: what was flown, then `result()`."""
+        return {
+            "scenario": scenario,
+            "allocator": allocator,
+            "seed": seed,
+            "sim_time_s": round(self.last_time_s + self.dt_s, 4),
+            "wall_time_s": round(wall_time_s, 3),
+            **self.result(),
+            "vehicle": vehicle.source,
+            "vehicle_sha256": vehicle.sha256,
+            "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),
+        }
 
     def _diverge(self, time_s: float) -> None:
         if self.diverged_at_s is None:
