@@ -6,6 +6,15 @@ import json
 import subprocess
 import sys
 
+from mcap.reader import make_reader
+
+from tests.octogcs.test_recorder import (
+    test_every_message_validates_against_its_channel_schema as check_schemas,
+)
+from tests.octogcs.test_recorder import (
+    test_foxglove_channels_validate_against_foxglove_schemas as check_foxglove,
+)
+
 
 def test_logged_mavlink_scenario_analyses_like_its_own_scores(tmp_path):
     log = tmp_path / "pitch45-mmx.mcap"
@@ -29,3 +38,10 @@ def test_logged_mavlink_scenario_analyses_like_its_own_scores(tmp_path):
     for unit in range(4):
         assert abs(entry["max_unit_thrust_kgf"][unit] - scores["max_unit_thrust_kgf"][unit]) < 0.02
         assert abs(entry["max_tilt_deg"][unit] - scores["max_tilt_deg"][unit]) < 0.5
+    # The live pitch45 log is a complete MCAP file whose every message meets its schema.
+    with log.open("rb") as stream:
+        summary = make_reader(stream).get_summary()
+    assert summary is not None and summary.statistics is not None
+    assert summary.statistics.message_count > 6000
+    check_schemas(log)
+    check_foxglove(log)
