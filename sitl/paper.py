@@ -107,10 +107,10 @@ def _claims(runs: list[PaperRun]) -> list[tuple[str, bool, str]]:
     lost = fd.diverged_at_s if fd.diverged_at_s is not None else float("inf")
     claims = [
         ("§6.1: FD diverges on the 45° pitch trapezoid", fd.diverged,
-         f"diverged at {fd.diverged_at_s} s"),
+         f"diverged {fd.diverged_at_s} s into the profile"),
         ("§6.1: under FD units 1 and 3 saturate; units 2 and 4 not before control is lost",
          max(fd_first[0], fd_first[2]) < lost <= min(fd_first[1], fd_first[3]),
-         "first saturated per unit (s): " + " ".join(_time(t) for t in fd_first)
+         "first saturated per unit (s into the profile): " + " ".join(_time(t) for t in fd_first)
          + f"; control lost at {fd.diverged_at_s} s"),
     ]  # fmt: skip
     for allocator in ("ns", "mm", "mmx", "mn"):
@@ -137,7 +137,7 @@ def _claims(runs: list[PaperRun]) -> list[tuple[str, bool, str]]:
     claims.append((
         "§6.2: under the 1.4 kgf cap FD saturates units 2 and 4, before units 1 and 3",
         max(roll_first[1], roll_first[3]) < min(roll_first[0], roll_first[2]),
-        "first saturated per unit (s): " + " ".join(_time(t) for t in roll_first),
+        "first saturated per unit (s into the profile): " + " ".join(_time(t) for t in roll_first),
     ))  # fmt: skip
     claims.append(("§6.2: MN flies roll35 without saturating", max(mn_roll.motor_saturated_s) == 0,
                    f"max saturated {max(mn_roll.motor_saturated_s):.2f} s"))  # fmt: skip

@@ -27,14 +27,14 @@ class LogScores:
     scenario: str
     window_s: float
     diverged: bool
-    diverged_at_s: float | None  # sim time of the log when "diverged" first held
+    diverged_at_s: float | None  # s after the profile start when "diverged" first held
     pos_rmse_m: list[float]
     att_rmse_deg: list[float]
     att_max_err_deg: list[float]
     max_unit_thrust_kgf: list[float]
     mean_unit_thrust_kgf: list[float]
     motor_saturated_s: list[float]
-    motor_first_saturated_at_s: list[float | None]  # sim time, within the profile
+    motor_first_saturated_at_s: list[float | None]  # s after the profile start
     balance_hold: float | None
     max_tilt_deg: list[float]
     alloc_us: dict[str, float]
@@ -68,11 +68,13 @@ def score_log(series: FlightSeries) -> LogScores:
         | (series.att_error_angle_deg > _DIVERGED_ATT_DEG)
     )
     diverged = bool(off_course.any())
-    diverged_at = round(float(series.time_s[np.argmax(off_course)]), 3) if diverged else None
+    # Times from the profile's start: the log's own clock starts wherever the vehicle was armed.
+    t0 = float(series.time_s[np.argmax(since_start)])
+    diverged_at = round(float(series.time_s[np.argmax(off_course)]) - t0, 3) if diverged else None
     first_saturated: list[float | None] = []
     for motor in range(series.motor_saturated.shape[1]):
         hits = np.flatnonzero(series.motor_saturated[:, motor] & window)
-        first_saturated.append(round(float(series.time_s[hits[0]]), 3) if hits.size else None)
+        first_saturated.append(round(float(series.time_s[hits[0]]) - t0, 3) if hits.size else None)
     return LogScores(
         file=series.file,
         allocator=series.allocator,

@@ -148,7 +148,7 @@ class Commander:
         setpoint = self._setpoint(time_s, est)
         self.stepped = True
         self.setpoint = setpoint
-        self.output = self.core.step(time_s - self.arm_time_s, est, setpoint)
+        self.output = self.core.step(self._since_arm_s(time_s), est, setpoint)
         throttle = self.output.motors.throttle.copy()
         for motor in self.motors_off:
             throttle[motor] = 0.0
@@ -176,7 +176,7 @@ class Commander:
         if self.mode is FlightMode.OFFBOARD and self.offboard_R is not None:
             R = self.offboard_R
         elif self.profile is not None and self.profile.started:
-            R = self.profile.profile.attitude(time_s - self.arm_time_s, yaw)
+            R = self.profile.profile.attitude(self._since_arm_s(time_s), yaw)
         else:
             R = euler_to_rot(0.0, 0.0, yaw)
         return Setpoint(np.array(pos, dtype=float), R)
@@ -199,7 +199,7 @@ class Commander:
             else:
                 self._touchdown_s = time_s
         if self.profile is not None and self.profile.started:
-            self._profile_progress(time_s - self.arm_time_s)
+            self._profile_progress(self._since_arm_s(time_s))
 
     # -- arming and modes -------------------------------------------------------------------
     def prearm_failure(self) -> str | None:
@@ -354,7 +354,7 @@ class Commander:
         return None
 
     def _start_profile(self, run: _ProfileRun) -> None:
-        start = self.time_s - self.arm_time_s + run.delay_s
+        start = self._since_arm_s(self.time_s) + run.delay_s
         p = run.profile
         run.profile = TrapezoidProfile(
             p.axis, p.amplitude_rad, p.ramp_up_s, p.hold_s, p.ramp_down_s, start
@@ -385,13 +385,19 @@ class Commander:
             self.report.say(_SEV_WARNING, f"Profile aborted: {why}")
         self.report.ack(_PROFILE_CMD, result, 100 if result == mavlink.MAV_RESULT_ACCEPTED else 0)
 
+    def _since_arm_s(self, time_s: float) -> float:
+        """Flight time, exact to the microsecond of the sim clock, whatever the arming time
+        (a raw float difference rounds differently for different offsets and would move a
+        profile corner by a control step from one run to the next)."""
+        return round((time_s - self.arm_time_s) * 1e6) / 1e6
+
     @property
     def profile_phase(self) -> int:
         """OCTO_PROFILE_PHASE of the running profile (255: none)."""
         run = self.profile
         if run is None or not run.started:
             return mavlink.OCTO_PROFILE_NONE
-        return int(run.profile.phase(self.time_s - self.arm_time_s))
+        return int(run.profile.phase(self._since_arm_s(self.time_s)))
 
     # -- failsafes --------------------------------------------------------------------------
     def wall_tick(self, wall_now: float, gcs_heard_wall: float | None) -> None:
