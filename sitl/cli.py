@@ -17,7 +17,7 @@ from firmware_model import ALLOCATORS, VehicleFileError
 
 from . import inprocess
 from .bench_sitl import bench_sitl, format_bench
-from .cli_offline import add_bench_alloc, add_bench_recorder, add_paper, add_train_nn
+from .cli_offline import add_bench_alloc, add_bench_recorder, add_paper, add_train_nn, check_seed
 from .fc import FcConfig, FlightController
 from .fc.params import ALLOCATOR_IDS, default_allocator
 from .launcher import SitlProcesses
@@ -265,8 +265,7 @@ def _add_flight_options(parser: argparse.ArgumentParser) -> None:
 
 
 def _scenario_from_args(args: argparse.Namespace) -> Scenario:
-    if args.seed < 0:
-        raise CliError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args.seed)
     scenario = get_scenario(args.name if hasattr(args, "name") else args.scenario)
     amplitude = getattr(args, "amplitude", None)
     if amplitude is not None:
@@ -368,8 +367,7 @@ def _wait(processes: SitlProcesses, duration_s: float | None) -> None:
 
 
 def _cmd_physics(args: argparse.Namespace) -> int:
-    if args.seed < 0:
-        raise CliError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args.seed)
     _positive("--reply-timeout", args.reply_timeout)
     if args.runs is not None and args.runs < 1:
         raise CliError(f"--runs must be >= 1, got {args.runs}")

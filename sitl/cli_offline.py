@@ -14,7 +14,7 @@ from .bench_alloc import bench_alloc, format_alloc_table, record
 from .nn.dataset import TARGETS
 from .vehicle_file import load_vehicle
 
-__all__ = ["add_bench_alloc", "add_bench_recorder", "add_paper", "add_train_nn"]
+__all__ = ["add_bench_alloc", "add_bench_recorder", "add_paper", "add_train_nn", "check_seed"]
 
 
 def add_bench_alloc(bench_sub: Any) -> None:
@@ -154,11 +154,16 @@ def add_paper(sub: Any) -> None:
 def _cmd_paper(args: argparse.Namespace) -> int:
     from .paper import run_paper
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args.seed)
     report = run_paper(load_vehicle(args.vehicle), Path(args.out), args.seed)
     print(f"octo paper: wrote {report}")
     return 0
+
+
+def check_seed(seed: int) -> None:
+    """Seeds feed numpy's generators, which take only non-negative integers."""
+    if seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {seed}")
 
 
 def _positive_int(text: str) -> int:
@@ -178,8 +183,7 @@ def _cmd_bench_alloc(args: argparse.Namespace) -> int:
 def _cmd_train_nn(args: argparse.Namespace) -> int:
     from .nn.command import TrainOptions, train_nn  # torch loads only for this command
 
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    check_seed(args.seed)
     vehicle_path = args.vehicle or str(default_vehicle_path())
     load_vehicle(vehicle_path)  # a bad file fails here, in one line, before any work
     if args.default and Path(vehicle_path).resolve() != default_vehicle_path().resolve():

@@ -50,7 +50,6 @@ class PaperRun:
 
     scenario: str
     allocator: str
-    log: Path
     scores: LogScores
     unit_limit_kgf: float
 
@@ -75,7 +74,7 @@ def run_paper(
                 raise RuntimeError(f"{log}: {exc}") from exc
             cap_kgf = scenario.motor_cap_kgf or vehicle.limits.motor_thrust_cap_kgf
             plot_log(series, out_dir / "figures", cap_kgf)
-            runs.append(PaperRun(scenario_name, allocator, log, score_log(series), 2 * cap_kgf))
+            runs.append(PaperRun(scenario_name, allocator, score_log(series), 2 * cap_kgf))
     say("octo paper: timing the allocators (Table 1)")
     timing = bench_alloc(vehicle, record(vehicle, seed=seed))
     report = out_dir / "report.md"
