@@ -45,6 +45,8 @@ _SETPOINT_PERIOD_S = 0.1
 _SETUP_TIMEOUT_S = 20.0
 _STEP_TIMEOUT_S = 5.0
 _GCS_EXIT_TIMEOUT_S = 60.0
+_DRAIN_S = 0.05  # the scorer's wake-ups during a flight
+_STEPS_STOPPED_S = 1.0  # in lockstep, steps come thousands a second while the FC flies
 
 
 def run_mavlink(
@@ -79,7 +81,7 @@ def run_mavlink(
                     _octogcs_profile(scenario, vehicle, allocator, log_file, gcs_port),
                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                 )  # fmt: skip
-            result = _fly(client, scenario, vehicle, allocator, seed)
+            result = _fly(client, scenario, vehicle, allocator, seed, arm=log_file is None)
             if gcs is not None:
                 _wait_gcs(gcs)
             return result
@@ -172,42 +174,111 @@ def _prepare(client: MavClient, scenario: Scenario, vehicle: Vehicle) -> None:
         )
         expect(ack, M.MAV_RESULT_IN_PROGRESS)
     client.send_position_target(scenario.hold_pos_ned_m)
-    expect(client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1, keep=is_control_step))
 
 
 def _fly(
-    client: MavClient, scenario: Scenario, vehicle: Vehicle, allocator: str, seed: int
+    client: MavClient,
+    scenario: Scenario,
+    vehicle: Vehicle,
+    allocator: str,
+    seed: int,
+    arm: bool,
 ) -> dict[str, Any]:
+    """Arm (unless the ground station does), read the flight, then score it.
+
+    A scorer sharing the two CPUs would slow the flight it times, so during the flight it
+    wakes only every _DRAIN_S and decodes the newest datagram, to see whether the flight is
+    over; the steps are decoded and scored after it, timed by their kernel arrival times."""
     dt = 1.0 / vehicle.rates.control_hz
-    metrics = FlightMetrics(vehicle.motor_limit_n, dt, scenario.score_from_s)
     steps = round(scenario.duration_s * vehicle.rates.control_hz)
+    if arm:
+        client.send_command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    stream = _Datagrams(client)
     t0_us: int | None = None
-    flown: list[Any] = []
-    wall_start = time.perf_counter()
-    next_setpoint = time.monotonic()
-    while len(flown) < steps:
-        if time.monotonic() >= next_setpoint:
+    heard_wall = next_setpoint = time.monotonic()
+    while True:
+        now = time.monotonic()
+        if now >= next_setpoint:
             client.send_position_target(scenario.hold_pos_ned_m)
-            next_setpoint = time.monotonic() + _SETPOINT_PERIOD_S
-        msg = client.wait(is_control_step, _STEP_TIMEOUT_S, "OCTO_CONTROL_STEP")
+            next_setpoint = now + _SETPOINT_PERIOD_S
+        time.sleep(max(0.0, min(_DRAIN_S, next_setpoint - now)))
+        new = stream.read()
+        latest = next((found[-1] for i in reversed(new) if (found := stream.steps(i))), None)
+        if latest is None:
+            silent_s = time.monotonic() - heard_wall
+            if t0_us is None and silent_s > _STEP_TIMEOUT_S:
+                stream.raise_no_steps()
+            if t0_us is not None and silent_s > _STEPS_STOPPED_S:
+                break  # the FC stopped stepping: the flight says how far it got
+            continue
+        heard_wall = time.monotonic()
         if t0_us is None:
-            t0_us, wall_start = msg.time_usec, time.perf_counter()
-        index = round((msg.time_usec - t0_us) * 1e-6 / dt)
-        if index != len(flown):
-            raise RuntimeError(
-                f"control steps lost on the UDP link: got {index}, expected {len(flown)}"
-            )
-        flown.append(msg)
-        if _lost(msg):
+            t0_us = next(found[0] for i in new if (found := stream.steps(i))).time_usec
+        if _lost(latest) or round((latest.time_usec - t0_us) * 1e-6 / dt) >= steps - 1:
             break
-    wall_time_s = time.perf_counter() - wall_start
-    # Scored after the flight: a scorer sharing the two CPUs would slow the flight it times.
+    flown, arrivals = stream.flight(dt, steps)
+    metrics = FlightMetrics(vehicle.motor_limit_n, dt, scenario.score_from_s)
     for index, msg in enumerate(flown):
         truth, output, pos_sp, R_sp = _sample(msg, index * dt)
         in_hold = scenario.profile is None or msg.profile_phase == ProfilePhase.HOLD
         if not metrics.add(truth, pos_sp, R_sp, output, in_hold):
             break
-    return metrics.report(scenario.name, allocator, seed, wall_time_s, vehicle)
+    return metrics.report(scenario.name, allocator, seed, arrivals[-1] - arrivals[0], vehicle)
+
+
+class _Datagrams:
+    """The flight's datagrams with their arrival times, each decoded once, when needed."""
+
+    def __init__(self, client: MavClient) -> None:
+        self.client = client
+        self.received: list[tuple[float, bytes]] = []
+        self._decoded: dict[int, list[Any]] = {}
+
+    def read(self) -> range:
+        """Take every datagram waiting; returns their indices."""
+        first = len(self.received)
+        self.received += self.client.drain()
+        return range(first, len(self.received))
+
+    def messages(self, index: int) -> list[Any]:
+        """Datagram `index`'s messages."""
+        msgs = self._decoded.get(index)
+        if msgs is None:
+            msgs = self._decoded[index] = self.client.decode(self.received[index][1])
+        return msgs
+
+    def steps(self, index: int) -> list[Any]:
+        """Datagram `index`'s OCTO_CONTROL_STEPs."""
+        return [msg for msg in self.messages(index) if is_control_step(msg)]
+
+    def flight(self, dt: float, steps: int) -> tuple[list[Any], list[float]]:
+        """The control steps from the first to the last of the flight (or the first lost
+        one), with their datagrams' arrival times; RuntimeError if the link lost any."""
+        flown: list[Any] = []
+        arrivals: list[float] = []
+        for index, (arrival_s, _) in enumerate(self.received):
+            for msg in self.steps(index):
+                expected = round((msg.time_usec - flown[0].time_usec) * 1e-6 / dt) if flown else 0
+                if expected != len(flown):
+                    raise RuntimeError(
+                        f"control steps lost on the UDP link: got {expected}, expected {len(flown)}"
+                    )
+                flown.append(msg)
+                arrivals.append(arrival_s)
+                if len(flown) == steps or _lost(msg):
+                    return flown, arrivals
+        raise RuntimeError(f"the flight ended after {len(flown)} of {steps} control steps")
+
+    def raise_no_steps(self) -> None:
+        """No control step came: the FC's answer to the arm command says why, if it refused."""
+        for index in range(len(self.received)):
+            for msg in self.messages(index):
+                if (
+                    msg.get_msgId() == M.MAVLINK_MSG_ID_COMMAND_ACK
+                    and msg.command == M.MAV_CMD_COMPONENT_ARM_DISARM
+                ):
+                    expect(msg)
+        raise TimeoutError(f"no OCTO_CONTROL_STEP within {_STEP_TIMEOUT_S:g} s")
 
 
 def _sample(msg: Any, time_s: float) -> tuple[PhysicsTruth, FlightOutput, np.ndarray, np.ndarray]:

@@ -340,8 +340,8 @@ class FlightController:
             throttle = self.commander.on_estimate(time_us / 1e6, est)
         controls = throttle.tolist() + [0.0] * 8
         mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
-        self._actuator = self.sim.codec.pack(
-            M.MAVLink_hil_actuator_controls_message(time_us, controls, mode, _LOCKSTEP)
+        self._actuator = self.sim.codec.encode(
+            M.MAVLink_hil_actuator_controls_message, (time_us, controls, mode, _LOCKSTEP)
         )
         outbox = self.commander.sim_outbox
         if outbox:  # an injected failure reaches the physics ahead of this frame's reply

@@ -6,6 +6,8 @@ With a signing key it signs what it sends and accepts only frames signed with th
 from __future__ import annotations
 
 import socket
+import struct
+import sys
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
@@ -18,6 +20,9 @@ __all__ = ["MavClient", "expect", "is_control_step"]
 M = mavlink
 _POSITION_ONLY = 0b100111111000  # SET_POSITION_TARGET_LOCAL_NED type_mask: x, y, z and yaw used
 _RCVBUF_BYTES = 8 << 20  # OCTO_CONTROL_STEP arrives at thousands per second in lockstep
+# The kernel's arrival time of each datagram (<asm-generic/socket.h>; Python has no name for it).
+_SO_TIMESTAMPNS = 35 if sys.platform == "linux" else None
+_TIMESPEC = struct.Struct("@ll")
 
 
 class MavClient:
@@ -32,6 +37,8 @@ class MavClient:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, _RCVBUF_BYTES)
         self.sock.bind(("127.0.0.1", 0))
+        if _SO_TIMESTAMPNS is not None:
+            self.sock.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
         self.port: int = self.sock.getsockname()[1]
         self.codec = Codec(
             system_id,
@@ -59,6 +66,11 @@ class MavClient:
             raise RuntimeError("the vehicle has not been heard yet")
         self.sock.sendto(data, self.vehicle)
 
+    def send_command(self, command: int, *params: float) -> None:
+        """COMMAND_LONG to system 1 / component 1, the unnamed params 0."""
+        values = [*params, *([0.0] * (7 - len(params)))]
+        self.send(M.MAVLink_command_long_message(1, 1, command, 0, *values))
+
     def send_position_target(self, pos_ned_m: tuple[float, float, float]) -> None:
         """SET_POSITION_TARGET_LOCAL_NED for system 1 / component 1: hold this point, yaw 0."""
         x, y, z = pos_ned_m
@@ -82,12 +94,36 @@ class MavClient:
                 data, sender = self.sock.recvfrom(65536)
             except TimeoutError:
                 return
-            for msg in self.codec.parse(data, datagram=True):
+            for msg in self.decode(data):
                 if msg.get_srcComponent() == M.MAV_COMP_ID_AUTOPILOT1:
                     self.vehicle = sender
-                if msg.get_msgId() == M.MAVLINK_MSG_ID_STATUSTEXT:
-                    self.statustext.append(msg.text)
                 self._backlog.append(msg)
+
+    def drain(self, timeout_s: float = 0.0) -> list[tuple[float, bytes]]:
+        """Every datagram waiting (waiting up to `timeout_s` for one), undecoded, with the
+        kernel's arrival time (s, wall clock): a fast stream read at leisure, timed exactly."""
+        datagrams: list[tuple[float, bytes]] = []
+        self.sock.settimeout(timeout_s)
+        try:
+            while True:
+                data, ancillary, _, _ = self.sock.recvmsg(65536, socket.CMSG_SPACE(16))
+                arrival_s = time.time()  # where the kernel gives no timestamp
+                for level, kind, value in ancillary:
+                    if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS:
+                        seconds, nanoseconds = _TIMESPEC.unpack(value[: _TIMESPEC.size])
+                        arrival_s = seconds + nanoseconds * 1e-9
+                datagrams.append((arrival_s, data))
+                self.sock.settimeout(0.0)
+        except (TimeoutError, BlockingIOError):
+            return datagrams
+
+    def decode(self, data: bytes) -> list[Any]:
+        """The messages of one datagram (STATUSTEXTs are also kept in `statustext`)."""
+        msgs = self.codec.parse(data, datagram=True)
+        for msg in msgs:
+            if msg.get_msgId() == M.MAVLINK_MSG_ID_STATUSTEXT:
+                self.statustext.append(msg.text)
+        return msgs
 
     def wait(
         self,
@@ -130,8 +166,7 @@ class MavClient:
         keep: Callable[[Any], bool] | None = None,
     ) -> Any:
         """COMMAND_LONG to system 1 / component 1; returns its first COMMAND_ACK."""
-        values = [*params, *([0.0] * (7 - len(params)))]
-        self.send(M.MAVLink_command_long_message(1, 1, command, 0, *values))
+        self.send_command(command, *params)
         return self.wait(
             lambda m: m.get_msgId() == M.MAVLINK_MSG_ID_COMMAND_ACK and m.command == command,
             timeout_s,

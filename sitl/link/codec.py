@@ -11,13 +11,13 @@ costs one test per frame more than it did before signing existed.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 from octogcs.dialect import mavlink
 from octogcs.link.signing import SignatureCheck, enable_signing
 
-from ._fast import fast_decoders
+from ._fast import FastEncoder, fast_decoders, fast_encoder
 
 __all__ = ["Codec", "mavlink"]
 
@@ -51,6 +51,7 @@ class Codec:
         self.first_rejection: str | None = None
         self._pending = b""
         self._fast = fast_decoders(fast)
+        self._encoders: dict[type, FastEncoder] = {}
         self._decoder = self.mav
         self._check: SignatureCheck | None = None
         if signing_key is not None:
@@ -68,6 +69,20 @@ class Codec:
         """Encode one message with the next sequence number (signed when signing)."""
         data: bytes = msg.pack(self.mav)
         self.mav.seq = (self.mav.seq + 1) % 256
+        return data
+
+    def encode(self, cls: type, args: Sequence[Any]) -> bytes:
+        """Encode the message `cls(*args)` with the next sequence number, the same bytes as
+        `pack`, without building the message (the hot paths' frames); signed frames go
+        through `pack`."""
+        if self._check is not None:
+            return self.pack(cls(*args))
+        encoder = self._encoders.get(cls)
+        if encoder is None:
+            encoder = self._encoders[cls] = fast_encoder(cls)
+        mav = self.mav
+        data = encoder(mav.seq, mav.srcSystem, mav.srcComponent, args)
+        mav.seq = (mav.seq + 1) % 256
         return data
 
     def parse(self, data: bytes, datagram: bool = False) -> list[Any]:

@@ -135,9 +135,10 @@ class PhysicsServer:
                 if cfg.duration_s is not None and truth.time_s >= cfg.duration_s - 1e-9:
                     stats.ended = "duration reached"
                     break
+                encode = stream.codec.encode
                 payload = b"".join(
-                    stream.codec.pack(m)
-                    for m in sensors.frame(truth, with_gps=frame % self.gps_every == 0)
+                    encode(cls, args)
+                    for cls, args in sensors.frame(truth, with_gps=frame % self.gps_every == 0)
                 )
                 reply = self._exchange(stream, payload, round(truth.time_s * 1e6), stats, physics)
                 if reply is None:

@@ -9,7 +9,10 @@ from ..geo import GeoOrigin
 from ..link import mavlink
 from .model import PhysicsTruth
 
-__all__ = ["HIL_SENSOR_FIELDS", "SensorModel"]
+__all__ = ["HIL_SENSOR_FIELDS", "Outgoing", "SensorModel"]
+
+Outgoing = tuple[type, tuple[Any, ...]]
+"""A message to send, as its class and constructor arguments (`Codec.encode` takes them)."""
 
 # PX4 accepts a group only with all its bits: accel, gyro, mag, baro (abs, alt, temperature).
 HIL_SENSOR_FIELDS = 0b111 | 0b111 << 3 | 0b111 << 6 | 1 << 9 | 1 << 11 | 1 << 12
@@ -50,8 +53,11 @@ class SensorModel:
             (vel[2] - last[1][2]) / dt - self.gravity_mps2,
         ]
 
-    def frame(self, truth: PhysicsTruth, with_gps: bool) -> list[Any]:
-        """The messages of one sensor frame; HIL_SENSOR id 0 goes last, as it drives the clock."""
+    def frame(self, truth: PhysicsTruth, with_gps: bool) -> list[Outgoing]:
+        """The messages of one sensor frame; HIL_SENSOR id 0 goes last, as it drives the clock.
+
+        Messages are not built: 250 frames a second of pymavlink objects cost more than the
+        encoding."""
         time_us = round(truth.time_s * 1e6)
         q = truth.q_wb.tolist()
         gyro = truth.rates_body_rps.tolist()
@@ -61,67 +67,71 @@ class SensorModel:
         north, east, down = truth.pos_ned_m.tolist()
         lat, lon, alt = self.origin.to_global(north, east, down)
         vn, ve, vd = vel
-        msgs: list[Any] = [
-            mavlink.MAVLink_hil_state_quaternion_message(
-                time_us,
-                q,
-                *gyro,
-                round(lat * 1e7),
-                round(lon * 1e7),
-                round(alt * 1000.0),
-                _int16(vn * _CM),
-                _int16(ve * _CM),
-                _int16(vd * _CM),
-                0,
-                min(65535, round(math.hypot(vn, ve) * _CM)),
-                *(_int16(a / self.gravity_mps2 * 1000.0) for a in accel),
+        msgs: list[Outgoing] = [
+            (
+                mavlink.MAVLink_hil_state_quaternion_message,
+                (
+                    time_us,
+                    q,
+                    *gyro,
+                    round(lat * 1e7),
+                    round(lon * 1e7),
+                    round(alt * 1000.0),
+                    _int16(vn * _CM),
+                    _int16(ve * _CM),
+                    _int16(vd * _CM),
+                    0,
+                    min(65535, round(math.hypot(vn, ve) * _CM)),
+                    *(_int16(a / self.gravity_mps2 * 1000.0) for a in accel),
+                ),
             ),
-            mavlink.MAVLink_octo_unit_state_message(
-                time_us,
-                truth.tilt_rad.tolist(),
-                truth.tilt_rate_rps.tolist(),
-                truth.unit_rate_rps.tolist(),
-                truth.motor_thrust_n.tolist(),
-                [north, east, down],
-                vel,
+            (
+                mavlink.MAVLink_octo_unit_state_message,
+                (
+                    time_us,
+                    truth.tilt_rad.tolist(),
+                    truth.tilt_rate_rps.tolist(),
+                    truth.unit_rate_rps.tolist(),
+                    truth.motor_thrust_n.tolist(),
+                    [north, east, down],
+                    vel,
+                ),
             ),
         ]
         if with_gps:
             ground_speed = math.hypot(vn, ve)
             course = math.degrees(math.atan2(ve, vn)) % 360.0
-            msgs.append(
-                mavlink.MAVLink_hil_gps_message(
-                    time_us,
-                    3,  # 3D fix
-                    round(lat * 1e7),
-                    round(lon * 1e7),
-                    round(alt * 1000.0),
-                    100,  # HDOP × 100
-                    100,  # VDOP × 100
-                    min(65535, round(ground_speed * _CM)),
-                    _int16(vn * _CM),
-                    _int16(ve * _CM),
-                    _int16(vd * _CM),
-                    round(course * 100.0) % 36000 if ground_speed > 0.1 else 65535,
-                    12,
-                    0,
-                    0,
-                )
-            )
-        msgs.append(
-            mavlink.MAVLink_hil_sensor_message(
+            gps = (
                 time_us,
-                *accel,
-                *gyro,
-                *mag,
-                _pressure_hpa(alt),
-                0.0,
-                alt,
-                _SEA_LEVEL_C - _LAPSE_C_PER_M * alt,
-                HIL_SENSOR_FIELDS,
+                3,  # 3D fix
+                round(lat * 1e7),
+                round(lon * 1e7),
+                round(alt * 1000.0),
+                100,  # HDOP × 100
+                100,  # VDOP × 100
+                min(65535, round(ground_speed * _CM)),
+                _int16(vn * _CM),
+                _int16(ve * _CM),
+                _int16(vd * _CM),
+                round(course * 100.0) % 36000 if ground_speed > 0.1 else 65535,
+                12,
+                0,
                 0,
             )
+            msgs.append((mavlink.MAVLink_hil_gps_message, gps))
+        sensor = (
+            time_us,
+            *accel,
+            *gyro,
+            *mag,
+            _pressure_hpa(alt),
+            0.0,
+            alt,
+            _SEA_LEVEL_C - _LAPSE_C_PER_M * alt,
+            HIL_SENSOR_FIELDS,
+            0,
         )
+        msgs.append((mavlink.MAVLink_hil_sensor_message, sensor))
         return msgs
 
 

@@ -85,7 +85,7 @@ class SimFrames:
         msgs = self.sensors.frame(truth, with_gps=self.count % 25 == 0)
         self.physics.time_s += self.frame_dt_s
         self.count += 1
-        return round(truth.time_s * 1e6), b"".join(codec.pack(m) for m in msgs)
+        return round(truth.time_s * 1e6), b"".join(codec.encode(*m) for m in msgs)
 
 
 class StreamPeer:

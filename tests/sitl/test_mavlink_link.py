@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import socket
+import time
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +13,7 @@ from pymavlink.dialects.v10 import common as mavlink1
 
 from sitl.fc.params import INT32, REAL32, ParamStore, decode_value, encode_value, param_table
 from sitl.geo import DEFAULT_HOME, origin_from_fix
-from sitl.link import Codec, mavlink, parse_endpoint
+from sitl.link import Codec, MavClient, mavlink, parse_endpoint
 from sitl.physics import OctoPhysics
 from sitl.physics.sensors import HIL_SENSOR_FIELDS, SensorModel
 
@@ -91,7 +93,7 @@ def test_hil_sensor_at_rest_reads_gravity_gauss_and_hectopascal(vehicle):
     sensors = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2)
     sensors.frame(physics.truth(), with_gps=False)
     physics.time_s += 0.004
-    frame = sensors.frame(physics.truth(), with_gps=True)
+    frame = [cls(*args) for cls, args in sensors.frame(physics.truth(), with_gps=True)]
     sensor = frame[-1]
     assert sensor.get_type() == "HIL_SENSOR" and sensor.id == 0
     assert sensor.fields_updated == HIL_SENSOR_FIELDS
@@ -118,7 +120,8 @@ def test_origin_from_fix_inverts_to_global():
 def test_fast_decoding_matches_pymavlink_and_rejects_a_bad_crc(vehicle):
     physics = OctoPhysics(vehicle, seed=1)
     physics.reset_hover(np.array([1.0, 2.0, -3.0]), 0.1, 0.1)
-    frame = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2).frame(physics.truth(), True)
+    outgoing = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2).frame(physics.truth(), True)
+    frame = [cls(*args) for cls, args in outgoing]
     sender = Codec(1, 51)
     data = b"".join(sender.pack(m) for m in frame)
     fast = Codec(1, 1, fast=[m.get_msgId() for m in frame])
@@ -131,6 +134,49 @@ def test_fast_decoding_matches_pymavlink_and_rejects_a_bad_crc(vehicle):
     damaged = bytearray(data)
     damaged[20] ^= 0x01
     assert len(fast.parse(bytes(damaged))) == len(frame) - 1 and fast.dropped >= 1
+
+
+def test_fast_encoding_is_pymavlinks_bytes_and_signed_frames_fall_back(vehicle):
+    physics = OctoPhysics(vehicle, seed=2)
+    physics.reset_hover(np.array([1.0, 2.0, -3.0]), 0.1, 0.1)
+    outgoing = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2).frame(physics.truth(), True)
+    actuators = mavlink.MAVLink_hil_actuator_controls_message
+    outgoing += [
+        (actuators, (7, [0.5] * 8 + [0.0] * 8, 128, 1)),
+        (actuators, (0, [0.0] * 16, 0, 0)),  # all zeros: one payload byte stays
+        (mavlink.MAVLink_hil_sensor_message, (9, *[0.25] * 13, 7167)),  # extension left out
+    ]
+    reference, fast = Codec(1, 51), Codec(1, 51)
+    reference.mav.seq = fast.mav.seq = 254  # the sequence number wraps in both
+    for cls, args in outgoing:
+        assert fast.encode(cls, args) == reference.pack(cls(*args)), cls.msgname
+    assert fast.mav.seq == reference.mav.seq
+    key = bytes(range(32))
+    signer, receiver = Codec(1, 51, signing_key=key), Codec(1, 1, signing_key=key)
+    data = b"".join(signer.encode(cls, args) for cls, args in outgoing)
+    assert len(receiver.parse(data)) == len(outgoing) and receiver.rejected == 0
+
+
+def test_drain_returns_waiting_datagrams_in_order_with_their_arrival_times():
+    client = MavClient()
+    sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        assert client.drain() == []
+        before = time.time()
+        sender.sendto(b"first", ("127.0.0.1", client.port))
+        time.sleep(0.05)
+        sender.sendto(b"second", ("127.0.0.1", client.port))
+        time.sleep(0.05)
+        after = time.time()
+        (first_s, first), (second_s, second) = client.drain(timeout_s=1.0)
+        assert (first, second) == (b"first", b"second")
+        # arrival times, not reading times: 50 ms apart although read together
+        assert before - 0.01 <= first_s < second_s <= after + 0.01
+        assert second_s - first_s > 0.03
+        assert client.drain() == []
+    finally:
+        sender.close()
+        client.close()
 
 
 def test_docs_parameter_table_lists_every_parameter_with_its_type_and_limits(vehicle):
