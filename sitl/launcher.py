@@ -90,12 +90,12 @@ class SitlProcesses:
             proc.wait(timeout=5)
 
     def stop(self) -> None:
-        """SIGTERM each group, SIGKILL what is left after 3 s."""
-        for proc in self.procs.values():
+        """SIGTERM each group, the last started first (the FC does not see its simulator
+        vanish and raise a failsafe on the way out); SIGKILL what is left after 3 s."""
+        deadline = time.monotonic() + 3.0
+        for proc in reversed(self.procs.values()):
             if proc.poll() is None:
                 os.killpg(proc.pid, signal.SIGTERM)
-        deadline = time.monotonic() + 3.0
-        for proc in self.procs.values():
             try:
                 proc.wait(timeout=max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
