@@ -46,7 +46,6 @@ _SETUP_TIMEOUT_S = 20.0
 _STEP_TIMEOUT_S = 5.0
 _GCS_EXIT_TIMEOUT_S = 60.0
 _DRAIN_S = 0.05  # the scorer's wake-ups during a flight
-_STEPS_STOPPED_S = 1.0  # in lockstep, steps come thousands a second while the FC flies
 
 
 def run_mavlink(
@@ -205,12 +204,11 @@ def _fly(
         new = stream.read()
         latest = next((found[-1] for i in reversed(new) if (found := stream.steps(i))), None)
         if latest is None:
-            silent_s = time.monotonic() - heard_wall
-            if t0_us is None and silent_s > _STEP_TIMEOUT_S:
+            if time.monotonic() - heard_wall <= _STEP_TIMEOUT_S:
+                continue
+            if t0_us is None:
                 stream.raise_no_steps()
-            if t0_us is not None and silent_s > _STEPS_STOPPED_S:
-                break  # the FC stopped stepping: the flight says how far it got
-            continue
+            break  # the FC stopped stepping: the flight says how far it got
         heard_wall = time.monotonic()
         if t0_us is None:
             t0_us = next(found[0] for i in new if (found := stream.steps(i))).time_usec
