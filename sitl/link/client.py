@@ -116,6 +116,8 @@ class MavClient:
                 self.sock.settimeout(0.0)
         except (TimeoutError, BlockingIOError):
             return datagrams
+        finally:
+            self.sock.settimeout(None)  # sends block again, as everywhere else
 
     def decode(self, data: bytes) -> list[Any]:
         """The messages of one datagram (STATUSTEXTs are also kept in `statustext`)."""

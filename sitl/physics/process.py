@@ -129,13 +129,13 @@ class PhysicsServer:
         sched_from: SchedSample | None = None
         wall_start = time.perf_counter()
         frame = 0
+        encode = stream.codec.encode
         try:
             while True:
                 truth = physics.truth()
                 if cfg.duration_s is not None and truth.time_s >= cfg.duration_s - 1e-9:
                     stats.ended = "duration reached"
                     break
-                encode = stream.codec.encode
                 payload = b"".join(
                     encode(cls, args)
                     for cls, args in sensors.frame(truth, with_gps=frame % self.gps_every == 0)
