@@ -159,15 +159,23 @@ def test_layout_at_80x24_matches_the_snapshot(tmp_path: Path) -> None:
     app = OctoGcsApp(session, log_dir=tmp_path)
     captured: list[str] = []
 
+    update = bool(os.environ.get("OCTOGCS_UPDATE_SNAPSHOTS")) or not SNAPSHOT.exists()
+
+    def drawn(text: str) -> bool:
+        """The whole layout is on screen (a loaded machine draws the first frame late)."""
+        if not update:
+            return text + "\n" == SNAPSHOT.read_text()
+        lines = text.splitlines()
+        return len(lines) == SIZE[1] and "q Quit" in lines[-1]
+
     async def script(pilot: Pilot[Any]) -> None:
-        await pilot.pause(0.3)
-        captured.append(screen_text(app))
+        captured.append(await wait_for(pilot, app, drawn, 10.0))
 
     run_app(app, script, SIZE)
     text = captured[0]
     lines = text.splitlines()
     assert len(lines) == 24 and max(len(line) for line in lines) <= 80
-    if os.environ.get("OCTOGCS_UPDATE_SNAPSHOTS") or not SNAPSHOT.exists():
+    if update:
         SNAPSHOT.write_text(text + "\n")
     assert text + "\n" == SNAPSHOT.read_text()
 
