@@ -56,8 +56,8 @@ class SensorModel:
     def frame(self, truth: PhysicsTruth, with_gps: bool) -> list[Outgoing]:
         """The messages of one sensor frame; HIL_SENSOR id 0 goes last, as it drives the clock.
 
-        Messages are not built: 250 frames a second of pymavlink objects cost more than the
-        encoding."""
+        The messages are not built: on the lockstep's hot path a pymavlink object costs
+        twice its encoding."""
         time_us = round(truth.time_s * 1e6)
         q = truth.q_wb.tolist()
         gyro = truth.rates_body_rps.tolist()
