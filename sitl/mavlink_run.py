@@ -193,7 +193,6 @@ def _fly(
     if arm:
         client.send_command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1)
     stream = _Datagrams(client)
-    t0_us: int | None = None
     heard_wall = next_setpoint = time.monotonic()
     while True:
         now = time.monotonic()
@@ -206,13 +205,13 @@ def _fly(
         if latest is None:
             if time.monotonic() - heard_wall <= _STEP_TIMEOUT_S:
                 continue
-            if t0_us is None:
+            if stream.first_step() is None:
                 stream.raise_no_steps()
             break  # the FC stopped stepping: the flight says how far it got
         heard_wall = time.monotonic()
-        if t0_us is None:
-            t0_us = next(found[0] for i in new if (found := stream.steps(i))).time_usec
-        if _lost(latest) or round((latest.time_usec - t0_us) * 1e-6 / dt) >= steps - 1:
+        first = stream.first_step()
+        assert first is not None  # `latest` is one
+        if _lost(latest) or _step_index(latest, first, dt) >= steps - 1:
             break
     flown, arrivals = stream.flight(dt, steps)
     metrics = FlightMetrics(vehicle.motor_limit_n, dt, scenario.score_from_s)
@@ -231,6 +230,7 @@ class _Datagrams:
         self.client = client
         self.received: list[tuple[float, bytes]] = []
         self._decoded: dict[int, list[Any]] = {}
+        self._first: Any | None = None
 
     def read(self) -> range:
         """Take every datagram waiting; returns their indices."""
@@ -249,6 +249,13 @@ class _Datagrams:
         """Datagram `index`'s OCTO_CONTROL_STEPs."""
         return [msg for msg in self.messages(index) if is_control_step(msg)]
 
+    def first_step(self) -> Any | None:
+        """The first OCTO_CONTROL_STEP received (None while there is none)."""
+        if self._first is None:
+            found = (msgs for index in range(len(self.received)) if (msgs := self.steps(index)))
+            self._first = next((msgs[0] for msgs in found), None)
+        return self._first
+
     def flight(self, dt: float, steps: int) -> tuple[list[Any], list[float]]:
         """The control steps from the first to the last of the flight (or the first lost
         one), with their datagrams' arrival times; RuntimeError if the link lost any."""
@@ -256,10 +263,10 @@ class _Datagrams:
         arrivals: list[float] = []
         for index, (arrival_s, _) in enumerate(self.received):
             for msg in self.steps(index):
-                expected = round((msg.time_usec - flown[0].time_usec) * 1e-6 / dt) if flown else 0
-                if expected != len(flown):
+                got = _step_index(msg, flown[0], dt) if flown else 0
+                if got != len(flown):
                     raise RuntimeError(
-                        f"control steps lost on the UDP link: got {expected}, expected {len(flown)}"
+                        f"control steps lost on the UDP link: got {got}, expected {len(flown)}"
                     )
                 flown.append(msg)
                 arrivals.append(arrival_s)
@@ -277,6 +284,11 @@ class _Datagrams:
                 ):
                     expect(msg)
         raise TimeoutError(f"no OCTO_CONTROL_STEP within {_STEP_TIMEOUT_S:g} s")
+
+
+def _step_index(step: Any, first: Any, dt: float) -> int:
+    """Which control step of the flight `step` is, counted from `first` (0)."""
+    return round((step.time_usec - first.time_usec) * 1e-6 / dt)
 
 
 def _sample(msg: Any, time_s: float) -> tuple[PhysicsTruth, FlightOutput, np.ndarray, np.ndarray]:
