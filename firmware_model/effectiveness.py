@@ -16,10 +16,12 @@ import numpy as np
 from .rotation import Vec, hat
 from .vehicle import GeometryParams
 
-__all__ = ["UNIT_COUNT", "Effectiveness", "unit_thrust_and_tilt"]
+__all__ = ["UNIT_COUNT", "Effectiveness", "nullspace_basis", "unit_thrust_and_tilt"]
 
 UNIT_COUNT = 4
 _E_Z = np.array([0.0, 0.0, 1.0])
+_MIN_ANCHOR_GRAM = 1e-6
+"""Smallest det(GᵀPG) (of at most 1) for which unit 1's forces pin the nullspace basis down."""
 
 
 @dataclass(frozen=True)
@@ -34,7 +36,7 @@ class Effectiveness:
     E: Vec  # 12×8, the dimensionality reduction of eq. 12
     W: Vec  # 6×8, Q̄ = Q E (eqs. 12 and 24)
     W_pinv: Vec  # 8×6, W⁺ = Wᵀ(WWᵀ)⁻¹ (eq. 25)
-    N_W: Vec  # 8×2, orthonormal basis of the nullspace of W (eq. 26)
+    N_W: Vec  # 8×2, orthonormal basis of null(W), unit 1 block SPD: `nullspace_basis` (eq. 26)
 
     @classmethod
     def from_geometry(cls, geometry: GeometryParams) -> Effectiveness:
@@ -54,11 +56,12 @@ class Effectiveness:
             E[3 * i : 3 * i + 3, 2 * i] = lateral[i]
             E[3 * i : 3 * i + 3, 2 * i + 1] = -_E_Z
         W = Q @ E
-        W_pinv = W.T @ np.linalg.inv(W @ W.T)
-        _, singular, vt = np.linalg.svd(W)
-        if singular[-1] < 1e-9 * singular[0]:
+        gram = W @ W.T
+        eigen = np.linalg.eigvalsh(gram)
+        if eigen[0] < 1e-18 * eigen[-1]:
             raise ValueError("the geometry's effectiveness matrix W is rank deficient")
-        N_W = vt[6:].T.copy()
+        W_pinv = W.T @ np.linalg.inv(gram)
+        N_W = nullspace_basis(W, W_pinv)
         return cls(joint_pos, arm, lateral, joint_rot, Q, E, W, W_pinv, N_W)
 
     @property
@@ -74,6 +77,31 @@ class Effectiveness:
     def unit_force_body(self, F: Vec) -> Vec:
         """4×3 unit thrust vectors f_i^B = E F, reshaped per unit (eq. 12)."""
         return (self.E @ F).reshape(UNIT_COUNT, 3)
+
+
+def nullspace_basis(W: Vec, W_pinv: Vec) -> Vec:
+    """N_W = P G (GᵀPG)^(-1/2), P = I − W⁺W, G = unit 1's [Fs_1, Fc_1] axes (eq. 26).
+
+    null(W) is 2-D, so any rotation or reflection of an orthonormal basis is one too, and an SVD
+    returns whichever its LAPACK build and CPU kernel happen to produce. A network trained on Z
+    is tied to its basis, so the basis is fixed by a rule: P is unique (W⁺ = Wᵀ(WWᵀ)⁻¹ is), and
+    this is the orthonormal basis of range(P) nearest G, the one whose unit-1 block is symmetric
+    positive definite (for the "+" cross c·I: Z moves unit 1's Fs_1 and Fc_1 by c·Z).
+    """
+    P = np.eye(W.shape[1]) - W_pinv @ W
+    anchor = P[:, 0:2]  # P G, with G = the first two columns of the identity
+    (a, b), (_, d) = anchor[0:2].tolist()  # GᵀPG, symmetric positive semi-definite
+    det = a * d - b * b
+    if det < _MIN_ANCHOR_GRAM:
+        raise ValueError("the nullspace of W barely moves unit 1: N_W's convention needs it to")
+    # (GᵀPG)^(-1/2) in closed form: √A = (A + √det·I) / √(tr A + 2√det) for a 2×2 SPD A.
+    root_det = math.sqrt(det)
+    scale = math.sqrt(a + d + 2.0 * root_det)
+    s00, s01, s11 = (a + root_det) / scale, b / scale, (d + root_det) / scale
+    s_det = s00 * s11 - s01 * s01
+    inv_root = np.array([[s11, -s01], [-s01, s00]]) / s_det
+    basis: Vec = anchor @ inv_root
+    return basis
 
 
 def unit_thrust_and_tilt(F: Vec) -> tuple[Vec, Vec]:

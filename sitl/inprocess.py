@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -64,6 +65,8 @@ def run(
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     core = FlightCore(vehicle, allocator)
+    if core.allocator.notice is not None:
+        print(f"octo: warning: {core.allocator.notice}", file=sys.stderr)
     physics = OctoPhysics(vehicle, seed)
     hold_pos = np.array(scenario.hold_pos_ned_m)
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)

@@ -69,6 +69,7 @@ class Allocator(ABC):
     def __init__(self, effectiveness: Effectiveness, vehicle: Vehicle) -> None:
         self.eff = effectiveness
         self.vehicle = vehicle
+        self.notice: str | None = None  # why the method cannot run as designed here, to say once
         self._last_u_d = np.zeros(6)
         self._healthy_pinv: dict[tuple[bool, ...], Vec] = {}
 

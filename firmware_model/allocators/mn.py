@@ -5,6 +5,10 @@ past its limit. So the output is checked: weights trained for another vehicle fi
 outside the training envelope, a unit over its limit, or a peak thrust over 1 % above FD's own
 sends the call to the exact min–max (MMX), counted. With a unit out the network (trained on four
 units) is not asked: the unique three-unit allocation answers, flagged FALLBACK and counted.
+
+Z only means something in a basis of null(W): the weights carry the N_W they were trained in.
+The same matrix is used as is; another basis of the same plane gets Z through the exact 2×2
+orthogonal map between the two; a different plane means the network is never asked.
 """
 
 from __future__ import annotations
@@ -23,7 +27,9 @@ from .mmx import ExactMinMax
 
 __all__ = ["WEIGHTS_FORMAT", "MlpWeights", "NeuralMinMax"]
 
-WEIGHTS_FORMAT = "octogcs-mn-1"
+WEIGHTS_FORMAT = "octogcs-mn-2"
+_BASIS_TOL = 1e-9
+"""Largest entry-wise difference at which two nullspace bases count as the same matrix."""
 _ENVELOPE_MARGIN = 0.05
 """How far (in normalised units) past the training inputs' range MN still trusts itself."""
 _FD_TOLERANCE = 0.01
@@ -41,11 +47,17 @@ class MlpWeights:
     output_std: Vec
     input_low: Vec  # per normalised input: smallest value seen in training
     input_high: Vec
+    nullspace_basis: Vec  # 8×2, the N_W the targets Z* were computed in
     metadata: dict[str, Any]
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> MlpWeights:
         """Weights from the trainer's JSON structure (see `sitl.nn.train`)."""
+        if data.get("format") == "octogcs-mn-1":
+            raise ValueError(
+                "MN weights of format octogcs-mn-1 do not say which nullspace basis they were "
+                "trained in: retrain them with `octo train-nn`"
+            )
         if data.get("format") != WEIGHTS_FORMAT:
             raise ValueError(f"not an MN weights file (format {data.get('format')!r})")
         if data.get("activation") != "tanh":
@@ -56,6 +68,9 @@ class MlpWeights:
         )
         if layers[0][0].shape[1] != 6 or layers[-1][0].shape[0] != 2:
             raise ValueError("MN weights must map 6 inputs to 2 outputs")
+        basis = np.array(data["nullspace_basis"], dtype=float)
+        if basis.shape != (8, 2):
+            raise ValueError(f"MN weights' nullspace basis must be 8×2, not {basis.shape}")
         return cls(
             layers=layers,
             input_mean=np.array(data["input_mean"], dtype=float),
@@ -64,6 +79,7 @@ class MlpWeights:
             output_std=np.array(data["output_std"], dtype=float),
             input_low=np.array(data["input_low"], dtype=float),
             input_high=np.array(data["input_high"], dtype=float),
+            nullspace_basis=basis,
             metadata=dict(data.get("metadata", {})),
         )
 
@@ -82,7 +98,7 @@ class MlpWeights:
         )
 
     def predict(self, x: Vec) -> Vec:
-        """Z = f_θ(u_d) for a normalised input, in newtons."""
+        """Z = f_θ(u_d) for a normalised input, in newtons, in the basis it was trained in."""
         h = x
         for W, b in self.layers[:-1]:
             h = np.tanh(W @ h + b)
@@ -107,7 +123,9 @@ class NeuralMinMax(Allocator):
             weights = MlpWeights.from_dict(WEIGHTS)
         self.net = weights
         self.exact = ExactMinMax(effectiveness, vehicle)
-        self.matches_vehicle = weights.metadata.get("vehicle_sha256") == vehicle.sha256
+        self.basis_map, self.notice = _basis_map(weights.nullspace_basis, effectiveness.N_W)
+        if weights.metadata.get("vehicle_sha256") != vehicle.sha256:
+            self.notice = "MN weights were trained for another vehicle file: MMX answers"
         self.calls = 0
         self.fallbacks = 0
 
@@ -117,13 +135,20 @@ class NeuralMinMax(Allocator):
         self.calls = 0
         self.fallbacks = 0
 
+    def network_z(self, x: Vec) -> Vec:
+        """The network's Z for a normalised input, in the basis in use (no guard)."""
+        z = self.net.predict(x)
+        if self.basis_map is None:
+            return z
+        rotated: Vec = self.basis_map @ z
+        return rotated
+
     def _solve(self, u_d: Vec, inp: AllocationInput) -> tuple[Vec, Vec, AllocationFlags]:
         self.calls += 1
         x = self.net.normalise(u_d)
-        # Weights trained for another vehicle file know nothing of this one: MMX answers.
-        if self.matches_vehicle and self.net.inside(x):
+        if self.notice is None and self.net.inside(x):
             p = self.eff.W_pinv @ u_d
-            Z = self.net.predict(x)
+            Z = self.network_z(x)
             F = p + self.eff.N_W @ Z
             peak, fd_peak = _peak_unit_force(F), _peak_unit_force(p)
             if peak <= inp.unit_limit_n and peak <= fd_peak * (1.0 + _FD_TOLERANCE):
@@ -138,6 +163,21 @@ class NeuralMinMax(Allocator):
         self.fallbacks += 1
         F, Z, flags = super()._solve_units_out(u_d, inp)
         return F, Z, flags | AllocationFlags.FALLBACK
+
+
+def _basis_map(trained: Vec, in_use: Vec) -> tuple[Vec | None, str | None]:
+    """The map R with Z_in_use = R Z_trained (None: the same matrix), or why there is none.
+
+    F = N_t Z_t = N_u R Z_t needs N_t = N_u R: R = N_uᵀ N_t, exact when both are orthonormal
+    bases of one plane, and then R is orthogonal (a rotation or a reflection).
+    """
+    if np.abs(trained - in_use).max() <= _BASIS_TOL:
+        return None, None
+    R = in_use.T @ trained
+    same_plane = np.abs(in_use @ R - trained).max() <= _BASIS_TOL
+    if not same_plane or np.abs(R.T @ R - np.eye(2)).max() > _BASIS_TOL:
+        return None, "MN weights were trained in another nullspace than this W's: MMX answers"
+    return R, None
 
 
 def _peak_unit_force(F: Vec) -> float:

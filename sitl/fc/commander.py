@@ -120,6 +120,7 @@ class Commander:
         """Apply a parameter: the allocator switches live, the rest on the next arming."""
         if name == "CA_METHOD":
             self.core.set_allocator(self.allocator_name)
+            self._say_allocator_notice()
         elif self.params.spec(name) is not None and name not in _LINK_PARAMS:
             self._core_stale = True
 
@@ -262,7 +263,15 @@ class Commander:
         if self.mode is FlightMode.OFFBOARD:
             self.landed = False  # offboard flies from the first step; the client is in charge
         self.report.say(_SEV_INFO, f"Armed in {self.mode.name} ({self.allocator_name})")
+        self._say_allocator_notice()
         return None
+
+    def _say_allocator_notice(self) -> None:
+        """Say once why the allocator cannot run as designed (MN weights of another vehicle or
+        nullspace), as it is chosen or armed with: every step it falls back, counted."""
+        notice = self.core.allocator.notice
+        if notice is not None:
+            self.report.say(_SEV_WARNING, notice)
 
     def disarm(self, force: bool = False) -> str | None:
         """Disarm; in the air only when forced."""

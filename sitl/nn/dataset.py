@@ -57,7 +57,8 @@ class FlightJob:
 
 @dataclass
 class Dataset:
-    """Inputs u_d (n×6), targets Z* (n×2), and where each row came from (flight index or −1)."""
+    """Inputs u_d (n×6), targets Z* (n×2, in the provenance's nullspace basis), and where each
+    row came from (flight index or −1)."""
 
     u_d: Vec
     Z: Vec
@@ -209,8 +210,9 @@ def generate(
     Z = np.concatenate([r[3] for r in results])
     source = np.concatenate([np.full(len(r[2]), r[1] if r[0] == "flight" else -1) for r in results])
     provenance = {
-        "vehicle": vehicle.source,
+        "vehicle": Path(vehicle.source).name,  # the file's name: a full path is this host's
         "vehicle_sha256": vehicle.sha256,
+        "nullspace_basis": Effectiveness.from_geometry(vehicle.geometry).N_W.tolist(),
         "target": target,
         "seed": seed,
         "flights": flights,

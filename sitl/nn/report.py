@@ -25,7 +25,7 @@ def evaluate(weights: MlpWeights, u_d: Vec, vehicle: Vehicle) -> dict[str, Any]:
         best = exact.allocate(wrench, inp).thrust_n.max()
         x = weights.normalise(wrench)
         inside += weights.inside(x)
-        F = eff.W_pinv @ wrench + eff.N_W @ weights.predict(x)
+        F = eff.W_pinv @ wrench + eff.N_W @ guarded.network_z(x)
         raw_excess.append(np.hypot(F[0::2], F[1::2]).max() / best - 1.0)
         guarded_excess.append(guarded.allocate(wrench, inp).thrust_n.max() / best - 1.0)
     raw, safe = np.array(raw_excess), np.array(guarded_excess)

@@ -173,8 +173,9 @@ def train(
         "output_std": y_std.tolist(),
         "input_low": x_low.tolist(),
         "input_high": x_high.tolist(),
+        "nullspace_basis": dataset.provenance["nullspace_basis"],
         "metadata": {
-            **dataset.provenance,
+            **{k: v for k, v in dataset.provenance.items() if k != "nullspace_basis"},
             "train_seed": seed,
             "epochs_run": len(train_hist) - 1,
             "best_epoch": best_epoch,

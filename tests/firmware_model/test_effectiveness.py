@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from firmware_model import KGF_N, Effectiveness, unit_thrust_and_tilt
+from firmware_model.effectiveness import nullspace_basis
 from firmware_model.rotation import euler_to_rot
 
 rng = np.random.default_rng(11)
@@ -96,3 +97,25 @@ def test_default_vehicle_fd_loads_units_2_and_4_at_35deg_roll_beyond_the_cap(veh
     assert thrust[1] / KGF_N > 2 * 1.4 and thrust[3] / KGF_N > 2 * 1.4
     assert max(thrust[0], thrust[2]) < thrust[1]
     np.testing.assert_allclose(np.degrees(np.abs(tilt[[1, 3]])), 54.5, atol=0.1)
+
+
+def test_nullspace_basis_is_fixed_by_the_nullspace_alone(eff):
+    """Any W with the same nullspace (T W, T invertible) gives the same N_W to rounding."""
+    for _ in range(5):
+        T = rng.standard_normal((6, 6)) + 4.0 * np.eye(6)
+        W = T @ eff.W
+        np.testing.assert_allclose(
+            nullspace_basis(W, W.T @ np.linalg.inv(W @ W.T)), eff.N_W, rtol=0, atol=1e-12
+        )
+
+
+def test_nullspace_basis_is_the_one_nearest_unit_1s_axes(eff):
+    """Independently: from SVD bases in any rotation or reflection, the orthogonal Procrustes
+    map onto G = [e_Fs1, e_Fc1] lands on N_W, whose unit-1 block is c·I for the + cross."""
+    _, _, vt = np.linalg.svd(eff.W)
+    G = np.eye(8)[:, :2]
+    for Q in (np.eye(2), np.array([[0.6, -0.8], [0.8, 0.6]]), np.array([[0.0, 1.0], [1.0, 0.0]])):
+        basis = vt[6:].T @ Q
+        u, _, v_t = np.linalg.svd(basis.T @ G)
+        np.testing.assert_allclose(basis @ u @ v_t, eff.N_W, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(eff.N_W[:2], 0.5 * np.eye(2), atol=1e-15)

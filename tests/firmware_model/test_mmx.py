@@ -26,6 +26,9 @@ def _clarabel_minmax(p, blocks):
         A[3 * i, 2] = -1.0
         A[3 * i + 1 : 3 * i + 3, :2] = -blocks[i]
         b[3 * i + 1 : 3 * i + 3] = p[i]
+    # N_W's zero entries carry ≈1e-19 of rounding; as sparse non-zeros they can stall
+    # Clarabel's last digits (AlmostSolved), far below the 1e-6 the tests compare.
+    A[np.abs(A) < 1e-15] = 0.0
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10

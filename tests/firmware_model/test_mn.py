@@ -25,10 +25,29 @@ def _input(vehicle):
     return AllocationInput(0.0, np.zeros(4), np.zeros(4), 2 * vehicle.motor_limit_n)
 
 
-def test_default_weights_are_for_this_vehicle_and_this_network(vehicle, eff):
+def _turned(eff, Q):
+    """The same effectiveness with N_W in another orthonormal basis of its nullspace."""
+    return dataclasses.replace(eff, N_W=eff.N_W @ Q)
+
+
+def _rotation(angle_deg):
+    c, s = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+    return np.array([[c, -s], [s, c]])
+
+
+OTHER_BASES = {
+    "rotated 32 deg": _rotation(32.0),
+    "rotated 180 deg": _rotation(180.0),
+    "reflected": np.array([[1.0, 0.0], [0.0, -1.0]]),
+    "reflected and rotated": np.array([[-1.0, 0.0], [0.0, 1.0]]) @ _rotation(-121.0),
+}
+
+
+def test_default_weights_are_for_this_vehicle_network_and_basis(vehicle, eff):
     mn = make_allocator("mn", eff, vehicle)
     assert isinstance(mn, NeuralMinMax)
-    assert mn.matches_vehicle
+    assert mn.notice is None and mn.basis_map is None
+    np.testing.assert_allclose(WEIGHTS["nullspace_basis"], eff.N_W, atol=1e-12)
     assert [np.shape(layer["W"]) for layer in WEIGHTS["layers"]] == [(20, 6), (10, 20), (2, 10)]
 
 
@@ -68,11 +87,47 @@ def test_weights_from_elsewhere_are_refused_with_a_reason():
         MlpWeights.from_dict({"format": "keras"})
     with pytest.raises(ValueError, match="activation"):
         MlpWeights.from_dict(WEIGHTS | {"activation": "relu"})
+    with pytest.raises(ValueError, match="nullspace basis they were trained in"):
+        MlpWeights.from_dict(WEIGHTS | {"format": "octogcs-mn-1"})
+    with pytest.raises(ValueError, match="8×2"):
+        MlpWeights.from_dict(WEIGHTS | {"nullspace_basis": [[1.0, 0.0]] * 6})
+
+
+@pytest.mark.parametrize("basis", OTHER_BASES.values(), ids=OTHER_BASES.keys())
+def test_mn_gives_the_same_allocation_in_any_basis_of_the_nullspace(vehicle, eff, basis):
+    """Another LAPACK may hand N_W back rotated or reflected: MN maps Z into it, exactly."""
+    here, there = (
+        make_allocator("mn", eff, vehicle),
+        make_allocator("mn", _turned(eff, basis), vehicle),
+    )
+    assert there.notice is None
+    np.testing.assert_allclose(there.basis_map, basis.T, atol=1e-12)
+    for roll, pitch in [(0, 0), (0, 30), (0, 45), (35, 0), (-20, 25), (10, -40)]:
+        u_d = _still(vehicle, roll, pitch) + np.array([0.5, -0.3, 1.0, 0.05, -0.04, 0.02])
+        a, b = here.allocate(u_d, _input(vehicle)), there.allocate(u_d, _input(vehicle))
+        np.testing.assert_allclose(b.F, a.F, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(basis @ b.Z, a.Z, atol=1e-9)
+    assert here.fallbacks == there.fallbacks == 0
+
+
+def test_weights_trained_in_another_nullspace_are_refused_and_counted(vehicle, eff):
+    """A basis of another plane (another geometry's W) cannot be mapped: MMX answers, counted."""
+    weights = MlpWeights.from_dict(WEIGHTS)
+    plane = np.linalg.qr(np.random.default_rng(5).standard_normal((8, 2)))[0]
+    mn = NeuralMinMax(eff, vehicle, dataclasses.replace(weights, nullspace_basis=plane))
+    assert mn.notice is not None and "another nullspace" in mn.notice
+    exact = make_allocator("mmx", eff, vehicle)
+    for pitch in (0, 20):
+        result = mn.allocate(_still(vehicle, 0, pitch), _input(vehicle))
+        assert result.flags & AllocationFlags.FALLBACK
+        best = exact.allocate(_still(vehicle, 0, pitch), _input(vehicle))
+        np.testing.assert_allclose(result.F, best.F)
+    assert (mn.calls, mn.fallbacks) == (2, 2)
 
 
 def test_weights_for_another_vehicle_are_never_trusted(vehicle, eff):
     other = dataclasses.replace(vehicle, sha256="0" * 64)
     mn = NeuralMinMax(eff, other)
-    assert not mn.matches_vehicle
+    assert mn.notice is not None and "another vehicle file" in mn.notice
     result = mn.allocate(_still(vehicle, 0, 30), _input(vehicle))
     assert result.flags & AllocationFlags.FALLBACK and mn.fallbacks == 1

@@ -2,23 +2,67 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import torch
 from torch.func import jacrev
 
+from firmware_model import Effectiveness
 from firmware_model.allocators.mn import MlpWeights
 from sitl.nn.dataset import Dataset, envelope_wrenches, targets_for
 from sitl.nn.train import _Mlp, train
 
+from ..blas_kernels import on_x86_64, run_python
+
+
+def _provenance(vehicle):
+    basis = Effectiveness.from_geometry(vehicle.geometry).N_W.tolist()
+    return {"flights": 0, "vehicle_sha256": vehicle.sha256, "nullspace_basis": basis}
+
 
 def _tiny_dataset(vehicle, count=300):
     u_d = envelope_wrenches(count, seed=4, vehicle=vehicle)
-    return Dataset(
-        u_d,
-        targets_for(u_d, "mmx", vehicle),
-        np.full(count, -1),
-        {"flights": 0, "vehicle_sha256": vehicle.sha256},
-    )
+    return Dataset(u_d, targets_for(u_d, "mmx", vehicle), np.full(count, -1), _provenance(vehicle))
+
+
+_PIPELINE = """
+import json, sys
+import numpy as np
+import torch
+from firmware_model import Effectiveness
+from sitl.nn.dataset import Dataset, FlightJob, envelope_wrenches, fly, targets_for
+from sitl.nn.train import train
+from sitl.vehicle_file import load_vehicle
+
+torch.set_num_threads(int(sys.argv[1]))
+vehicle = load_vehicle()
+u_d = np.concatenate(
+    [fly(FlightJob(0, "pitch", 30.0, 2.0, 2.0, 7), vehicle), envelope_wrenches(100, 4, vehicle)]
+)
+basis = Effectiveness.from_geometry(vehicle.geometry).N_W.tolist()
+provenance = {"flights": 0, "vehicle_sha256": vehicle.sha256, "nullspace_basis": basis}
+dataset = Dataset(u_d, targets_for(u_d, "mmx", vehicle), np.full(len(u_d), -1), provenance)
+held_out = np.arange(len(u_d)) % 4 == 0
+weights = train(dataset, held_out, epochs=8, seed=9).weights
+theta = [v for layer in weights["layers"] for key in ("W", "b") for v in np.ravel(layer[key])]
+print(json.dumps({"u_d": u_d.tolist(), "Z": dataset.Z.tolist(), "theta": theta}))
+"""
+
+
+def _pipeline(threads: int, kernel: str | None) -> dict[str, np.ndarray]:
+    out = json.loads(run_python(["-c", _PIPELINE, str(threads)], kernel))
+    return {key: np.array(value) for key, value in out.items()}
+
+
+@on_x86_64
+def test_dataset_and_training_agree_across_blas_kernels_and_thread_counts():
+    """What travels between hosts: a flight's wrenches, their Z* and an LM run agree to rounding
+    (not bit for bit: BLAS kernels round differently) under another kernel and thread count."""
+    here, there = _pipeline(2, None), _pipeline(1, "Haswell")
+    np.testing.assert_allclose(there["u_d"], here["u_d"], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(there["Z"], here["Z"], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(there["theta"], here["theta"], rtol=1e-9, atol=1e-9)
 
 
 def test_autograd_jacobian_matches_torch_func():
