@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import KGF_N, FlightOutput, Vehicle
+from firmware_model import KGF_N, AllocationFlags, FlightOutput, Vehicle
 from firmware_model.rotation import Vec, quat_to_rot, rot_to_euler
 
 from .physics import PhysicsTruth
@@ -49,6 +49,7 @@ class FlightMetrics:
         self.hold_thrust_sum_n = np.zeros(4)
         self.hold_samples = 0
         self.alloc_us: list[float] = []
+        self.fallback_steps = 0  # control steps MN's guard (or a unit out) sent to its fallback
         self.diverged_at_s: float | None = None
         self.end_reason = "completed"
         self.last_time_s = 0.0
@@ -65,6 +66,8 @@ class FlightMetrics:
         time_s = truth.time_s
         self.last_time_s = time_s
         self.alloc_us.append(output.alloc_time_us)
+        if output.allocation.flags & AllocationFlags.FALLBACK:
+            self.fallback_steps += 1
         if not truth.finite:
             self._diverge(time_s)
             self.end_reason = "non-finite state"
@@ -100,7 +103,9 @@ class FlightMetrics:
     def report(
         self, scenario: str, allocator: str, seed: int, wall_time_s: float, vehicle: Vehicle
     ) -> dict[str, Any]:
-        """The whole `octo scenario --json` object: what was flown, then `result()`."""
+        """The whole `octo scenario --json` object: what was flown, then `result()`; MN's
+        fallbacks (over the whole flight, null for the other allocators) after the scores."""
+        is_mn = allocator == "mn"
         return {
             "scenario": scenario,
             "allocator": allocator,
@@ -108,6 +113,8 @@ class FlightMetrics:
             "sim_time_s": round(self.last_time_s + self.dt_s, 4),
             "wall_time_s": round(wall_time_s, 3),
             **self.result(),
+            "mn_fallback_steps": self.fallback_steps if is_mn else None,
+            "mn_fallback_s": round(self.fallback_steps * self.dt_s, 3) if is_mn else None,
             "vehicle": vehicle.source,
             "vehicle_sha256": vehicle.sha256,
             "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),

@@ -329,12 +329,15 @@ def _report(runs: list[PaperRun], timing: dict[str, Any], elapsed_s: float, seed
         "## Every flight",
         "",
         "| scenario | allocator | diverged | max unit thrust 1–4 (kgf) | motors saturated (s) "
-        "| balance over hold | max tilt 1–4 (°) | att RMSE r p y (°) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| balance over hold | max tilt 1–4 (°) | att RMSE r p y (°) | MN fallback steps |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for run in runs:
         s = run.scores
         balance = "-" if s.balance_hold is None else f"{s.balance_hold:.3f}"
+        fallback = (
+            f"{s.fallback_steps} ({100 * s.fallback_share:.1f} %)" if run.allocator == "mn" else "-"
+        )
         lines.append(
             f"| {run.scenario} | {run.allocator} | {'yes' if s.diverged else 'no'} | "
             + " ".join(f"{v:.2f}" for v in s.max_unit_thrust_kgf)
@@ -342,8 +345,10 @@ def _report(runs: list[PaperRun], timing: dict[str, Any], elapsed_s: float, seed
             + " ".join(f"{v:.0f}" for v in s.max_tilt_deg)
             + " | "
             + " ".join(f"{v:.2f}" for v in s.att_rmse_deg)
-            + " |"
+            + f" | {fallback} |"
         )
-    lines += ["", "Allocators available but not in the paper: "
+    lines += ["", "MN fallback steps: control steps of the whole log on which MN's guard refused "
+              "the network and MMX answered (share of all steps).",
+              "", "Allocators available but not in the paper: "
               + ", ".join(sorted(set(ALLOCATORS) - set(PAPER_ALLOCATORS))) + "."]  # fmt: skip
     return "\n".join(lines) + "\n"

@@ -32,6 +32,7 @@ _ROWS: list[tuple[str, Callable[[LogScores], str]]] = [
     ),
     ("max tilt 1-4 (deg)", lambda s: _vector(s.max_tilt_deg, 1)),
     ("alloc time mean/p99 (us)", lambda s: f"{s.alloc_us['mean']:.1f} / {s.alloc_us['p99']:.1f}"),
+    ("fallback steps (share)", lambda s: f"{s.fallback_steps} ({100 * s.fallback_share:.1f} %)"),
     ("dropped messages", lambda s: "-" if s.dropped_messages is None else str(s.dropped_messages)),
 ]
 

@@ -38,6 +38,8 @@ class LogScores:
     balance_hold: float | None
     max_tilt_deg: list[float]
     alloc_us: dict[str, float]
+    fallback_steps: int  # control steps of the whole log whose allocator fell back
+    fallback_share: float  # … as a share of all its control steps
     dropped_messages: int | None
 
     def to_dict(self) -> dict[str, Any]:
@@ -95,6 +97,8 @@ def score_log(series: FlightSeries) -> LogScores:
             "mean": round(float(series.alloc_time_us.mean()), 2),
             "p99": round(float(np.percentile(series.alloc_time_us, 99)), 2),
         },
+        fallback_steps=int(series.fallback.sum()),
+        fallback_share=round(float(series.fallback.mean()), 4),
         dropped_messages=series.dropped_messages,
     )
 

@@ -19,6 +19,7 @@ __all__ = ["FlightSeries", "LogError", "load_series"]
 
 Array = NDArray[np.float64]
 _STEP = "/mavlink/OCTO_CONTROL_STEP"
+_FALLBACK = mavlink.OCTO_ALLOCATION_FALLBACK
 _ALLOCATOR_NAMES = {
     value: entry.name.removeprefix("OCTO_ALLOCATOR_").lower()
     for value, entry in mavlink.enums["OCTO_ALLOCATOR"].items()
@@ -43,6 +44,7 @@ class FlightSeries:
     pos_sp_ned_m: Array  # n×3
     motor_thrust_n: Array  # n×8
     motor_saturated: NDArray[np.bool_]  # n×8
+    fallback: NDArray[np.bool_]  # the step's allocator fell back (MN's guard, or a unit out)
     tilt_rad: Array  # n×4
     alloc_time_us: Array
     profile_phase: NDArray[np.int64]
@@ -106,6 +108,7 @@ def _series(
         pos_sp_ned_m=rows("pos_sp_ned"),
         motor_thrust_n=rows("motor_thrust"),
         motor_saturated=saturated,
+        fallback=np.array([bool(s["flags"] & _FALLBACK) for s in steps]),
         tilt_rad=rows("tilt"),
         alloc_time_us=rows("alloc_time"),
         profile_phase=np.array([s["profile_phase"] for s in steps], dtype=np.int64),

@@ -94,7 +94,10 @@ def render_status(link: LinkStats, snap: VehicleSnapshot, recording: str | None)
     alloc = snap.allocation
     if alloc.allocator:
         time_us = "" if alloc.alloc_time_us is None else f" {alloc.alloc_time_us:5.0f} µs"
-        text.append(f" alloc {alloc.allocator}{time_us}", style="bold cyan")
+        text.append(f" alloc {alloc.allocator}", style="bold cyan")
+        if alloc.fallback_active:
+            text.append(" FALLBACK", style="bold black on yellow")
+        text.append(time_us, style="bold cyan")
     return text
 
 

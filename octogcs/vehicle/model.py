@@ -26,11 +26,13 @@ from .state import (
     VehicleSnapshot,
 )
 
-__all__ = ["KGF_N", "MAV_RESULT_CANCELLED", "PROFILE_COMMAND", "VehicleModel"]
+__all__ = ["FALLBACK_HOLD_S", "KGF_N", "MAV_RESULT_CANCELLED", "PROFILE_COMMAND", "VehicleModel"]
 
 KGF_N = 9.80665
 PROFILE_COMMAND = mavlink.MAV_CMD_USER_1
 """The FC's trapezoid-profile command (see docs/gcs.md)."""
+FALLBACK_HOLD_S = 0.5
+"""How long the allocator shows FALLBACK after the last step that fell back: readable at 10 Hz."""
 
 _HISTORY = 120
 _LOG_LINES = 200
@@ -62,6 +64,7 @@ class VehicleModel:
         self._log: deque[LogLine] = deque(maxlen=_LOG_LINES)
         self._history = {key: deque[float](maxlen=_HISTORY) for key in _HISTORY_KEYS}
         self._target: tuple[int, int] | None = None
+        self._last_fallback_s: float | None = None
         self._handlers: dict[int, Callable[[Any], None]] = {
             mavlink.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
             mavlink.MAVLINK_MSG_ID_SYS_STATUS: self._sys_status,
@@ -201,6 +204,12 @@ class VehicleModel:
                 for flag, thrust in zip(saturated, msg.motor_thrust, strict=True)
             )
         phase = msg.profile_phase
+        fallback_steps = self.allocation.fallback_steps
+        now = self._clock()
+        if msg.flags & mavlink.OCTO_ALLOCATION_FALLBACK:
+            fallback_steps += 1
+            self._last_fallback_s = now
+        recent = self._last_fallback_s is not None and now - self._last_fallback_s < FALLBACK_HOLD_S
         self.allocation = replace(
             self.allocation,
             allocator=enum_label("OCTO_ALLOCATOR", msg.allocator),
@@ -210,6 +219,8 @@ class VehicleModel:
             tilt_sp_rad=tuple(msg.tilt_sp),
             tilt_rad=tuple(msg.tilt),
             flags=msg.flags,
+            fallback_steps=fallback_steps,
+            fallback_active=recent,
             profile_phase=None
             if phase == mavlink.OCTO_PROFILE_NONE
             else enum_label("OCTO_PROFILE_PHASE", phase, "OCTO_PROFILE_"),

@@ -57,6 +57,7 @@ def _record(path, steps=1500, seed=0, allocator=M.OCTO_ALLOCATOR_MMX):
         roll = rng.normal(0, 0.005)
         thrust = 16.0 + rng.normal(0, 0.5, 8)
         saturated = int(rng.integers(0, 256)) if phase == 2 and k % 7 == 0 else 0
+        flags = M.OCTO_ALLOCATION_FALLBACK if phase == 2 and k % 11 == 0 else 0
         msg = M.MAVLink_octo_control_step_message(
             int(t * 1e6),
             _quat(roll, pitch, 0.0),
@@ -70,7 +71,7 @@ def _record(path, steps=1500, seed=0, allocator=M.OCTO_ALLOCATOR_MMX):
             [0.4, 0.0, -0.4, 0.0],
             thrust.tolist(),
             float(20 + k % 5),
-            0,
+            flags,
             saturated,
             allocator,
             phase,
@@ -80,29 +81,33 @@ def _record(path, steps=1500, seed=0, allocator=M.OCTO_ALLOCATOR_MMX):
 
 
 def _independent(path):
-    """RMSE and saturation time over the profile phases, from the raw MCAP records."""
+    """RMSE and saturation time over the profile phases, and the share of fallback steps over
+    the whole flight, from the raw MCAP records."""
     rows = []
     with open(path, "rb") as stream:
         for _, channel, message in make_reader(stream).iter_messages():
             if channel.topic == "/mavlink/OCTO_CONTROL_STEP":
                 rows.append(json.loads(message.data))
+    fallback_share = sum(r["flags"] == 8 for r in rows) / len(rows)
     rows = [r for r in rows if r["profile_phase"] in (1, 2, 3)]
     pitch = [math.asin(2 * (q[0] * q[2] - q[3] * q[1])) for q in (r["q"] for r in rows)]
     pitch_sp = [math.asin(2 * (q[0] * q[2] - q[3] * q[1])) for q in (r["q_sp"] for r in rows)]
     err = np.degrees(np.array(pitch) - np.array(pitch_sp))
     x_err = np.array([r["pos_ned"][0] - r["pos_sp_ned"][0] for r in rows])
     saturated = [sum(r["motor_saturated"] >> m & 1 for r in rows) / RATE_HZ for m in range(8)]
-    return float(np.sqrt(np.mean(err**2))), float(np.sqrt(np.mean(x_err**2))), saturated
+    rmse = float(np.sqrt(np.mean(err**2))), float(np.sqrt(np.mean(x_err**2)))
+    return *rmse, saturated, fallback_share
 
 
 def test_analyser_matches_an_independent_computation(tmp_path):
     path = tmp_path / "flight.mcap"
     _record(path)
     scores = score_log(load_series(path))
-    pitch_rmse, x_rmse, saturated = _independent(path)
+    pitch_rmse, x_rmse, saturated, fallback_share = _independent(path)
     assert scores.att_rmse_deg[1] == pytest.approx(pitch_rmse, abs=1e-4)
     assert scores.pos_rmse_m[0] == pytest.approx(x_rmse, abs=1e-5)
     np.testing.assert_allclose(scores.motor_saturated_s, saturated, atol=1e-3)
+    assert scores.fallback_share == pytest.approx(fallback_share, abs=1e-4) and fallback_share > 0
     assert scores.window_s == pytest.approx(5.0, abs=0.01)
     assert scores.allocator == "mmx" and scores.scenario == "pitch30"
     assert not scores.diverged
@@ -130,6 +135,8 @@ def test_formats_put_logs_side_by_side(tmp_path):
         "motor_saturated_s",
         "balance_hold",
         "alloc_us",
+        "fallback_steps",
+        "fallback_share",
         "dropped_messages",
     }
     assert all(keys <= set(entry) for entry in data)

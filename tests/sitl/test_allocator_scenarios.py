@@ -42,12 +42,15 @@ def test_at_30deg_min_max_lowers_the_peak_and_mm_tracks_mmx():
     assert mm == pytest.approx(mmx, rel=0.02)
 
 
-def test_mn_holds_pitch45_below_every_limit_within_3pct_of_mmx():
-    mn = scenario("pitch45", "--allocator", "mn")
-    mmx = scenario("pitch45", "--allocator", "mmx")
+@pytest.mark.parametrize("name", ["pitch45", "roll35"])
+def test_mn_network_answers_every_step_below_every_limit_within_1pct_of_mmx(name):
+    mn = scenario(name, "--allocator", "mn")
+    mmx = scenario(name, "--allocator", "mmx")
     assert not mn["diverged"]
+    assert (mn["mn_fallback_steps"], mn["mn_fallback_s"]) == (0, 0)
+    assert (mmx["mn_fallback_steps"], mmx["mn_fallback_s"]) == (None, None)
     assert max(mn["motor_saturated_s"]) == 0
-    assert max(mn["hold_unit_thrust_kgf"]) <= 1.03 * max(mmx["hold_unit_thrust_kgf"])
+    assert max(mn["hold_unit_thrust_kgf"]) <= 1.01 * max(mmx["hold_unit_thrust_kgf"])
 
 
 def test_mn_flies_the_roll35_test_without_saturating_where_fd_does():
