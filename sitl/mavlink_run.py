@@ -203,9 +203,11 @@ def _fly(
         new = stream.read()
         latest = next((found[-1] for i in reversed(new) if (found := stream.steps(i))), None)
         if latest is None:
-            if time.monotonic() - heard_wall <= _STEP_TIMEOUT_S:
+            # Before the first step a ground station may still be starting up to arm it.
+            waiting = stream.first_step() is None
+            if time.monotonic() - heard_wall <= (_SETUP_TIMEOUT_S if waiting else _STEP_TIMEOUT_S):
                 continue
-            if stream.first_step() is None:
+            if waiting:
                 stream.raise_no_steps()
             break  # the FC stopped stepping: the flight says how far it got
         heard_wall = time.monotonic()
@@ -283,7 +285,7 @@ class _Datagrams:
                     and msg.command == M.MAV_CMD_COMPONENT_ARM_DISARM
                 ):
                     expect(msg)
-        raise TimeoutError(f"no OCTO_CONTROL_STEP within {_STEP_TIMEOUT_S:g} s")
+        raise TimeoutError(f"no OCTO_CONTROL_STEP within {_SETUP_TIMEOUT_S:g} s")
 
 
 def _step_index(step: Any, first: Any, dt: float) -> int:

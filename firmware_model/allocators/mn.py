@@ -68,7 +68,7 @@ class MlpWeights:
         )
         if layers[0][0].shape[1] != 6 or layers[-1][0].shape[0] != 2:
             raise ValueError("MN weights must map 6 inputs to 2 outputs")
-        basis = np.array(data["nullspace_basis"], dtype=float)
+        basis = np.array(data.get("nullspace_basis", []), dtype=float)
         if basis.shape != (8, 2):
             raise ValueError(f"MN weights' nullspace basis must be 8×2, not {basis.shape}")
         return cls(

@@ -91,6 +91,8 @@ def test_weights_from_elsewhere_are_refused_with_a_reason():
         MlpWeights.from_dict(WEIGHTS | {"format": "octogcs-mn-1"})
     with pytest.raises(ValueError, match="8×2"):
         MlpWeights.from_dict(WEIGHTS | {"nullspace_basis": [[1.0, 0.0]] * 6})
+    with pytest.raises(ValueError, match="8×2"):
+        MlpWeights.from_dict({k: v for k, v in WEIGHTS.items() if k != "nullspace_basis"})
 
 
 @pytest.mark.parametrize("basis", OTHER_BASES.values(), ids=OTHER_BASES.keys())
