@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
+from firmware_model.allocators.mn import WEIGHTS_FORMAT
+
 from .octo_cli import octo
 
 
@@ -22,7 +26,7 @@ def test_bench_alloc_reports_every_allocator_against_fd_and_mmx():
         assert row["peak_vs_mmx_worst"] >= row["peak_vs_mmx_mean"] >= 1.0 - 1e-9
 
 
-def test_train_nn_writes_weights_report_and_dataset(tmp_path):
+def test_train_nn_writes_weights_report_and_dataset(tmp_path, eff):
     out = tmp_path / "mn"
     done = octo(
         "train-nn",
@@ -42,7 +46,9 @@ def test_train_nn_writes_weights_report_and_dataset(tmp_path):
     assert report["training"]["best_epoch"] >= 1
     assert report["held_out_flights"]["samples"] > 0
     weights = json.loads((out / "mn_weights.json").read_text())
-    assert weights["format"] == "octogcs-mn-1" and weights["metadata"]["flights"] == 2
+    assert weights["format"] == WEIGHTS_FORMAT and weights["metadata"]["flights"] == 2
+    np.testing.assert_allclose(weights["nullspace_basis"], eff.N_W, atol=1e-12)
+    assert weights["metadata"]["vehicle"] == "default.toml"  # a name, not this host's path
     assert (out / "validation.json").exists() and (out / "dataset.npz").exists()
 
 
