@@ -1,6 +1,8 @@
-"""The commander's link-loss failsafes on a fake wall clock (no processes, no sleeping)."""
+"""The commander on a fake wall clock (no processes, no sleeping): link-loss failsafes, warnings."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -8,7 +10,7 @@ import pytest
 from firmware_model import VehicleEstimate
 from sitl.fc.commander import Commander
 from sitl.fc.modes import FlightMode
-from sitl.fc.params import ParamStore, param_table
+from sitl.fc.params import ALLOCATOR_IDS, ParamStore, param_table
 
 
 class _Said:
@@ -81,3 +83,15 @@ def test_no_action_only_says_so(flying):
     cmd.params.values["NAV_DLL_ACT"] = 0.0
     cmd.wall_tick(10.1, 0.0)
     assert cmd.mode is FlightMode.LOITER and "no action" in said.texts[0]
+
+
+def test_mn_weights_the_fc_cannot_trust_are_said_when_mn_is_chosen(vehicle):
+    said = _Said()
+    other = dataclasses.replace(vehicle, sha256="0" * 64)  # weights trained for another file
+    cmd = Commander(other, ParamStore(param_table(other), lambda spec, v: None), said)
+    cmd.params.values["CA_METHOD"] = float(ALLOCATOR_IDS["fd"])
+    cmd.param_changed("CA_METHOD")
+    assert said.texts == []
+    cmd.params.values["CA_METHOD"] = float(ALLOCATOR_IDS["mn"])
+    cmd.param_changed("CA_METHOD")
+    assert said.texts == ["MN weights were trained for another vehicle file: MMX answers"]
