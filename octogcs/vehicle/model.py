@@ -204,10 +204,8 @@ class VehicleModel:
                 for flag, thrust in zip(saturated, msg.motor_thrust, strict=True)
             )
         phase = msg.profile_phase
-        fallback_steps = self.allocation.fallback_steps
         now = self._clock()
         if msg.flags & mavlink.OCTO_ALLOCATION_FALLBACK:
-            fallback_steps += 1
             self._last_fallback_s = now
         recent = self._last_fallback_s is not None and now - self._last_fallback_s < FALLBACK_HOLD_S
         self.allocation = replace(
@@ -219,7 +217,6 @@ class VehicleModel:
             tilt_sp_rad=tuple(msg.tilt_sp),
             tilt_rad=tuple(msg.tilt),
             flags=msg.flags,
-            fallback_steps=fallback_steps,
             fallback_active=recent,
             profile_phase=None
             if phase == mavlink.OCTO_PROFILE_NONE

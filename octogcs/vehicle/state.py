@@ -74,8 +74,7 @@ class AllocationState:
     tilt_rad: tuple[float, ...] = ()
     flags: int = 0
     profile_phase: str | None = None
-    fallback_steps: int = 0  # control steps seen whose allocator fell back (MN's guard)
-    fallback_active: bool = False  # one of them within the last FALLBACK_HOLD_S
+    fallback_active: bool = False  # a step whose allocator fell back within FALLBACK_HOLD_S
 
 
 @dataclass(frozen=True)

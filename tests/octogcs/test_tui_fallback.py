@@ -30,7 +30,7 @@ def _step(flags: int) -> Any:
     return msg
 
 
-def test_model_counts_fallback_steps_and_holds_the_mark_briefly():
+def test_model_holds_the_fallback_mark_briefly_after_the_last_such_step():
     now = [0.0]
     model = VehicleModel(clock=lambda: now[0])
     model.on_message(_step(0))
@@ -41,8 +41,7 @@ def test_model_counts_fallback_steps_and_holds_the_mark_briefly():
     assert model.snapshot().allocation.fallback_active
     now[0] = 1.2 * FALLBACK_HOLD_S
     model.on_message(_step(0))
-    allocation = model.snapshot().allocation
-    assert not allocation.fallback_active and allocation.fallback_steps == 1
+    assert not model.snapshot().allocation.fallback_active
 
 
 def test_status_line_marks_fallback_beside_the_allocator_only_while_active():
