@@ -1,8 +1,9 @@
 """Foxglove well-known schemas (JSON) and the converters that fill them from MAVLink.
 
 `/vehicle/pose` (PoseInFrame) and `/tf` (FrameTransform: ENU world → local NED → body FRD →
-four units) come from the attitude and position; `/vehicle/fix` (LocationFix) from
-GLOBAL_POSITION_INT; `/log` (Log) from STATUSTEXT.
+four units at their hinge angles) come from the attitude, position and unit tilts;
+`/vehicle/fix` (LocationFix) from GLOBAL_POSITION_INT; `/log` (Log) from STATUSTEXT;
+`/robot_description` (std_msgs/String, as Foxglove's URDF layer reads it) holds the URDF.
 """
 
 from __future__ import annotations
@@ -10,12 +11,12 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
 from typing import Any
 
 from ..dialect import mavlink
+from ..model3d import BODY_FRAME, UnitJoint, shipped_unit_joints
 
-__all__ = ["FOXGLOVE_SCHEMAS", "TOPIC_SCHEMAS", "FoxgloveBridge", "UnitGeometry"]
+__all__ = ["FOXGLOVE_SCHEMAS", "ROBOT_TOPIC", "TOPIC_SCHEMAS", "FoxgloveBridge"]
 
 _TIME = {
     "type": "object",
@@ -105,6 +106,9 @@ FOXGLOVE_SCHEMAS: dict[str, bytes] = {
         },
         ["timestamp", "level", "message", "name", "file", "line"],
     ),
+    "std_msgs/String": _object(
+        "std_msgs/String", {"data": {"type": "string", "description": "the URDF (XML)"}}, ["data"]
+    ),
 }
 
 TOPIC_SCHEMAS = {
@@ -112,23 +116,15 @@ TOPIC_SCHEMAS = {
     "/tf": "foxglove.FrameTransform",
     "/vehicle/fix": "foxglove.LocationFix",
     "/log": "foxglove.Log",
+    "/robot_description": "std_msgs/String",
 }
+ROBOT_TOPIC = "/robot_description"
+"""Foxglove's 3D panel draws the URDF found on this topic, by name, with no set-up."""
 
 # MAV_SEVERITY 0..7 (EMERGENCY..DEBUG) to foxglove.LogLevel (FATAL 5 .. DEBUG 1).
 _LOG_LEVELS = (5, 5, 5, 4, 3, 2, 2, 1)
 _ENU_FROM_NED = {"x": math.sqrt(0.5), "y": math.sqrt(0.5), "z": 0.0, "w": 0.0}
 _UNIT_UPDATE_NS = 20_000_000  # unit frames at most 50 Hz: enough to watch, small files
-
-
-@dataclass(frozen=True)
-class UnitGeometry:
-    """Where the four unit frames sit for display: arm length L and joint height h (metres).
-
-    Display only (nothing is computed from it); the defaults are the project vehicle's.
-    """
-
-    arm_length_m: float = 0.35
-    joint_height_m: float = 0.05
 
 
 def _stamp(time_ns: int) -> dict[str, int]:
@@ -147,8 +143,8 @@ def _vec(x: float, y: float, z: float) -> dict[str, float]:
 class FoxgloveBridge:
     """Turns MAVLink messages into (topic, Foxglove JSON dict) pairs."""
 
-    def __init__(self, geometry: UnitGeometry | None = None) -> None:
-        self.geometry = geometry or UnitGeometry()
+    def __init__(self, joints: tuple[UnitJoint, ...] | None = None) -> None:
+        self.joints = shipped_unit_joints() if joints is None else joints
         self._pos_ned_m = (0.0, 0.0, 0.0)
         self._last_units_ns = 0
 
@@ -180,29 +176,23 @@ class FoxgloveBridge:
             },
         )
         yield "/tf", _transform(stamp, "world", "local_ned", _vec(0, 0, 0), _ENU_FROM_NED)
-        yield "/tf", _transform(stamp, "local_ned", "body", position, _quat(q))
+        yield "/tf", _transform(stamp, "local_ned", BODY_FRAME, position, _quat(q))
 
     def _units(self, time_ns: int, tilt_rad: list[float]) -> Iterator[tuple[str, dict[str, Any]]]:
+        """Each unit's frame at its hinge, turned by its measured tilt about the hinge axis."""
         stamp = _stamp(time_ns)
-        length, height = self.geometry.arm_length_m, self.geometry.joint_height_m
-        for index, tilt in enumerate(tilt_rad, start=1):
-            # Unit i's arm points along [cos(πi/2), sin(πi/2), 0]; it tilts right-handed about it.
-            angle = math.pi / 2.0 * index
-            ax, ay = round(math.cos(angle), 12), round(math.sin(angle), 12)
-            half = tilt / 2.0
-            rotation = {
-                "x": ax * math.sin(half),
-                "y": ay * math.sin(half),
-                "z": 0.0,
-                "w": math.cos(half),
-            }
-            translation = _vec(length * ax, length * ay, height)
-            yield "/tf", _transform(stamp, "body", f"unit_{index}", translation, rotation)
+        for joint, tilt in zip(self.joints, tilt_rad, strict=True):
+            ax, ay, az = joint.axis
+            sin_half = math.sin(tilt / 2.0)
+            rotation = {"x": ax * sin_half, "y": ay * sin_half, "z": az * sin_half}
+            rotation["w"] = math.cos(tilt / 2.0)
+            translation = _vec(*joint.origin_m)
+            yield "/tf", _transform(stamp, BODY_FRAME, joint.frame, translation, rotation)
 
     def _fix(self, time_ns: int, msg: Any) -> dict[str, Any]:
         return {
             "timestamp": _stamp(time_ns),
-            "frame_id": "body",
+            "frame_id": BODY_FRAME,
             "latitude": msg.lat / 1e7,
             "longitude": msg.lon / 1e7,
             "altitude": msg.alt / 1000.0,
