@@ -7,7 +7,6 @@ killed recorder loses at most that much.
 
 from __future__ import annotations
 
-import json
 import queue
 import threading
 import time
@@ -20,45 +19,12 @@ from mcap.writer import CompressionType, Writer
 
 from ..link import LinkStats
 from ..services import GcsEvent
-from .foxglove import FOXGLOVE_SCHEMAS, TOPIC_SCHEMAS, FoxgloveBridge
-from .schemas import json_bytes, message_json, message_schema, publish_time_ns
+from .entries import EVENT_SCHEMA, EVENT_TOPIC, LINK_TOPIC, LogEncoder, LogEntry
+from .foxglove import FoxgloveBridge
 
 __all__ = ["EVENT_SCHEMA", "EVENT_TOPIC", "LINK_TOPIC", "Recorder", "RecorderStats"]
 
 PROFILE = "octogcs"
-EVENT_TOPIC = "/gcs/event"
-LINK_TOPIC = "/gcs/link"
-EVENT_SCHEMA = {
-    "title": "octogcs.Event",
-    "description": "What the ground station did: commands sent, ACKs, profile phases",
-    "type": "object",
-    "properties": {
-        "timestamp": {
-            "type": "object",
-            "properties": {
-                "sec": {"type": "integer", "minimum": 0},
-                "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999},
-            },
-            "required": ["sec", "nsec"],
-        },
-        "kind": {"type": "string", "description": "command, ack, param or profile"},
-        "name": {"type": "string"},
-        "fields": {"type": "object"},
-    },
-    "required": ["timestamp", "kind", "name", "fields"],
-}
-LINK_SCHEMA = {
-    "title": "octogcs.LinkStats",
-    "description": "The ground station's link, at every flush",
-    "type": "object",
-    "properties": {
-        "state": {"type": "string"},
-        "received": {"type": "integer", "minimum": 0},
-        "dropped": {"type": "integer", "minimum": 0, "description": "from sequence gaps"},
-        "rate_hz": {"type": "number", "description": "units: Hz"},
-    },
-    "required": ["state", "received", "dropped", "rate_hz"],
-}
 _FLUSH_PERIOD_S = 0.5
 _STOP = object()
 
@@ -88,7 +54,7 @@ class Recorder:
         self.path = Path(path)
         self._link_stats = link_stats
         self.flush_period_s = flush_period_s
-        self._bridge = bridge or FoxgloveBridge()
+        self._encoder = LogEncoder(bridge)
         self._queue: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
@@ -103,6 +69,7 @@ class Recorder:
         self._writer.start(profile=PROFILE, library="octogcs")
         if metadata:
             self._writer.add_metadata("octogcs", metadata)
+        self._add(self._encoder.robot_description(time.time_ns()))
         self._writer.flush()
         self._thread = threading.Thread(target=self._run, name="octogcs-recorder", daemon=True)
         self._thread.start()
@@ -158,65 +125,30 @@ class Recorder:
     def _write(self, item: Any) -> None:
         try:
             if isinstance(item, GcsEvent):
-                self._write_event(item)
+                self._add(self._encoder.event(item))
             elif isinstance(item, tuple) and item[0] == "metadata":
                 self._writer.add_metadata(item[1], item[2])
             elif isinstance(item, tuple) and item[0] == "link":
-                self._write_link(item[1])
+                self._add(self._encoder.link(item[1], time.time_ns()))
             else:
-                self._write_mavlink(*item)
+                for entry in self._encoder.mavlink(*item):
+                    self._add(entry)
         except Exception as exc:  # one bad message must not end the recording
             self._errors += 1
             self._last_error = repr(exc)
 
-    def _channel(self, topic: str, schema_name: str, schema: bytes) -> int:
-        channel = self._channels.get(topic)
+    def _add(self, entry: LogEntry) -> None:
+        channel = self._channels.get(entry.topic)
         if channel is None:
-            schema_id = self._schemas.get(schema_name)
+            schema_id = self._schemas.get(entry.schema_name)
             if schema_id is None:
-                schema_id = self._writer.register_schema(schema_name, "jsonschema", schema)
-                self._schemas[schema_name] = schema_id
-            channel = self._writer.register_channel(topic, "json", schema_id)
-            self._channels[topic] = channel
-        return channel
-
-    def _write_mavlink(self, msg: Any, time_ns: int) -> None:
-        name = msg.get_type()
-        channel = self._channel(f"/mavlink/{name}", f"mavlink.{name}", message_schema(type(msg)))
+                schema_id = self._writer.register_schema(
+                    entry.schema_name, "jsonschema", entry.schema
+                )
+                self._schemas[entry.schema_name] = schema_id
+            channel = self._writer.register_channel(entry.topic, "json", schema_id)
+            self._channels[entry.topic] = channel
         self._writer.add_message(
-            channel, time_ns, message_json(msg), publish_time_ns(msg, time_ns), msg.get_seq()
+            channel, entry.log_time_ns, entry.data, entry.publish_time_ns, entry.sequence
         )
         self._messages += 1
-        for topic, data in self._bridge.convert(msg, time_ns):
-            self._write_json(topic, TOPIC_SCHEMAS[topic], FOXGLOVE_SCHEMAS, data, time_ns)
-
-    def _write_json(
-        self, topic: str, schema_name: str, schemas: dict[str, bytes], data: Any, time_ns: int
-    ) -> None:
-        channel = self._channel(topic, schema_name, schemas[schema_name])
-        self._writer.add_message(channel, time_ns, json_bytes(data), time_ns)
-        self._messages += 1
-
-    def _write_event(self, event: GcsEvent) -> None:
-        data = {
-            "timestamp": {"sec": event.time_ns // 10**9, "nsec": event.time_ns % 10**9},
-            "kind": event.kind,
-            "name": event.name,
-            "fields": event.fields,
-        }
-        self._write_json(EVENT_TOPIC, "octogcs.Event", _OWN_SCHEMAS, data, event.time_ns)
-
-    def _write_link(self, stats: LinkStats) -> None:
-        data = {
-            "state": stats.state.value,
-            "received": stats.received,
-            "dropped": stats.dropped,
-            "rate_hz": stats.rate_hz,
-        }
-        self._write_json(LINK_TOPIC, "octogcs.LinkStats", _OWN_SCHEMAS, data, time.time_ns())
-
-
-_OWN_SCHEMAS = {
-    "octogcs.Event": json.dumps(EVENT_SCHEMA).encode(),
-    "octogcs.LinkStats": json.dumps(LINK_SCHEMA).encode(),
-}
