@@ -1,4 +1,6 @@
-"""`octogcs`: the TUI by default; headless `profile`, `record`, `params`, `analyze`, `recover`."""
+"""`octogcs`: the TUI by default; headless `profile`, `record`, `params`, `analyze`, `recover`,
+`export`; `--foxglove` serves the flight live to Foxglove.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +13,14 @@ from pathlib import Path
 from .analysis.report import FORMATS
 from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, LinkError, load_signing_key
 from .link.exposure import check_listen_url
+from .live import (
+    DEFAULT_HOST,
+    DEFAULT_PORT,
+    LiveAddressError,
+    LiveViewError,
+    live_view,
+    parse_address,
+)
 from .services import PRESETS, CommandError, ParamError, ProfileError
 from .services.actions import ALLOCATORS
 from .services.profile import AXES, PRESET_MOTOR_CAP_KGF
@@ -44,6 +54,26 @@ def _positive(text: str) -> float:
     if value <= 0:
         raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
     return value
+
+
+def _live_address(text: str) -> str:
+    try:
+        parse_address(text)
+    except LiveAddressError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
+
+
+def _live_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--foxglove",
+        type=_live_address,
+        nargs="?",
+        const=f"{DEFAULT_HOST}:{DEFAULT_PORT}",
+        metavar="[HOST:]PORT",
+        help=f"serve the flight live to Foxglove (WebSocket; default {DEFAULT_HOST}:{DEFAULT_PORT};"
+        " needs octogcs[foxglove])",
+    )
 
 
 def _link_options(parser: argparse.ArgumentParser, timeout: float) -> None:
@@ -80,6 +110,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     _link_options(parser, timeout=30.0)
     parser.add_argument("--record", type=Path, metavar="FILE.mcap", help="record from the start")
+    _live_option(parser)
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
 
     profile = sub.add_parser("profile", help="fly a trapezoid attitude profile and exit")
@@ -115,11 +146,16 @@ def _parser() -> argparse.ArgumentParser:
         "queue the profile, then arm",
     )
     _link_options(profile, timeout=180.0)
+    _live_option(profile)
 
     record = sub.add_parser("record", help="record the vehicle to an MCAP file")
     record.add_argument("file", type=Path, metavar="FILE.mcap")
     record.add_argument("--duration", type=_positive, metavar="S", help="stop after S seconds")
+    record.add_argument(
+        "--tlog", type=Path, metavar="FILE.tlog", help="also write a MAVLink telemetry log"
+    )
     _link_options(record, timeout=30.0)
+    _live_option(record)
 
     params = sub.add_parser("params", help="list, get, set, save or load parameters")
     actions = params.add_subparsers(dest="action", required=True, parser_class=_Parser)
@@ -143,6 +179,10 @@ def _parser() -> argparse.ArgumentParser:
     fix = sub.add_parser("recover", help="rewrite an unfinished MCAP file into a valid one")
     fix.add_argument("source", type=Path, metavar="BROKEN.mcap")
     fix.add_argument("-o", "--output", type=Path, required=True, metavar="FIXED.mcap")
+
+    export = sub.add_parser("export", help="write an MCAP log's MAVLink as a tlog")
+    export.add_argument("log", type=Path, metavar="LOG.mcap")
+    export.add_argument("--tlog", type=Path, required=True, metavar="FILE.tlog")
     return parser
 
 
@@ -162,18 +202,30 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             run_recover(args.source, args.output)
             return 0
+        if args.command == "export":
+            from .headless import run_export
+
+            run_export(args.log, args.tlog)
+            return 0
         check_listen_url(args.connect, args.allow_remote)
         key = None if args.signing_key_file is None else load_signing_key(args.signing_key_file)
-        if args.command is None:
-            from .tui import run_tui
+        with live_view(getattr(args, "foxglove", None), args.allow_remote) as live:
+            if args.command is None:
+                from .tui import run_tui
 
-            return run_tui(args.connect, args.sysid, args.record, key)
-        interrupt_on_sigterm()
-        with GcsSession(args.connect, args.sysid, GCS_COMPONENT_ID, key) as session:
-            return _run_headless(args, session, command_line)
+                attach = None if live is None else live.attach
+                return run_tui(args.connect, args.sysid, args.record, key, on_session=attach)
+            interrupt_on_sigterm()
+            with GcsSession(args.connect, args.sysid, GCS_COMPONENT_ID, key) as session:
+                if live is not None:
+                    live.attach(session)
+                return _run_headless(args, session, command_line)
     except KeyboardInterrupt:
         print("octogcs: interrupted", file=sys.stderr)
         return 130
+    except (LiveAddressError, LiveViewError) as exc:
+        print(f"octogcs: error: {exc}", file=sys.stderr)
+        return 2
     except _EXPECTED as exc:
         print(f"octogcs: error: {exc}", file=sys.stderr)
         return 1
@@ -209,7 +261,9 @@ def _run_headless(args: argparse.Namespace, session: GcsSession, command_line: l
             motor_cap_kgf=cap,
         )
     elif args.command == "record":
-        headless.run_record(session, args.file, args.duration, args.timeout, command_line)
+        headless.run_record(
+            session, args.file, args.duration, args.timeout, command_line, tlog=args.tlog
+        )
     elif args.command == "params":
         operands = [getattr(args, key) for key in ("name", "value", "file") if hasattr(args, key)]
         headless.run_params(session, args.action, operands, args.timeout)

@@ -1,4 +1,4 @@
-"""Headless commands for scripts and CI: profile, record, params, recover."""
+"""Headless commands for scripts and CI: profile, record, params, recover, export."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 from types import FrameType
 
+from .export import TlogWriter, export_tlog
 from .link import LinkError
 from .recorder import recover
 from .services import PRESETS, ParamError, ProfileSpec, write_param_file
@@ -16,6 +17,7 @@ from .session import GcsSession
 __all__ = [
     "interrupt_on_sigterm",
     "parse_ned",
+    "run_export",
     "run_params",
     "run_profile",
     "run_record",
@@ -130,9 +132,16 @@ def run_record(
     duration_s: float | None,
     timeout_s: float,
     command_line: list[str] | None = None,
+    tlog: Path | None = None,
 ) -> None:
-    """Record until `duration_s` has passed or Ctrl-C / SIGTERM; prints a one-line summary."""
+    """Record until `duration_s` has passed or Ctrl-C / SIGTERM; prints a one-line summary.
+
+    With `tlog`, every frame received also goes to that MAVLink telemetry log.
+    """
+    tlog_writer = None if tlog is None else TlogWriter(tlog)
     recorder = session.start_recording(path, command_line)
+    if tlog_writer is not None:
+        session.link.subscribe(tlog_writer.on_message)
     started = time.monotonic()
     try:
         if _wait_vehicle(session, timeout_s, listen_only=True):
@@ -145,6 +154,10 @@ def run_record(
     finally:
         stats = session.stop_recording() or recorder.stats()
         _note(f"wrote {stats.messages} messages to {path}")
+        if tlog_writer is not None:
+            session.link.unsubscribe(tlog_writer.on_message)
+            tlog_writer.close()
+            _note(f"wrote {tlog_writer.frames} MAVLink frames to {tlog}")
 
 
 def run_params(session: GcsSession, action: str, args: list[str], timeout_s: float) -> None:
@@ -180,3 +193,12 @@ def run_recover(source: Path, target: Path) -> None:
         f"recovered {report.messages} messages on {report.channels} channels "
         f"({report.span_s:.1f} s) into {target}"
     )
+
+
+def run_export(log: Path, tlog: Path) -> None:
+    """Write the MAVLink messages of an MCAP log as a tlog (LogFileError for a damaged log)."""
+    report = export_tlog(log, tlog)
+    unknown = (
+        f" ({report.skipped} of messages the dialect lacks left out)" if report.skipped else ""
+    )
+    _note(f"exported {report.frames} MAVLink frames to {tlog}{unknown}")
