@@ -1,13 +1,19 @@
-"""`octo scenario --mavlink --log`: octogcs flies and records it; the log analyses like the run."""
+"""`octo scenario --mavlink --log`: octogcs flies and records it; the log analyses like the run
+and exports to a tlog that pymavlink's mavlogdump.py reads."""
 
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
+from pathlib import Path
+from typing import Any
 
+import pytest
 from mcap.reader import make_reader
 
+from octogcs.dialect import mavlink
 from tests.octogcs.test_recorder import (
     test_every_message_validates_against_its_channel_schema as check_schemas,
 )
@@ -16,15 +22,21 @@ from tests.octogcs.test_recorder import (
 )
 
 
-def test_logged_mavlink_scenario_analyses_like_its_own_scores(tmp_path):
-    log = tmp_path / "pitch45-mmx.mcap"
+@pytest.fixture(scope="module")
+def pitch45(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any]]:
+    """A pitch45 flight through the processes, recorded by octogcs: (the log, its scores)."""
+    log = tmp_path_factory.mktemp("pitch45") / "pitch45-mmx.mcap"
     done = subprocess.run(
         [sys.executable, "-m", "sitl", "scenario", "pitch45", "--mavlink", "--allocator", "mmx",
          "--log", str(log), "--json"],
         capture_output=True, text=True, timeout=240,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]
-    scores = json.loads(done.stdout)
+    return log, json.loads(done.stdout)
+
+
+def test_logged_mavlink_scenario_analyses_like_its_own_scores(pitch45):
+    log, scores = pitch45
     analysed = subprocess.run(
         [sys.executable, "-m", "octogcs", "analyze", str(log), "--format", "json"],
         capture_output=True, text=True, timeout=120,
@@ -45,3 +57,26 @@ def test_logged_mavlink_scenario_analyses_like_its_own_scores(tmp_path):
     assert summary.statistics.message_count > 6000
     check_schemas(log)
     check_foxglove(log)
+
+
+def test_exported_tlog_replays_in_mavlogdump_with_the_flight(pitch45, tmp_path):
+    log, _ = pitch45
+    tlog = tmp_path / "pitch45.tlog"
+    done = subprocess.run(
+        [sys.executable, "-m", "octogcs", "export", str(log), "--tlog", str(tlog)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    dump = subprocess.run(
+        [sys.executable, str(Path(sys.executable).with_name("mavlogdump.py")), "--format", "json",
+         "--types", "HEARTBEAT,ATTITUDE", str(tlog)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert dump.returncode == 0, dump.stderr[-2000:]
+    lines = [json.loads(line) for line in dump.stdout.splitlines() if line.startswith("{")]
+    heartbeats = [m["data"] for m in lines if m["meta"]["type"] == "HEARTBEAT"]
+    attitude = [m["data"] for m in lines if m["meta"]["type"] == "ATTITUDE"]
+    assert len(heartbeats) > 10 and {h["type"] for h in heartbeats} == {mavlink.MAV_TYPE_OCTOROTOR}
+    assert len(attitude) > 100
+    peak_pitch_deg = max(math.degrees(a["pitch"]) for a in attitude)
+    assert 43.0 < peak_pitch_deg < 47.0  # the 45° hold
