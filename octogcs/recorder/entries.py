@@ -16,6 +16,7 @@ from ..link import LinkStats
 from ..model3d import shipped_urdf
 from ..services import GcsEvent
 from .foxglove import FOXGLOVE_SCHEMAS, ROBOT_TOPIC, TOPIC_SCHEMAS, FoxgloveBridge
+from .schemas import TIME_SCHEMA as _TIME
 from .schemas import json_bytes, message_json, message_schema, publish_time_ns
 
 __all__ = [
@@ -29,14 +30,6 @@ __all__ = [
 
 EVENT_TOPIC = "/gcs/event"
 LINK_TOPIC = "/gcs/link"
-_TIME = {
-    "type": "object",
-    "properties": {
-        "sec": {"type": "integer", "minimum": 0},
-        "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999},
-    },
-    "required": ["sec", "nsec"],
-}
 EVENT_SCHEMA = {
     "title": "octogcs.Event",
     "description": "What the ground station did: commands sent, ACKs, profile phases",

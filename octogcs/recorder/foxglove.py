@@ -3,7 +3,8 @@
 `/vehicle/pose` (PoseInFrame) and `/tf` (FrameTransform: ENU world → local NED → body FRD →
 four units at their hinge angles) come from the attitude, position and unit tilts;
 `/vehicle/fix` (LocationFix) from GLOBAL_POSITION_INT; `/log` (Log) from STATUSTEXT;
-`/robot_description` (std_msgs/String, as Foxglove's URDF layer reads it) holds the URDF.
+`/robot_description` (std_msgs/String, as Foxglove's URDF layer reads it) holds the URDF;
+`/vehicle/attitude` and `/vehicle/units` are plot-ready (display.py).
 """
 
 from __future__ import annotations
@@ -15,17 +16,11 @@ from typing import Any
 
 from ..dialect import mavlink
 from ..model3d import BODY_FRAME, UnitJoint, shipped_unit_joints
+from . import display
+from .schemas import TIME_SCHEMA as _TIME
 
 __all__ = ["FOXGLOVE_SCHEMAS", "ROBOT_TOPIC", "TOPIC_SCHEMAS", "FoxgloveBridge"]
 
-_TIME = {
-    "type": "object",
-    "properties": {
-        "sec": {"type": "integer", "minimum": 0},
-        "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999},
-    },
-    "required": ["sec", "nsec"],
-}
 _VECTOR3 = {
     "type": "object",
     "properties": {axis: {"type": "number"} for axis in "xyz"},
@@ -109,6 +104,7 @@ FOXGLOVE_SCHEMAS: dict[str, bytes] = {
     "std_msgs/String": _object(
         "std_msgs/String", {"data": {"type": "string", "description": "the URDF (XML)"}}, ["data"]
     ),
+    **display.DISPLAY_SCHEMAS,
 }
 
 TOPIC_SCHEMAS = {
@@ -117,6 +113,8 @@ TOPIC_SCHEMAS = {
     "/vehicle/fix": "foxglove.LocationFix",
     "/log": "foxglove.Log",
     "/robot_description": "std_msgs/String",
+    display.ATTITUDE_TOPIC: "octogcs.Attitude",
+    display.UNITS_TOPIC: "octogcs.Units",
 }
 ROBOT_TOPIC = "/robot_description"
 """Foxglove's 3D panel draws the URDF found on this topic, by name, with no set-up."""
@@ -124,7 +122,7 @@ ROBOT_TOPIC = "/robot_description"
 # MAV_SEVERITY 0..7 (EMERGENCY..DEBUG) to foxglove.LogLevel (FATAL 5 .. DEBUG 1).
 _LOG_LEVELS = (5, 5, 5, 4, 3, 2, 2, 1)
 _ENU_FROM_NED = {"x": math.sqrt(0.5), "y": math.sqrt(0.5), "z": 0.0, "w": 0.0}
-_UNIT_UPDATE_NS = 20_000_000  # unit frames at most 50 Hz: enough to watch, small files
+_UNIT_UPDATE_NS = 20_000_000  # unit frames and plots at most 50 Hz: enough to watch, small files
 
 
 def _stamp(time_ns: int) -> dict[str, int]:
@@ -147,6 +145,7 @@ class FoxgloveBridge:
         self.joints = shipped_unit_joints() if joints is None else joints
         self._pos_ned_m = (0.0, 0.0, 0.0)
         self._last_units_ns = 0
+        self._motor_cap_kgf: float | None = None
 
     def convert(self, msg: Any, time_ns: int) -> Iterator[tuple[str, dict[str, Any]]]:
         """Zero or more Foxglove messages for one MAVLink message."""
@@ -159,6 +158,11 @@ class FoxgloveBridge:
             if time_ns - self._last_units_ns >= _UNIT_UPDATE_NS:
                 self._last_units_ns = time_ns
                 yield from self._units(time_ns, msg.tilt)
+                yield display.ATTITUDE_TOPIC, display.attitude(_stamp(time_ns), msg)
+                yield display.UNITS_TOPIC, display.units(_stamp(time_ns), msg, self._motor_cap_kgf)
+        elif msg_id == mavlink.MAVLINK_MSG_ID_PARAM_VALUE:
+            if msg.param_id == "MOT_CAP_KGF":
+                self._motor_cap_kgf = float(msg.param_value)
         elif msg_id == mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT:
             yield "/vehicle/fix", self._fix(time_ns, msg)
         elif msg_id == mavlink.MAVLINK_MSG_ID_STATUSTEXT:

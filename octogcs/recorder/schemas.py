@@ -7,10 +7,27 @@ import math
 from functools import cache
 from typing import Any
 
-__all__ = ["HEADER_KEY", "json_bytes", "message_json", "message_schema", "publish_time_ns"]
+__all__ = [
+    "HEADER_KEY",
+    "TIME_SCHEMA",
+    "json_bytes",
+    "message_json",
+    "message_schema",
+    "publish_time_ns",
+]
 
 HEADER_KEY = "_header"
 """Each message's JSON also carries its MAVLink header (system, component, sequence)."""
+
+TIME_SCHEMA = {
+    "type": "object",
+    "properties": {
+        "sec": {"type": "integer", "minimum": 0},
+        "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999},
+    },
+    "required": ["sec", "nsec"],
+}
+"""A timestamp as Foxglove's schemas write it: whole seconds and nanoseconds."""
 
 _INT_RANGES = {
     "int8_t": (-(2**7), 2**7 - 1),

@@ -61,6 +61,9 @@ def test_summary_is_complete(flight: Path) -> None:
         "/vehicle/fix",
         "/log",
         "/gcs/event",
+        "/robot_description",
+        "/vehicle/attitude",
+        "/vehicle/units",
     ):
         assert topic in topics
 
