@@ -35,6 +35,11 @@ def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str], code: i
         (["params", "frobnicate"], 2, "invalid choice"),
         (["recover", "missing.mcap", "-o", "out.mcap"], 1, "does not exist"),
         (["params", "list", "--connect", "bogus:thing", "--timeout", "1"], 1, "cannot open"),
+        (["record", "x.mcap", "--foxglove", "abc"], 2, "is not [HOST:]PORT"),
+        (["record", "x.mcap", "--foxglove", "1:2:99999"], 2, "a port in 0..65535"),
+        (["--foxglove", "0.0.0.0:8765"], 2, "add --allow-remote"),
+        (["export", "missing.mcap", "--tlog", "x.tlog"], 1, "cannot read missing.mcap"),
+        (["export", "x.mcap"], 2, "--tlog"),
     ],
 )
 def test_bad_input_gets_one_readable_line(

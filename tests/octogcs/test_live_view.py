@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import signal
+import socket
 import struct
 import subprocess
 import sys
@@ -16,6 +17,7 @@ import pytest
 from websockets.sync.client import ClientConnection, connect
 
 from octogcs.cli import main
+from octogcs.tui import OctoGcsApp
 
 from .fake_vehicle import FakeVehicle
 from .foxglove_schemas import BY_NAME
@@ -130,3 +132,36 @@ def test_the_live_view_without_foxglove_sdk_is_one_line_and_exit_2(
     assert err == (
         "octogcs: error: the Foxglove live view needs foxglove-sdk: pip install 'octogcs[foxglove]'"
     )
+
+
+def test_a_busy_port_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        assert main(["record", "x.mcap", "--foxglove", str(port), "--timeout", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert err.startswith(f"octogcs: error: cannot serve Foxglove on 127.0.0.1:{port}: ")
+
+
+def test_the_tui_serves_its_session_live(
+    vehicle: FakeVehicle,
+    gcs_port: int,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`octogcs --foxglove`: the TUI's own session feeds the live view while the app runs."""
+    advertised: dict[str, Any] = {}
+
+    def run_app(app: OctoGcsApp) -> int:
+        url = capsys.readouterr().err.split()[-1]
+        with connect(url, subprotocols=_SUBPROTOCOLS, open_timeout=10) as ws:  # type: ignore[arg-type]
+            wanted = {"/vehicle/pose", "/mavlink/HEARTBEAT"}
+            advertised.update(_advertised(ws, wanted, time.monotonic() + 20))
+        app.session.stop()
+        return 0
+
+    monkeypatch.setattr(OctoGcsApp, "run", run_app)
+    assert main(["--foxglove", "127.0.0.1:0", "--connect", f"udpin:127.0.0.1:{gcs_port}"]) == 0
+    assert advertised["/vehicle/pose"]["schemaName"] == "foxglove.PoseInFrame"
