@@ -7,6 +7,7 @@ pymavlink's `mavlogdump.py`, MAVExplorer and QGroundControl's log replay read th
 
 from __future__ import annotations
 
+import itertools
 import math
 import struct
 import threading
@@ -114,17 +115,24 @@ class TlogExport:
 def export_tlog(log: Path, target: Path) -> TlogExport:
     """Write every `/mavlink/<NAME>` message of `log` to `target` as a tlog, in log order.
 
-    A damaged or unfinished log raises LogFileError (`octogcs recover` it first).
+    A damaged or unfinished log raises LogFileError (`octogcs recover` it first); `target` is
+    created only once the log has been opened, and removed again if the log fails midway.
     """
+    records = iter_log(log, strict=True)
+    first = next(records, None)  # opens and checks the log before anything is written
     frames = skipped = 0
-    with TlogWriter(target) as writer:
-        for record in iter_log(log, strict=True):
-            if not record.topic.startswith(_MAVLINK_PREFIX):
-                continue
-            frame = pack_frame(record.topic.removeprefix(_MAVLINK_PREFIX), record.data)
-            if frame is None:
-                skipped += 1
-                continue
-            writer.write(record.log_time_ns, frame)
-            frames += 1
+    try:
+        with TlogWriter(target) as writer:
+            for record in itertools.chain([] if first is None else [first], records):
+                if not record.topic.startswith(_MAVLINK_PREFIX):
+                    continue
+                frame = pack_frame(record.topic.removeprefix(_MAVLINK_PREFIX), record.data)
+                if frame is None:
+                    skipped += 1
+                    continue
+                writer.write(record.log_time_ns, frame)
+                frames += 1
+    except BaseException:
+        Path(target).unlink(missing_ok=True)  # no half tlog that looks like a whole one
+        raise
     return TlogExport(frames, skipped)

@@ -66,7 +66,16 @@ def test_exported_tlog_has_the_very_frames_record_tlog_received(
 def test_export_of_an_unfinished_log_says_recover_it_first(tmp_path: Path) -> None:
     broken = tmp_path / "broken.mcap"
     broken.write_bytes(b"\x89MCAP0\r\n" + b"\x01" * 200)
-    done = _octogcs("export", str(broken), "--tlog", str(tmp_path / "x.tlog"))
+    target = tmp_path / "x.tlog"
+    done = _octogcs("export", str(broken), "--tlog", str(target))
     assert done.returncode == 1
     assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
     assert "octogcs recover" in done.stderr
+    assert not target.exists()
+
+
+def test_export_of_a_missing_log_writes_no_tlog(tmp_path: Path) -> None:
+    target = tmp_path / "x.tlog"
+    done = _octogcs("export", str(tmp_path / "missing.mcap"), "--tlog", str(target))
+    assert done.returncode == 1 and "cannot read" in done.stderr
+    assert not target.exists()
