@@ -138,8 +138,8 @@ def run_record(
 
     With `tlog`, every frame received also goes to that MAVLink telemetry log.
     """
-    tlog_writer = None if tlog is None else TlogWriter(tlog)
     recorder = session.start_recording(path, command_line)
+    tlog_writer = None if tlog is None else TlogWriter(tlog)
     if tlog_writer is not None:
         session.link.subscribe(tlog_writer.on_message)
     started = time.monotonic()
@@ -199,6 +199,8 @@ def run_export(log: Path, tlog: Path) -> None:
     """Write the MAVLink messages of an MCAP log as a tlog (LogFileError for a damaged log)."""
     report = export_tlog(log, tlog)
     unknown = (
-        f" ({report.skipped} of messages the dialect lacks left out)" if report.skipped else ""
+        f" ({report.skipped} messages of types the dialect lacks left out)"
+        if report.skipped
+        else ""
     )
     _note(f"exported {report.frames} MAVLink frames to {tlog}{unknown}")

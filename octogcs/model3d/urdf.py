@@ -8,11 +8,9 @@ from the shipped file, so the drawing and the transforms cannot disagree. Displa
 from __future__ import annotations
 
 import math
-import tomllib
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import cache
-from importlib import resources
 from pathlib import Path
 
 __all__ = [
@@ -53,6 +51,8 @@ class FrameGeometry:
     @classmethod
     def from_vehicle_file(cls, path: Path) -> FrameGeometry:
         """Read `[geometry]` from a vehicle TOML file (firmware_model/vehicles/*.toml)."""
+        import tomllib  # only the generator reads TOML: keep it out of octogcs's start-up
+
         with Path(path).open("rb") as stream:
             geometry = tomllib.load(stream)["geometry"]
         return cls(
@@ -186,7 +186,7 @@ def unit_joints(urdf: str) -> tuple[UnitJoint, ...]:
 @cache
 def shipped_urdf() -> str:
     """The shipped `octocopter.urdf` (the default vehicle's geometry)."""
-    return resources.files(__package__).joinpath("octocopter.urdf").read_text(encoding="utf-8")
+    return Path(__file__).with_name("octocopter.urdf").read_text(encoding="utf-8")
 
 
 @cache

@@ -15,7 +15,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from ..dialect import mavlink
-from ..model3d import BODY_FRAME, UnitJoint, shipped_unit_joints
+from ..model3d import BODY_FRAME, shipped_unit_joints
 from . import display
 from .schemas import TIME_SCHEMA as _TIME
 
@@ -107,17 +107,18 @@ FOXGLOVE_SCHEMAS: dict[str, bytes] = {
     **display.DISPLAY_SCHEMAS,
 }
 
+ROBOT_TOPIC = "/robot_description"
+"""Foxglove's 3D panel draws the URDF found on this topic, by name, with no set-up."""
+
 TOPIC_SCHEMAS = {
     "/vehicle/pose": "foxglove.PoseInFrame",
     "/tf": "foxglove.FrameTransform",
     "/vehicle/fix": "foxglove.LocationFix",
     "/log": "foxglove.Log",
-    "/robot_description": "std_msgs/String",
+    ROBOT_TOPIC: "std_msgs/String",
     display.ATTITUDE_TOPIC: "octogcs.Attitude",
     display.UNITS_TOPIC: "octogcs.Units",
 }
-ROBOT_TOPIC = "/robot_description"
-"""Foxglove's 3D panel draws the URDF found on this topic, by name, with no set-up."""
 
 # MAV_SEVERITY 0..7 (EMERGENCY..DEBUG) to foxglove.LogLevel (FATAL 5 .. DEBUG 1).
 _LOG_LEVELS = (5, 5, 5, 4, 3, 2, 2, 1)
@@ -141,8 +142,8 @@ def _vec(x: float, y: float, z: float) -> dict[str, float]:
 class FoxgloveBridge:
     """Turns MAVLink messages into (topic, Foxglove JSON dict) pairs."""
 
-    def __init__(self, joints: tuple[UnitJoint, ...] | None = None) -> None:
-        self.joints = shipped_unit_joints() if joints is None else joints
+    def __init__(self) -> None:
+        self._joints = shipped_unit_joints()
         self._pos_ned_m = (0.0, 0.0, 0.0)
         self._last_units_ns = 0
         self._motor_cap_kgf: float | None = None
@@ -185,7 +186,7 @@ class FoxgloveBridge:
     def _units(self, time_ns: int, tilt_rad: list[float]) -> Iterator[tuple[str, dict[str, Any]]]:
         """Each unit's frame at its hinge, turned by its measured tilt about the hinge axis."""
         stamp = _stamp(time_ns)
-        for joint, tilt in zip(self.joints, tilt_rad, strict=True):
+        for joint, tilt in zip(self._joints, tilt_rad, strict=True):
             ax, ay, az = joint.axis
             sin_half = math.sin(tilt / 2.0)
             rotation = {"x": ax * sin_half, "y": ay * sin_half, "z": az * sin_half}
