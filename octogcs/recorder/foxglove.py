@@ -1,8 +1,10 @@
 """Foxglove well-known schemas (JSON) and the converters that fill them from MAVLink.
 
 `/vehicle/pose` (PoseInFrame) and `/tf` (FrameTransform: ENU world → local NED → body FRD →
-four units) come from the attitude and position; `/vehicle/fix` (LocationFix) from
-GLOBAL_POSITION_INT; `/log` (Log) from STATUSTEXT.
+four units at their hinge angles) come from the attitude, position and unit tilts;
+`/vehicle/fix` (LocationFix) from GLOBAL_POSITION_INT; `/log` (Log) from STATUSTEXT;
+`/robot_description` (std_msgs/String, as Foxglove's URDF layer reads it) holds the URDF;
+`/vehicle/attitude` and `/vehicle/units` are plot-ready (display.py).
 """
 
 from __future__ import annotations
@@ -10,21 +12,15 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
 from typing import Any
 
 from ..dialect import mavlink
+from ..model3d import BODY_FRAME, shipped_unit_joints
+from . import display
+from .schemas import TIME_SCHEMA as _TIME
 
-__all__ = ["FOXGLOVE_SCHEMAS", "TOPIC_SCHEMAS", "FoxgloveBridge", "UnitGeometry"]
+__all__ = ["FOXGLOVE_SCHEMAS", "ROBOT_TOPIC", "TOPIC_SCHEMAS", "FoxgloveBridge"]
 
-_TIME = {
-    "type": "object",
-    "properties": {
-        "sec": {"type": "integer", "minimum": 0},
-        "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999},
-    },
-    "required": ["sec", "nsec"],
-}
 _VECTOR3 = {
     "type": "object",
     "properties": {axis: {"type": "number"} for axis in "xyz"},
@@ -105,30 +101,29 @@ FOXGLOVE_SCHEMAS: dict[str, bytes] = {
         },
         ["timestamp", "level", "message", "name", "file", "line"],
     ),
+    "std_msgs/String": _object(
+        "std_msgs/String", {"data": {"type": "string", "description": "the URDF (XML)"}}, ["data"]
+    ),
+    **display.DISPLAY_SCHEMAS,
 }
+
+ROBOT_TOPIC = "/robot_description"
+"""Foxglove's 3D panel draws the URDF found on this topic, by name, with no set-up."""
 
 TOPIC_SCHEMAS = {
     "/vehicle/pose": "foxglove.PoseInFrame",
     "/tf": "foxglove.FrameTransform",
     "/vehicle/fix": "foxglove.LocationFix",
     "/log": "foxglove.Log",
+    ROBOT_TOPIC: "std_msgs/String",
+    display.ATTITUDE_TOPIC: "octogcs.Attitude",
+    display.UNITS_TOPIC: "octogcs.Units",
 }
 
 # MAV_SEVERITY 0..7 (EMERGENCY..DEBUG) to foxglove.LogLevel (FATAL 5 .. DEBUG 1).
 _LOG_LEVELS = (5, 5, 5, 4, 3, 2, 2, 1)
 _ENU_FROM_NED = {"x": math.sqrt(0.5), "y": math.sqrt(0.5), "z": 0.0, "w": 0.0}
-_UNIT_UPDATE_NS = 20_000_000  # unit frames at most 50 Hz: enough to watch, small files
-
-
-@dataclass(frozen=True)
-class UnitGeometry:
-    """Where the four unit frames sit for display: arm length L and joint height h (metres).
-
-    Display only (nothing is computed from it); the defaults are the project vehicle's.
-    """
-
-    arm_length_m: float = 0.35
-    joint_height_m: float = 0.05
+_UNIT_UPDATE_NS = 20_000_000  # unit frames and plots at most 50 Hz: enough to watch, small files
 
 
 def _stamp(time_ns: int) -> dict[str, int]:
@@ -147,10 +142,11 @@ def _vec(x: float, y: float, z: float) -> dict[str, float]:
 class FoxgloveBridge:
     """Turns MAVLink messages into (topic, Foxglove JSON dict) pairs."""
 
-    def __init__(self, geometry: UnitGeometry | None = None) -> None:
-        self.geometry = geometry or UnitGeometry()
+    def __init__(self) -> None:
+        self._joints = shipped_unit_joints()
         self._pos_ned_m = (0.0, 0.0, 0.0)
         self._last_units_ns = 0
+        self._motor_cap_kgf: float | None = None
 
     def convert(self, msg: Any, time_ns: int) -> Iterator[tuple[str, dict[str, Any]]]:
         """Zero or more Foxglove messages for one MAVLink message."""
@@ -163,6 +159,11 @@ class FoxgloveBridge:
             if time_ns - self._last_units_ns >= _UNIT_UPDATE_NS:
                 self._last_units_ns = time_ns
                 yield from self._units(time_ns, msg.tilt)
+                yield display.ATTITUDE_TOPIC, display.attitude(_stamp(time_ns), msg)
+                yield display.UNITS_TOPIC, display.units(_stamp(time_ns), msg, self._motor_cap_kgf)
+        elif msg_id == mavlink.MAVLINK_MSG_ID_PARAM_VALUE:
+            if msg.param_id == "MOT_CAP_KGF":
+                self._motor_cap_kgf = float(msg.param_value)
         elif msg_id == mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT:
             yield "/vehicle/fix", self._fix(time_ns, msg)
         elif msg_id == mavlink.MAVLINK_MSG_ID_STATUSTEXT:
@@ -180,29 +181,23 @@ class FoxgloveBridge:
             },
         )
         yield "/tf", _transform(stamp, "world", "local_ned", _vec(0, 0, 0), _ENU_FROM_NED)
-        yield "/tf", _transform(stamp, "local_ned", "body", position, _quat(q))
+        yield "/tf", _transform(stamp, "local_ned", BODY_FRAME, position, _quat(q))
 
     def _units(self, time_ns: int, tilt_rad: list[float]) -> Iterator[tuple[str, dict[str, Any]]]:
+        """Each unit's frame at its hinge, turned by its measured tilt about the hinge axis."""
         stamp = _stamp(time_ns)
-        length, height = self.geometry.arm_length_m, self.geometry.joint_height_m
-        for index, tilt in enumerate(tilt_rad, start=1):
-            # Unit i's arm points along [cos(πi/2), sin(πi/2), 0]; it tilts right-handed about it.
-            angle = math.pi / 2.0 * index
-            ax, ay = round(math.cos(angle), 12), round(math.sin(angle), 12)
-            half = tilt / 2.0
-            rotation = {
-                "x": ax * math.sin(half),
-                "y": ay * math.sin(half),
-                "z": 0.0,
-                "w": math.cos(half),
-            }
-            translation = _vec(length * ax, length * ay, height)
-            yield "/tf", _transform(stamp, "body", f"unit_{index}", translation, rotation)
+        for joint, tilt in zip(self._joints, tilt_rad, strict=True):
+            ax, ay, az = joint.axis
+            sin_half = math.sin(tilt / 2.0)
+            rotation = {"x": ax * sin_half, "y": ay * sin_half, "z": az * sin_half}
+            rotation["w"] = math.cos(tilt / 2.0)
+            translation = _vec(*joint.origin_m)
+            yield "/tf", _transform(stamp, BODY_FRAME, joint.frame, translation, rotation)
 
     def _fix(self, time_ns: int, msg: Any) -> dict[str, Any]:
         return {
             "timestamp": _stamp(time_ns),
-            "frame_id": "body",
+            "frame_id": BODY_FRAME,
             "latitude": msg.lat / 1e7,
             "longitude": msg.lon / 1e7,
             "altitude": msg.alt / 1000.0,

@@ -1,0 +1,195 @@
+"""The octocopter as a URDF: cross frame, four hinged units, eight rotors, for Foxglove's 3D panel.
+
+The URDF is generated from the vehicle file's `[geometry]` numbers (read as TOML, so octogcs
+needs no firmware_model) and shipped as `octocopter.urdf`; the `/tf` unit frames are read back
+from the shipped file, so the drawing and the transforms cannot disagree. Display only.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+__all__ = [
+    "BODY_FRAME",
+    "UNIT_COUNT",
+    "FrameGeometry",
+    "UnitJoint",
+    "octocopter_urdf",
+    "shipped_unit_joints",
+    "shipped_urdf",
+    "unit_joints",
+]
+
+BODY_FRAME = "body"
+UNIT_COUNT = 4
+_ROTOR_DISC_FRAC = 0.9  # display: rotor disc radius as a fraction of l (the two props clear)
+_HUB_FRAC = 0.35  # display: hub width as a fraction of L
+_BAR_M = 0.02  # display: arm and lever bar cross-section
+_DISC_M = 0.008  # display: rotor disc thickness
+_ROTOR_RISE_M = 0.04  # display: rotors sit this far above the lever (−z, FRD)
+_MATERIALS = {  # RGBA: the frame grey, each unit its own colour
+    "frame": "0.5 0.5 0.55 1",
+    "unit_1": "0.85 0.25 0.2 1",
+    "unit_2": "0.2 0.6 0.9 1",
+    "unit_3": "0.95 0.75 0.1 1",
+    "unit_4": "0.3 0.75 0.35 1",
+}
+
+
+@dataclass(frozen=True)
+class FrameGeometry:
+    """The vehicle file's `[geometry]`: arm length L, joint height h (+down), lever half l."""
+
+    arm_length_m: float
+    joint_height_m: float
+    lever_half_length_m: float
+
+    @classmethod
+    def from_vehicle_file(cls, path: Path) -> FrameGeometry:
+        """Read `[geometry]` from a vehicle TOML file (firmware_model/vehicles/*.toml)."""
+        import tomllib  # only the generator reads TOML: keep it out of octogcs's start-up
+
+        with Path(path).open("rb") as stream:
+            geometry = tomllib.load(stream)["geometry"]
+        return cls(
+            float(geometry["arm_length_m"]),
+            float(geometry["joint_height_m"]),
+            float(geometry["lever_half_length_m"]),
+        )
+
+
+@dataclass(frozen=True)
+class UnitJoint:
+    """One unit's hinge: its frame, where it sits in the body (m) and its axis a_i (unit vector)."""
+
+    frame: str
+    origin_m: tuple[float, float, float]
+    axis: tuple[float, float, float]
+
+
+def _number(value: float) -> str:
+    text = f"{round(value, 9):.9g}"
+    return "0" if text == "-0" else text
+
+
+def _triple(values: tuple[float, float, float]) -> str:
+    return " ".join(_number(v) for v in values)
+
+
+def _arm(index: int) -> tuple[float, float]:
+    """a_i = [cos(πi/2), sin(πi/2)], rounded so that 0 is 0 (eq. 6)."""
+    angle = math.pi / 2.0 * index
+    return round(math.cos(angle), 12), round(math.sin(angle), 12)
+
+
+def _visual(xyz: tuple[float, float, float], yaw_rad: float, geometry: str, material: str) -> str:
+    return (
+        f'    <visual>\n      <origin xyz="{_triple(xyz)}" rpy="0 0 {_number(yaw_rad)}"/>\n'
+        f'      <geometry>{geometry}</geometry>\n      <material name="{material}"/>\n'
+        "    </visual>\n"
+    )
+
+
+def _box(x: float, y: float, z: float) -> str:
+    return f'<box size="{_triple((x, y, z))}"/>'
+
+
+def octocopter_urdf(geometry: FrameGeometry) -> str:
+    """The URDF text: `body` with its arms, revolute `unit_i_hinge` joints to `unit_i` links."""
+    length, height, lever = (
+        geometry.arm_length_m,
+        geometry.joint_height_m,
+        geometry.lever_half_length_m,
+    )
+    grey = "frame"
+    hub = _HUB_FRAC * length
+    body = _visual((0.0, 0.0, 0.0), 0.0, _box(hub, hub, 0.06), grey)
+    units, joints = [], []
+    for index in range(1, UNIT_COUNT + 1):
+        ax, ay = _arm(index)
+        yaw = math.pi / 2.0 * index
+        body += _visual(
+            (ax * length / 2, ay * length / 2, height), yaw, _box(length, _BAR_M, _BAR_M), grey
+        )
+        colour = f"unit_{index}"
+        # The lever lies along s_i = e_z × a_i = [−ay, ax, 0]; its two rotors sit at ±l on it.
+        visuals = _visual((0.0, 0.0, 0.0), yaw, _box(_BAR_M, 2 * lever, _BAR_M), colour)
+        disc = (
+            f'<cylinder radius="{_number(_ROTOR_DISC_FRAC * lever)}" length="{_number(_DISC_M)}"/>'
+        )
+        for side in (1.0, -1.0):
+            visuals += _visual(
+                (-ay * lever * side, ax * lever * side, -_ROTOR_RISE_M), 0.0, disc, colour
+            )
+        units.append(f'  <link name="unit_{index}">\n{visuals}  </link>\n')
+        joints.append(
+            f'  <joint name="unit_{index}_hinge" type="continuous">\n'
+            f'    <parent link="{BODY_FRAME}"/>\n    <child link="unit_{index}"/>\n'
+            f'    <origin xyz="{_triple((ax * length, ay * length, height))}" rpy="0 0 0"/>\n'
+            f'    <axis xyz="{_triple((ax, ay, 0.0))}"/>\n  </joint>\n'
+        )
+    return (
+        '<?xml version="1.0"?>\n'
+        "<!-- Generated by `python -m octogcs.model3d VEHICLE.toml` from the vehicle file's\n"
+        f"     [geometry]: L = {_number(length)} m, h = {_number(height)} m,"
+        f" l = {_number(lever)} m. Body FRD; unit i\n"
+        "     tilts right-handed about its arm a_i (docs/physics.md). -->\n"
+        '<robot name="octogcs_octocopter">\n'
+        + "".join(
+            f'  <material name="{name}"><color rgba="{rgba}"/></material>\n'
+            for name, rgba in _MATERIALS.items()
+        )
+        + f'  <link name="{BODY_FRAME}">\n{body}  </link>\n'
+        + "".join(units)
+        + "".join(joints)
+        + "</robot>\n"
+    )
+
+
+def _floats(text: str | None, where: str) -> tuple[float, float, float]:
+    parts = (text or "").split()
+    if len(parts) != 3:
+        raise ValueError(f"URDF {where}: expected three numbers, got {text!r}")
+    x, y, z = (float(part) for part in parts)
+    return x, y, z
+
+
+def unit_joints(urdf: str) -> tuple[UnitJoint, ...]:
+    """The four `unit_i_hinge` joints of a URDF, in unit order (ValueError if one is missing)."""
+    root = ET.fromstring(urdf)
+    found = {joint.get("name"): joint for joint in root.iter("joint")}
+    joints = []
+    for index in range(1, UNIT_COUNT + 1):
+        name = f"unit_{index}_hinge"
+        joint = found.get(name)
+        child, origin, axis = (
+            (None, None, None)
+            if joint is None
+            else (joint.find("child"), joint.find("origin"), joint.find("axis"))
+        )
+        if child is None or origin is None or axis is None:
+            raise ValueError(f"URDF has no complete joint {name}")
+        joints.append(
+            UnitJoint(
+                str(child.get("link")),
+                _floats(origin.get("xyz"), f"{name} origin"),
+                _floats(axis.get("xyz"), f"{name} axis"),
+            )
+        )
+    return tuple(joints)
+
+
+@cache
+def shipped_urdf() -> str:
+    """The shipped `octocopter.urdf` (the default vehicle's geometry)."""
+    return Path(__file__).with_name("octocopter.urdf").read_text(encoding="utf-8")
+
+
+@cache
+def shipped_unit_joints() -> tuple[UnitJoint, ...]:
+    """The unit hinges of the shipped URDF: what `/tf` puts under `body`."""
+    return unit_joints(shipped_urdf())
