@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .analysis.report import FORMATS
+from .host import PortInUseError, follow_parent, interrupt_on_stop_signals
 from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, LinkError, load_signing_key
 from .link.exposure import check_listen_url
 from .services import PRESETS, CommandError, ParamError, ProfileError
@@ -148,8 +149,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of `octogcs`; returns the exit code."""
-    from .headless import interrupt_on_sigterm
-
+    follow_parent()
     args = _parser().parse_args(argv)
     command_line = ["octogcs", *(sys.argv[1:] if argv is None else argv)]
     try:
@@ -168,12 +168,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             from .tui import run_tui
 
             return run_tui(args.connect, args.sysid, args.record, key)
-        interrupt_on_sigterm()
+        interrupt_on_stop_signals()  # recordings are finished as on Ctrl-C
         with GcsSession(args.connect, args.sysid, GCS_COMPONENT_ID, key) as session:
             return _run_headless(args, session, command_line)
     except KeyboardInterrupt:
         print("octogcs: interrupted", file=sys.stderr)
         return 130
+    except PortInUseError as exc:
+        print(f"octogcs: error: {exc}", file=sys.stderr)
+        return 2
     except _EXPECTED as exc:
         print(f"octogcs: error: {exc}", file=sys.stderr)
         return 1

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import signal
 import sys
 import time
 from pathlib import Path
-from types import FrameType
 
 from .link import LinkError
 from .recorder import recover
@@ -14,7 +12,6 @@ from .services import PRESETS, ParamError, ProfileSpec, write_param_file
 from .session import GcsSession
 
 __all__ = [
-    "interrupt_on_sigterm",
     "parse_ned",
     "run_params",
     "run_profile",
@@ -26,15 +23,6 @@ __all__ = [
 
 def _note(text: str) -> None:
     print(f"octogcs: {text}", file=sys.stderr, flush=True)
-
-
-def interrupt_on_sigterm() -> None:
-    """SIGTERM ends a run like Ctrl-C, so recordings are finished properly."""
-
-    def handler(signum: int, frame: FrameType | None) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, handler)
 
 
 def _wait_vehicle(session: GcsSession, timeout_s: float, listen_only: bool = False) -> bool:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -14,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from firmware_model import ALLOCATORS, VehicleFileError
+from octogcs.host import follow_parent, interrupt_on_stop_signals
 from octogcs.link import load_signing_key
 
 from . import inprocess
@@ -21,7 +21,7 @@ from .bench_sitl import DEFAULT_ROUNDS, bench_sitl, format_bench
 from .cli_offline import add_bench_alloc, add_bench_recorder, add_paper, add_train_nn, check_seed
 from .fc import FcConfig, FlightController
 from .fc.params import ALLOCATOR_IDS, default_allocator
-from .launcher import SitlProcesses
+from .launcher import SitlProcessError, SitlProcesses
 from .link import Endpoint, check_exposure, parse_endpoint
 from .live import LiveView
 from .mavlink_run import run_mavlink
@@ -43,10 +43,15 @@ class CliError(Exception):
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of `octo`; returns the process exit code."""
+    follow_parent()
     parser = _parser()
     args = parser.parse_args(argv)
+    interrupt_on_stop_signals()  # children are stopped on the way out, as for Ctrl-C
     try:
         return int(args.handler(args))
+    except SitlProcessError as exc:  # a child's own error line, e.g. its port in use
+        print(f"octo: error: {exc}", file=sys.stderr)
+        return exc.exit_code
     except (CliError, VehicleFileError, ValueError) as exc:
         print(f"octo: error: {exc}", file=sys.stderr)
         return 2
@@ -396,9 +401,7 @@ def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
 def _wait(processes: SitlProcesses, duration_s: float | None) -> None:
     end = None if duration_s is None else time.monotonic() + duration_s
     while end is None or time.monotonic() < end:
-        for name, proc in processes.procs.items():
-            if proc.poll() is not None:
-                raise CliError(f"octo {name} exited with code {proc.returncode}")
+        processes.check()
         time.sleep(0.2)
 
 
@@ -427,7 +430,6 @@ def _cmd_physics(args: argparse.Namespace) -> int:
         reply_timeout_s=args.reply_timeout,
         runs=args.runs,
     )
-    _stop_on_sigterm()
     PhysicsServer(config, sys.stderr).serve()
     return 0
 
@@ -443,7 +445,6 @@ def _cmd_fc(args: argparse.Namespace) -> int:
         allocator=args.allocator,
         signing_key=_signing_key(args),
     )
-    _stop_on_sigterm()
     FlightController(config, sys.stderr).run(args.duration)
     return 0
 
@@ -487,15 +488,6 @@ def _positive(flag: str, value: float) -> None:
 def _check_duration(duration_s: float | None) -> None:
     if duration_s is not None:
         _positive("--duration", duration_s)
-
-
-def _stop_on_sigterm() -> None:
-    """SIGTERM ends the process through the same cleanup as Ctrl-C."""
-
-    def stop(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, stop)
 
 
 def _parse_speed(text: str) -> float:

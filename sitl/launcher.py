@@ -1,4 +1,7 @@
-"""Start the physics and FC processes (`octo physics`, `octo fc`) and always stop them."""
+"""Start the physics and FC processes (`octo physics`, `octo fc`) and always stop them.
+
+They die with this process however it ends (SIGKILL included, see octogcs.host.lifeline);
+spawn from the main thread, as Linux ties that to the spawning thread."""
 
 from __future__ import annotations
 
@@ -15,9 +18,22 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
 
-__all__ = ["SitlProcesses", "free_udp_port", "octo_command"]
+from octogcs.host import child_env
+
+__all__ = ["SitlProcessError", "SitlProcesses", "free_udp_port", "octo_command"]
 
 _LISTENING = re.compile(r"listening on tcpin:([\d.]+):(\d+)")
+_FC_UP = re.compile(r"^octo fc: system \d+, streaming")
+_ERROR_PREFIX = "octo: error: "
+_START_TIMEOUT_S = 30.0  # a loaded 2-core machine takes 8 s to import numpy, scipy and the dialect
+
+
+class SitlProcessError(RuntimeError):
+    """A child ended: its own error line (a busy port, a bad flag) and its exit status."""
+
+    def __init__(self, message: str, exit_code: int) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code
 
 
 def octo_command(*args: str) -> list[str]:
@@ -43,6 +59,7 @@ class SitlProcesses:
     sim_port: int = 0
     procs: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
     _logs: list[IO[bytes]] = field(default_factory=list)
+    _errors: dict[str, str] = field(default_factory=dict)  # each child's `octo: error:` line
 
     def __enter__(self) -> SitlProcesses:
         try:
@@ -56,31 +73,28 @@ class SitlProcesses:
     def __exit__(self, *exc: object) -> None:
         self.stop()
 
-    def start_physics(self, timeout_s: float = 10.0) -> int:
-        """Start `octo physics` listening on an ephemeral port; returns that port."""
-        port = self.sim_port
-        proc = self._spawn(
-            "physics", [*self.physics_args, "--listen", f"tcpin:127.0.0.1:{port}"], pipe=True
+    def start_physics(self, timeout_s: float = _START_TIMEOUT_S) -> int:
+        """Start `octo physics` listening on `sim_port` (0: a free one); returns that port."""
+        line = self._start(
+            "physics",
+            [*self.physics_args, "--listen", f"tcpin:127.0.0.1:{self.sim_port}"],
+            _LISTENING,
+            timeout_s,
         )
-        assert proc.stderr is not None
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            line = proc.stderr.readline().decode(errors="replace")
-            if self._sink is not None:
-                self._sink.write(line.encode())
-                self._sink.flush()
-            match = _LISTENING.search(line)
-            if match:
-                self.sim_port = int(match.group(2))
-                self._drain(proc)
-                return self.sim_port
-            if not line and proc.poll() is not None:
-                break
-        raise RuntimeError("octo physics did not start listening")
+        self.sim_port = int(line.group(2))
+        return self.sim_port
 
-    def start_fc(self) -> None:
-        """Start `octo fc` connecting to the physics port."""
-        self._spawn("fc", [*self.fc_args, "--sim", f"tcp:127.0.0.1:{self.sim_port}"])
+    def start_fc(self, timeout_s: float = _START_TIMEOUT_S) -> None:
+        """Start `octo fc` connecting to the physics port; returns once its links are open."""
+        self._start(
+            "fc", [*self.fc_args, "--sim", f"tcp:127.0.0.1:{self.sim_port}"], _FC_UP, timeout_s
+        )
+
+    def check(self) -> None:
+        """Raise SitlProcessError when a process has ended (they serve until stopped)."""
+        for name, proc in self.procs.items():
+            if proc.poll() is not None:
+                raise self._failure(name, proc)
 
     def kill(self, name: str) -> None:
         """SIGKILL one process group (the physics-loss test)."""
@@ -110,32 +124,66 @@ class SitlProcesses:
     def _sink(self) -> IO[bytes] | None:
         return self._logs[0] if self._logs else None
 
-    def _spawn(self, name: str, args: list[str], pipe: bool = False) -> subprocess.Popen[bytes]:
+    def _start(
+        self, name: str, args: list[str], ready: re.Pattern[str], timeout_s: float
+    ) -> re.Match[str]:
+        """Spawn `octo NAME ARGS` and read its stderr until a line matches `ready`."""
         if self.log_dir is not None and not self._logs:
             self.log_dir.mkdir(parents=True, exist_ok=True)
             self._logs.append((self.log_dir / "sitl.log").open("ab"))
-        stderr: int | IO[bytes] | None = subprocess.PIPE if pipe else self._sink
         proc = subprocess.Popen(
             octo_command(name, *args),
             stdin=subprocess.DEVNULL,
             stdout=self._sink,
-            stderr=stderr,
-            start_new_session=True,
+            stderr=subprocess.PIPE,
+            start_new_session=True,  # the terminal's Ctrl-C reaches us only: we stop them
+            env=child_env(),  # and they die with us (follow_parent)
         )
         self.procs[name] = proc
-        return proc
+        assert proc.stderr is not None
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            line = self._copy(name, proc.stderr.readline())
+            match = ready.search(line)
+            if match:
+                self._drain(name, proc)
+                return match
+            if not line and proc.poll() is not None:
+                break
+        if proc.poll() is None:
+            raise RuntimeError(f"octo {name} did not start within {timeout_s:g} s")
+        raise self._failure(name, proc)
 
-    def _drain(self, proc: subprocess.Popen[bytes]) -> None:
+    def _copy(self, name: str, raw: bytes) -> str:
+        """Pass one stderr line on (to the log, or our stderr), keeping the error line for
+        `_failure`: on a terminal the launcher says it once, in its own words."""
+        line = raw.decode(errors="replace")
+        if line.startswith(_ERROR_PREFIX):
+            self._errors[name] = line[len(_ERROR_PREFIX) :].strip()
+            if self._sink is None:
+                return line
+        sink = self._sink or sys.stderr.buffer
+        try:
+            sink.write(raw)
+            sink.flush()
+        except (ValueError, OSError):
+            pass  # the log was closed by stop(): the run is over
+        return line
+
+    def _drain(self, name: str, proc: subprocess.Popen[bytes]) -> None:
         """Keep copying the piped stderr so the child never blocks on a full pipe."""
 
         def copy() -> None:
             assert proc.stderr is not None
-            sink = self._sink or sys.stderr.buffer
-            for line in proc.stderr:
-                try:
-                    sink.write(line)
-                    sink.flush()
-                except (ValueError, OSError):
-                    return  # the log was closed by stop(): the run is over
+            for raw in proc.stderr:
+                self._copy(name, raw)
 
         threading.Thread(target=copy, daemon=True).start()
+
+    def _failure(self, name: str, proc: subprocess.Popen[bytes]) -> SitlProcessError:
+        code = proc.wait()
+        if code == 0:
+            return SitlProcessError(f"octo {name} ended", 1)
+        return SitlProcessError(
+            self._errors.get(name, f"octo {name} exited with code {code}"), code
+        )

@@ -29,6 +29,7 @@ from firmware_model import (
     WrenchCommand,
 )
 from firmware_model.rotation import quat_to_rot
+from octogcs.host import child_env
 
 from .fc.params import REAL32
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
@@ -78,7 +79,7 @@ def run_mavlink(
                 client.wait_heartbeat(_SETUP_TIMEOUT_S)
                 gcs = subprocess.Popen(
                     _octogcs_profile(scenario, vehicle, allocator, log_file, gcs_port),
-                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=child_env(),
                 )  # fmt: skip
             result = _fly(client, scenario, vehicle, allocator, seed, arm=log_file is None)
             if gcs is not None:

@@ -1,0 +1,101 @@
+"""`octo sim --headless` ended by SIGTERM, SIGHUP or SIGKILL leaves no process and no port."""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import socket
+import subprocess
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from sitl.launcher import free_udp_port, octo_command
+
+pytestmark = pytest.mark.timeout(120)
+_GONE_WITHIN_S = 3.0
+_BANNER = re.compile(r"physics on tcp 127\.0\.0\.1:(\d+)")
+
+
+def _children(pid: int) -> dict[int, str]:
+    """pid → command line of the live children of `pid`."""
+    found: dict[int, str] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and _alive(int(entry.name)):
+            try:
+                ppid = int((entry / "stat").read_text().rsplit(") ", 1)[1].split()[1])
+                cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+            except (OSError, IndexError):
+                continue
+            if ppid == pid:
+                found[int(entry.name)] = cmdline
+    return found
+
+
+def _alive(pid: int) -> bool:
+    """Running, not a zombie waiting for its (new) parent to reap it."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(") ", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state != "Z"
+
+
+@pytest.fixture
+def gcs() -> Iterator[socket.socket]:
+    """A ground station's port the FC streams to."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", free_udp_port()))
+    yield sock
+    sock.close()
+
+
+def _heard(sock: socket.socket, within_s: float) -> bool:
+    sock.settimeout(within_s)
+    try:
+        sock.recv(65536)
+    except (TimeoutError, BlockingIOError):
+        return False
+    return True
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP, signal.SIGKILL])
+def test_octo_sim_leaves_no_process_and_no_port_after_a_signal(
+    signum: signal.Signals, gcs: socket.socket
+) -> None:
+    port = gcs.getsockname()[1]
+    argv = octo_command("sim", "--headless", "--sim-port", "0", "--udp-out", f"127.0.0.1:{port}")
+    sim = subprocess.Popen(
+        argv, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, start_new_session=True
+    )
+    children: dict[int, str] = {}
+    try:
+        assert sim.stdout is not None
+        banner = _BANNER.search(sim.stdout.readline())
+        assert banner, "no banner from octo sim"
+        sim_port = int(banner.group(1))
+        children = _children(sim.pid)
+        assert sorted(" physics " in c or " fc " in c for c in children.values()) == [True, True]
+        assert _heard(gcs, 5.0), "the FC does not stream"
+
+        os.kill(sim.pid, signum)
+        code = sim.wait(timeout=10)
+        assert code == (-signal.SIGKILL if signum == signal.SIGKILL else 0)
+        deadline = time.monotonic() + _GONE_WITHIN_S
+        while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not [children[pid] for pid in children if _alive(pid)]
+
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            probe.bind(("127.0.0.1", sim_port))  # the physics port is free again
+        while _heard(gcs, 0.0):
+            pass  # what was sent before the end
+        assert not _heard(gcs, 0.5), "something still streams to the ground station"
+    finally:
+        for pid in [sim.pid, *children]:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+        sim.wait(timeout=10)
