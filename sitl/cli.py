@@ -373,16 +373,23 @@ def _sim_with_tui(
     outputs: tuple[Endpoint, ...],
     signing_key: bytes | None,
 ) -> int:
-    """The processes with their stderr in logs/sitl.log, and the TUI on the FC's first stream."""
-    from octogcs.link import GCS_SYSTEM_ID
-    from octogcs.tui import run_tui
+    """The processes with their stderr in logs/sitl.log, and the TUI on the FC's first stream.
+
+    The TUI's port is bound first: when it is busy, nothing else starts."""
+    from octogcs.link import GCS_COMPONENT_ID, GCS_SYSTEM_ID
+    from octogcs.session import GcsSession
+    from octogcs.tui import run_session
 
     if not outputs:
         raise CliError("the TUI needs a --udp-out stream to listen on")
-    processes = SitlProcesses(physics_args, fc_args, log_dir=Path("logs"), sim_port=sim_port)
-    with processes:
-        url = f"udpin:{outputs[0].host}:{outputs[0].port}"
-        return run_tui(url, GCS_SYSTEM_ID, signing_key=signing_key)
+    url = f"udpin:{outputs[0].host}:{outputs[0].port}"
+    session = GcsSession(url, GCS_SYSTEM_ID, GCS_COMPONENT_ID, signing_key).start()
+    try:
+        processes = SitlProcesses(physics_args, fc_args, log_dir=Path("logs"), sim_port=sim_port)
+        with processes:
+            return run_session(session)
+    finally:
+        session.stop()
 
 
 def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:

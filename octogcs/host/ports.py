@@ -18,7 +18,7 @@ class PortInUseError(ValueError):
 
 
 def port_in_use(protocol: str, host: str, port: int) -> PortInUseError:
-    """The error for `protocol` ("tcp" or "udp") `host`:`port` being taken."""
+    """The error for `protocol` ("tcp" or "udp") `host`:`port` being taken (EADDRINUSE)."""
     owner = port_owner(protocol, port)
     whose = "" if owner is None else f" by {owner}"
     return PortInUseError(f"{protocol.upper()} port {port} on {host} is in use{whose}")
@@ -63,5 +63,5 @@ def _command(pid_dir: Path) -> str:
         return "?"
     words = [Path(argv[0].decode(errors="replace")).name]
     words += [arg.decode(errors="replace") for arg in argv[1:]]
-    text = " ".join(words)
+    text = " ".join(" ".join(words).split())  # one line, whatever the arguments hold
     return text if len(text) <= _COMMAND_CHARS else text[: _COMMAND_CHARS - 1] + "…"

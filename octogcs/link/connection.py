@@ -7,6 +7,7 @@ listeners; the rest are counted (`LinkStats.rejected`) and `signing_problem` say
 from __future__ import annotations
 
 import contextlib
+import errno
 import queue
 import threading
 import time
@@ -16,6 +17,8 @@ from typing import Any
 from pymavlink import mavutil
 
 from ..dialect import mavlink
+from ..host import PortInUseError, port_in_use
+from .exposure import listen_address
 from .signing import SignatureCheck, enable_signing
 from .stats import LinkState, LinkStats, RateMeter, SequenceCounter
 
@@ -94,7 +97,7 @@ class Link:
 
     # -- lifecycle ----------------------------------------------------------------------
     def start(self) -> Link:
-        """Open now (a bad URL raises LinkError) and start reading."""
+        """Open now (a bad URL raises LinkError, a busy port PortInUseError) and start reading."""
         self._open()
         self._thread = threading.Thread(target=self._run, name="octogcs-link", daemon=True)
         self._thread.start()
@@ -203,7 +206,13 @@ class Link:
                 source_component=self.component_id,
                 autoreconnect=True,
             )
-        except (OSError, ValueError) as exc:
+        except OSError as exc:
+            address = listen_address(self.url)
+            if exc.errno == errno.EADDRINUSE and address is not None:
+                protocol, host, port = address
+                raise port_in_use(protocol, host, int(port)) from None
+            raise LinkError(f"cannot open {self.url}: {exc}") from exc
+        except ValueError as exc:
             raise LinkError(f"cannot open {self.url}: {exc}") from exc
         except Exception as exc:  # pymavlink raises bare Exceptions for unknown URL forms
             raise LinkError(f"cannot open {self.url}: {exc}") from exc
@@ -228,7 +237,7 @@ class Link:
             if self._conn is None:
                 try:
                     self._open()
-                except LinkError as exc:
+                except (LinkError, PortInUseError) as exc:
                     self._error = str(exc)
                     self._stop.wait(_RECONNECT_DELAY_S)
                     continue

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
+import signal
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -23,6 +25,7 @@ from .screens import AllocatorScreen, ConfirmScreen, ParamsScreen, ProfileScreen
 __all__ = ["OctoGcsApp"]
 
 _REFRESH_S = 0.1  # 10 Hz redraws
+_STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)  # a kill, a closed terminal: quit as on q
 _FAILURES = (CommandError, ParamError, ProfileError, LinkError, OSError, ValueError)
 
 
@@ -42,15 +45,22 @@ class OctoGcsApp(App[int]):
         Binding("m", "params", "Params"),
         Binding("r", "record", "Rec"),
         Binding("q", "quit", "Quit"),
+        Binding("ctrl+c", "quit", "Quit", show=False, priority=True),  # Textual's: a hint only
     ]
 
     def __init__(
-        self, session: GcsSession, record: Path | None = None, log_dir: Path = Path("logs")
+        self,
+        session: GcsSession,
+        record: Path | None = None,
+        log_dir: Path = Path("logs"),
+        stop_on_signals: bool = False,
     ) -> None:
         super().__init__()
         self.session = session
         self.record_path = record
         self.log_dir = log_dir
+        self.stop_on_signals = stop_on_signals
+        self._signal_handlers: dict[int, Any] = {}
         self._shown: dict[str, tuple[str, tuple[Any, ...]]] = {}
         self._log_seen_s = -1.0
         self._params_requested = False
@@ -77,6 +87,11 @@ class OctoGcsApp(App[int]):
         self._log_pane = self.query_one(RichLog)
         if self.record_path is not None:
             self._start_recording(self.record_path)
+        if self.stop_on_signals:
+            loop = asyncio.get_running_loop()
+            for signum in _STOP_SIGNALS:
+                self._signal_handlers[signum] = signal.getsignal(signum)
+                loop.add_signal_handler(signum, self.exit)
         self.set_interval(_REFRESH_S, self.refresh_view)
         self.refresh_view()
 
@@ -248,5 +263,9 @@ class OctoGcsApp(App[int]):
             self.note(f"recording to {path}")
 
     def on_unmount(self) -> None:
-        """Finish the recording and close the link."""
+        """Finish the recording, close the link, give the signals back to the process."""
         self.session.stop()
+        loop = asyncio.get_running_loop()
+        for signum, handler in self._signal_handlers.items():
+            loop.remove_signal_handler(signum)
+            signal.signal(signum, handler)

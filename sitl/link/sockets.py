@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import socket
 from typing import Any
+
+from octogcs.host import port_in_use
 
 from .codec import Codec
 from .endpoint import Endpoint
@@ -24,9 +27,18 @@ def listen_tcp(endpoint: Endpoint) -> socket.socket:
         server.bind(endpoint.address)
     except OSError as exc:
         server.close()
-        raise ValueError(f"cannot listen on {endpoint}: {exc.strerror}") from exc
+        raise _bind_error("tcp", endpoint, exc) from None
     server.listen(1)
     return server
+
+
+def _bind_error(protocol: str, endpoint: Endpoint, exc: OSError) -> ValueError:
+    """One line for the CLI: a busy port names its holder (octogcs.host), the rest the OS."""
+    if exc.errno == errno.EADDRINUSE:
+        return port_in_use(protocol, endpoint.host, endpoint.port)
+    return ValueError(
+        f"cannot bind {protocol.upper()} {endpoint.host}:{endpoint.port}: {exc.strerror}"
+    )
 
 
 def connect_tcp(endpoint: Endpoint, timeout_s: float) -> socket.socket | None:
@@ -95,7 +107,7 @@ class UdpLink:
             self.sock.bind(bind.address)
         except OSError as exc:
             self.sock.close()
-            raise ValueError(f"cannot bind UDP {bind.host}:{bind.port}: {exc.strerror}") from exc
+            raise _bind_error("udp", bind, exc) from None
         self.sock.setblocking(False)
         self.codec = codec
         self.peers: list[tuple[str, int]] = [] if peer is None else [peer.address]
