@@ -19,7 +19,8 @@ from pymavlink import mavutil
 from ..dialect import mavlink
 from ..host import PortInUseError, port_in_use
 from .exposure import listen_address
-from .signing import SignatureCheck, enable_signing
+from .signing import SignatureCheck
+from .signing_store import TimestampKeeper, start_signing
 from .stats import LinkState, LinkStats, RateMeter, SequenceCounter
 
 __all__ = [
@@ -83,9 +84,11 @@ class Link:
         # across reconnects (a timestamp must never repeat).
         self._packer = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self._check: SignatureCheck | None = None
+        self._timestamps: TimestampKeeper | None = None
         if signing_key is not None:
-            enable_signing(self._packer, signing_key, _SIGNING_LINK_ID)
-            self._check = SignatureCheck(self._packer.signing)
+            self._check, self._timestamps = start_signing(
+                self._packer, signing_key, _SIGNING_LINK_ID
+            )
         self._rejected = 0
         self._first_rejection: str | None = None
         self._saw_signed = False
@@ -104,11 +107,13 @@ class Link:
         return self
 
     def stop(self) -> None:
-        """Stop the thread and close the connection."""
+        """Stop the thread, close the connection, save the signing timestamp."""
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=2.0)
         self._close()
+        if self._timestamps is not None:
+            self._timestamps.close()
 
     def __enter__(self) -> Link:
         return self.start()
@@ -245,6 +250,8 @@ class Link:
             if now >= next_heartbeat:
                 next_heartbeat = now + _HEARTBEAT_PERIOD_S
                 self._send_heartbeat()
+                if self._timestamps is not None:
+                    self._timestamps.tick(now)
             try:
                 self._drain()
             except OSError as exc:

@@ -84,18 +84,18 @@ def timestamp_now() -> int:
     return int((max(time.time(), _EPOCH_2015_S) - _EPOCH_2015_S) * _TICKS_PER_S)
 
 
-def enable_signing(mav: Any, key: bytes, link_id: int) -> None:
+def enable_signing(mav: Any, key: bytes, link_id: int, floor_ticks: int = 0) -> None:
     """Make a pymavlink `MAVLink` sign every frame it packs with `key` on `link_id`.
 
-    The timestamp starts at the wall clock (nothing is persisted, so a clock set back by
-    more than this process's send count could repeat timestamps) and never goes back.
+    The timestamp starts at the wall clock or just past `floor_ticks` (the stored one, see
+    signing_store), whichever is later, and never goes back.
     """
     if len(key) != KEY_BYTES:
         raise SigningKeyError(f"a signing key has {KEY_BYTES} bytes, not {len(key)}")
     mav.signing.secret_key = key
     mav.signing.sign_outgoing = True
     mav.signing.link_id = link_id
-    mav.signing.timestamp = max(mav.signing.timestamp, timestamp_now())
+    mav.signing.timestamp = max(mav.signing.timestamp, timestamp_now(), floor_ticks + 1)
 
 
 class SignatureCheck:
@@ -103,15 +103,20 @@ class SignatureCheck:
 
     A stream is (link id, system id, component id), as the spec says. `signing` is the
     pymavlink signing state of our sender: its timestamp is ours, and it follows the
-    newest accepted frame. Frames whose id is in `unsigned_ok` may come unsigned.
+    newest accepted frame. Frames whose id is in `unsigned_ok` may come unsigned. No frame
+    at or before `floor_ticks` is taken: the stored timestamp of an earlier run, which may
+    have accepted it already (a replay across a restart).
     """
 
-    def __init__(self, signing: Any, unsigned_ok: frozenset[int] = frozenset()) -> None:
+    def __init__(
+        self, signing: Any, unsigned_ok: frozenset[int] = frozenset(), floor_ticks: int = 0
+    ) -> None:
         if signing.secret_key is None:
             raise SigningKeyError("signing is not enabled on this sender")
         self._signing = signing
         self._streams: dict[tuple[int, int, int], int] = {}
         self.unsigned_ok = unsigned_ok
+        self.floor_ticks = floor_ticks
 
     def verdict(self, frame: bytes | bytearray, msg_id: int) -> str | None:
         """None when `frame` (a whole frame with a valid CRC) is acceptable, else why not."""
@@ -124,6 +129,8 @@ class SignatureCheck:
         stream = (block[0], frame[5], frame[6])
         stamp = int.from_bytes(block[1:7], "little")
         last = self._streams.get(stream)
+        if last is None and stamp <= self.floor_ticks:
+            return "replayed (signed before this process started)"
         if last is None and stamp + _NEW_STREAM_LAG < self._signing.timestamp:
             return "signed too long ago"
         if last is not None and stamp <= last:

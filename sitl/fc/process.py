@@ -166,6 +166,8 @@ class FlightController:
                 self._once()
         finally:
             self._report_cpu()
+            if self.codec.timestamps is not None:
+                self.codec.timestamps.close()
             for link in self.links:
                 link.flush()
                 link.close()
@@ -193,6 +195,8 @@ class FlightController:
         self._next_chores_wall = wall + _CHORES_S
         self._check_sim(wall)
         self.commander.wall_tick(wall, self.gcs.last_heard_wall)
+        if self.codec.timestamps is not None:
+            self.codec.timestamps.tick(wall)
         sim_dropped = self._sim_dropped_before + (self.sim.codec.dropped if self.sim else 0)
         self.status.dropped = (
             self.codec.dropped

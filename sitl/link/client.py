@@ -51,8 +51,10 @@ class MavClient:
         self._backlog: deque[Any] = deque()  # parsed, not yet yielded (one datagram, many)
 
     def close(self) -> None:
-        """Close the socket."""
+        """Close the socket and save the signing timestamp."""
         self.sock.close()
+        if self.codec.timestamps is not None:
+            self.codec.timestamps.close()
 
     def send(self, msg: Any) -> bytes:
         """Send to the vehicle (once it has been heard); returns the frame as sent."""

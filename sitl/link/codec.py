@@ -15,7 +15,8 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 from octogcs.dialect import mavlink
-from octogcs.link.signing import SignatureCheck, enable_signing
+from octogcs.link.signing import SignatureCheck
+from octogcs.link.signing_store import TimestampKeeper, start_signing
 
 from ._fast import FastEncoder, fast_decoders, fast_encoder
 
@@ -54,9 +55,11 @@ class Codec:
         self._encoders: dict[type, FastEncoder] = {}
         self._decoder = self.mav
         self._check: SignatureCheck | None = None
+        self.timestamps: TimestampKeeper | None = None  # the owner ticks and closes it
         if signing_key is not None:
-            enable_signing(self.mav, signing_key, _LINK_ID)
-            self._check = SignatureCheck(self.mav.signing, unsigned_ok)
+            self._check, self.timestamps = start_signing(
+                self.mav, signing_key, _LINK_ID, unsigned_ok
+            )
             # pymavlink would check signatures itself in decode once `mav` has a key.
             self._decoder = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
 
