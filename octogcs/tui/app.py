@@ -20,6 +20,7 @@ from ..link import LinkError, LinkState
 from ..services import CommandError, ParamError, ProfileError, ProfileSpec, write_param_file
 from ..session import GcsSession
 from . import render
+from .flight import FLIGHT_ROWS, render_flight
 from .screens import AllocatorScreen, ConfirmScreen, ParamsScreen, ProfileScreen
 
 __all__ = ["OctoGcsApp"]
@@ -77,6 +78,7 @@ class OctoGcsApp(App[int]):
             with Vertical(id="right"):
                 yield Static(id="motors")
                 yield Static(id="units")
+        yield Static(id="flight")  # the rows beyond 80×24
         yield RichLog(id="log", max_lines=300, wrap=False, markup=False)
         yield Footer()
 
@@ -115,6 +117,11 @@ class OctoGcsApp(App[int]):
         self._put("profile", render.render_profile(snap))
         self._put("motors", render.render_motors(snap))
         self._put("units", render.render_units(snap))
+        flight = self._panels["flight"].size
+        self._put(
+            "flight",
+            render_flight(snap, flight.width) if flight.height >= FLIGHT_ROWS else Text(),
+        )
         for line in snap.log:
             if line.time_s > self._log_seen_s:
                 self._log_pane.write(render.render_log_line(line))

@@ -36,11 +36,16 @@ _LINK_LABEL = {LinkState.LOST: "LINK LOST"}
 _SEVERITY_STYLE = ("bold red", "bold red", "bold red", "red", "yellow", "cyan", "white", "dim")
 
 
-def sparkline(values: Sequence[float], width: int, min_span: float) -> str:
+def sparkline(
+    values: Sequence[float],
+    width: int,
+    min_span: float,
+    scale: tuple[float, float] | None = None,
+) -> str:
     """All of `values` (oldest first) averaged into `width` cells of block characters.
 
     The scale is the values' own range but never narrower than `min_span`, so sensor noise
-    stays flat instead of filling the cells.
+    stays flat instead of filling the cells; or the fixed (low, high) `scale` (a limit).
     """
     finite = [v for v in values if math.isfinite(v)]
     if not finite:
@@ -52,9 +57,12 @@ def sparkline(values: Sequence[float], width: int, min_span: float) -> str:
         for chunk in (finite[round(i * size) : round((i + 1) * size)] for i in range(cells))
         if chunk
     ]
-    low, high = min(means), max(means)
-    middle, span = (low + high) / 2.0, max(high - low, min_span)
-    low = middle - span / 2.0
+    if scale is None:
+        low, high = min(means), max(means)
+        middle, span = (low + high) / 2.0, max(high - low, min_span)
+        low = middle - span / 2.0
+    else:
+        low, span = scale[0], scale[1] - scale[0]
     chars = [_BLOCKS[max(0, min(7, int((v - low) / span * 7.999)))] for v in means]
     return "".join(chars).rjust(width)
 

@@ -74,10 +74,15 @@ class ProfileScreen(ModalScreen[ProfileSpec | None]):
                     value="pitch45",
                     allow_blank=False,
                     id="preset",
+                    compact=True,  # one grid row: a bordered Select shows no value in it
                 )
                 yield Label("axis")
                 yield Select(
-                    [(a, a) for a in AXES], value=preset.axis, allow_blank=False, id="axis"
+                    [(a, a) for a in AXES],
+                    value=preset.axis,
+                    allow_blank=False,
+                    id="axis",
+                    compact=True,
                 )
                 for field_id, label, attr in _FIELDS:
                     yield Label(label)

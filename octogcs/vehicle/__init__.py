@@ -14,6 +14,7 @@ from .state import (
     StatusState,
     VehicleSnapshot,
 )
+from .unit_trace import UnitTrace
 
 __all__ = [
     "KGF_N",
@@ -29,6 +30,7 @@ __all__ = [
     "PositionState",
     "ProfileProgress",
     "StatusState",
+    "UnitTrace",
     "VehicleModel",
     "VehicleSnapshot",
     "custom_mode_of",

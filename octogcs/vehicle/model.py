@@ -25,6 +25,7 @@ from .state import (
     StatusState,
     VehicleSnapshot,
 )
+from .unit_trace import UnitTraceRecorder, unit_thrusts_n
 
 __all__ = ["KGF_N", "MAV_RESULT_CANCELLED", "PROFILE_COMMAND", "VehicleModel"]
 
@@ -61,6 +62,7 @@ class VehicleModel:
         self.param_count: int | None = None
         self._log: deque[LogLine] = deque(maxlen=_LOG_LINES)
         self._history = {key: deque[float](maxlen=_HISTORY) for key in _HISTORY_KEYS}
+        self._units = UnitTraceRecorder()
         self._target: tuple[int, int] | None = None
         self._handlers: dict[int, Callable[[Any], None]] = {
             mavlink.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
@@ -114,6 +116,7 @@ class VehicleModel:
                 motor_limit_n=self.motor_limit_n,
                 log=tuple(self._log),
                 history={key: tuple(values) for key, values in self._history.items()},
+                unit_trace=self._units.snapshot(),
             )
 
     def log_lines_since(self, time_s: float) -> list[LogLine]:
@@ -201,6 +204,7 @@ class VehicleModel:
                 for flag, thrust in zip(saturated, msg.motor_thrust, strict=True)
             )
         phase = msg.profile_phase
+        self._units.add(self._clock(), unit_thrusts_n(msg.motor_thrust), msg.tilt)
         self.allocation = replace(
             self.allocation,
             allocator=enum_label("OCTO_ALLOCATOR", msg.allocator),

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .unit_trace import UnitTrace
+
 __all__ = [
     "AllocationState",
     "AttitudeState",
@@ -106,3 +108,4 @@ class VehicleSnapshot:
     motor_limit_n: float | None
     log: tuple[LogLine, ...]
     history: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    unit_trace: UnitTrace = field(default_factory=UnitTrace)

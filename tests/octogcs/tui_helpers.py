@@ -8,7 +8,11 @@ from typing import Any
 
 from textual.pilot import Pilot
 
+from octogcs.dialect import mavlink
+from octogcs.session import GcsSession
 from octogcs.tui import OctoGcsApp
+
+from .conftest import free_udp_port
 
 
 def screen_text(app: OctoGcsApp) -> str:
@@ -42,3 +46,50 @@ def run_app(
             await script(pilot)
 
     asyncio.run(main())
+
+
+def frozen_session() -> GcsSession:
+    """No vehicle on the link; a fixed state fed straight into the model."""
+    session = GcsSession(f"udpin:127.0.0.1:{free_udp_port()}").start()
+    mav = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+    q = [0.9239, 0.0, 0.3827, 0.0]  # 45° pitch
+    messages = [
+        mavlink.MAVLink_heartbeat_message(
+            13, 12, 129, 4 << 16 | 3 << 24, mavlink.MAV_STATE_ACTIVE, 3
+        ),
+        mavlink.MAVLink_extended_sys_state_message(0, mavlink.MAV_LANDED_STATE_IN_AIR),
+        mavlink.MAVLink_param_value_message(b"MOT_CAP_KGF", 1.7, 9, 2, 1),
+        mavlink.MAVLink_attitude_target_message(0, 7, q, 0, 0, 0, 0.6),
+        mavlink.MAVLink_position_target_local_ned_message(
+            0, 1, 0, 0.0, 0.0, -2.5, 0, 0, 0, 0, 0, 0, 0, 0
+        ),
+        mavlink.MAVLink_local_position_ned_message(0, 0.02, -0.01, -2.48, 0, 0, 0),
+        mavlink.MAVLink_octo_control_step_message(
+            1,
+            q,
+            [0, 0, -2.5],
+            q,
+            [0, 0, -2.5],
+            [0.0] * 6,
+            [0.0, 0.0],
+            [30.0, 10.0, 30.0, 10.0],
+            [1.1, 0.2, -1.1, -0.2],
+            [1.08, 0.21, -1.09, -0.2],
+            [16.67, 16.1, 5.2, 5.0, 16.67, 16.2, 5.1, 4.9],
+            38.0,
+            1,
+            0b10001,
+            0,
+            2,
+        ),
+        mavlink.MAVLink_command_ack_message(31010, mavlink.MAV_RESULT_IN_PROGRESS, 40, 0, 0, 0),
+        mavlink.MAVLink_statustext_message(6, b"Takeoff complete: holding", 0, 0),
+        mavlink.MAVLink_statustext_message(6, b"Profile pitch: hold", 0, 0),
+    ]
+    for step in range(40):
+        pitch = min(step / 30.0, 1.0) * 0.785
+        messages.append(mavlink.MAVLink_attitude_message(step, 0.01, pitch, 0.0, 0, 0, 0))
+    for msg in messages:
+        msg.pack(mav)
+        session.model.on_message(msg)
+    return session
