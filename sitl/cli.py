@@ -387,7 +387,7 @@ def _sim_with_tui(
     try:
         processes = SitlProcesses(physics_args, fc_args, log_dir=Path("logs"), sim_port=sim_port)
         with processes:
-            return run_session(session)
+            return run_session(session, on_hang_up=processes.stop)
     finally:
         session.stop()
 

@@ -26,7 +26,6 @@ from .screens import AllocatorScreen, ConfirmScreen, ParamsScreen, ProfileScreen
 __all__ = ["OctoGcsApp"]
 
 _REFRESH_S = 0.1  # 10 Hz redraws
-_STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)  # a kill, a closed terminal: quit as on q
 _FAILURES = (CommandError, ParamError, ProfileError, LinkError, OSError, ValueError)
 
 
@@ -54,7 +53,7 @@ class OctoGcsApp(App[int]):
         session: GcsSession,
         record: Path | None = None,
         log_dir: Path = Path("logs"),
-        stop_on_signals: bool = False,
+        stop_on_signals: bool = False,  # SIGTERM quits as `q` does
     ) -> None:
         super().__init__()
         self.session = session
@@ -89,11 +88,9 @@ class OctoGcsApp(App[int]):
         self._log_pane = self.query_one(RichLog)
         if self.record_path is not None:
             self._start_recording(self.record_path)
-        if self.stop_on_signals:
-            loop = asyncio.get_running_loop()
-            for signum in _STOP_SIGNALS:
-                self._signal_handlers[signum] = signal.getsignal(signum)
-                loop.add_signal_handler(signum, self.exit)
+        if self.stop_on_signals:  # SIGTERM: quit as on q (SIGHUP: see run_session)
+            self._signal_handlers[signal.SIGTERM] = signal.getsignal(signal.SIGTERM)
+            asyncio.get_running_loop().add_signal_handler(signal.SIGTERM, self.exit)
         self.set_interval(_REFRESH_S, self.refresh_view)
         self.refresh_view()
 

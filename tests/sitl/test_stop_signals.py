@@ -1,12 +1,17 @@
-"""`octo sim --headless` ended by SIGTERM, SIGHUP or SIGKILL leaves no process and no port."""
+"""`octo sim --headless` ended by SIGTERM, SIGHUP or SIGKILL leaves no process and no port;
+with its TUI, closing the terminal stops everything too."""
 
 from __future__ import annotations
 
+import fcntl
 import os
 import re
+import select
 import signal
 import socket
+import struct
 import subprocess
+import termios
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -95,6 +100,52 @@ def test_octo_sim_leaves_no_process_and_no_port_after_a_signal(
             pass  # what was sent before the end
         assert not _heard(gcs, 0.5), "something still streams to the ground station"
     finally:
+        for pid in [sim.pid, *children]:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+        sim.wait(timeout=10)
+
+
+def _controlling_tty() -> None:
+    """In the child: a session of its own with the pty (stdin) as its terminal."""
+    os.setsid()
+    fcntl.ioctl(0, termios.TIOCSCTTY, 0)
+
+
+def test_octo_sim_with_its_tui_stops_everything_when_its_terminal_closes(tmp_path: Path) -> None:
+    master, slave = os.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 32, 100, 0, 0))
+    argv = octo_command("sim", "--sim-port", "0", "--udp-out", f"127.0.0.1:{free_udp_port()}")
+    sim = subprocess.Popen(
+        argv,
+        stdin=slave,
+        stdout=slave,
+        stderr=slave,
+        cwd=tmp_path,
+        preexec_fn=_controlling_tty,
+        env={**os.environ, "TERM": "xterm-256color"},
+    )
+    os.close(slave)
+    children: dict[int, str] = {}
+    try:
+        screen = b""
+        deadline = time.monotonic() + 60.0
+        while b"CONNECTED" not in screen and time.monotonic() < deadline:
+            if select.select([master], [], [], 0.2)[0]:
+                screen += os.read(master, 65536)
+        assert b"CONNECTED" in screen, "the TUI never heard the FC"
+        children = _children(sim.pid)
+        assert len(children) == 2, children
+        os.close(master)  # the terminal window closes: SIGHUP
+        master = -1
+        assert sim.wait(timeout=10) == 0
+        deadline = time.monotonic() + _GONE_WITHIN_S
+        while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not [children[pid] for pid in children if _alive(pid)]
+    finally:
+        if master >= 0:
+            os.close(master)
         for pid in [sim.pid, *children]:
             if _alive(pid):
                 os.kill(pid, signal.SIGKILL)
