@@ -13,8 +13,8 @@ from octogcs.tui import OctoGcsApp
 from octogcs.tui.render import render_status
 from octogcs.vehicle.model import FALLBACK_HOLD_S, VehicleModel
 
-from .test_tui import SIZE, _frozen_session
-from .tui_helpers import run_app, wait_for
+from .test_tui import SIZE
+from .tui_helpers import frozen_session, run_app, wait_for
 
 _FALLBACK = mavlink.OCTO_ALLOCATION_FALLBACK
 _LINK = LinkStats(LinkState.CONNECTED, "udpin:127.0.0.1:0", 0.1, 250.0, 10, 0, 0)
@@ -55,7 +55,7 @@ def test_status_line_marks_fallback_beside_the_allocator_only_while_active():
 
 
 def test_tui_shows_fallback_when_a_step_falls_back(tmp_path: Path) -> None:
-    session = _frozen_session()
+    session = frozen_session()
     app = OctoGcsApp(session, log_dir=tmp_path)
 
     async def script(pilot: Pilot[Any]) -> None:
