@@ -7,6 +7,7 @@ listeners; the rest are counted (`LinkStats.rejected`) and `signing_problem` say
 from __future__ import annotations
 
 import contextlib
+import errno
 import queue
 import threading
 import time
@@ -16,7 +17,10 @@ from typing import Any
 from pymavlink import mavutil
 
 from ..dialect import mavlink
-from .signing import SignatureCheck, enable_signing
+from ..host import PortInUseError, port_in_use
+from .exposure import listen_address
+from .signing import SignatureCheck
+from .signing_store import TimestampKeeper, start_signing
 from .stats import LinkState, LinkStats, RateMeter, SequenceCounter
 
 __all__ = [
@@ -80,9 +84,11 @@ class Link:
         # across reconnects (a timestamp must never repeat).
         self._packer = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self._check: SignatureCheck | None = None
+        self._timestamps: TimestampKeeper | None = None
         if signing_key is not None:
-            enable_signing(self._packer, signing_key, _SIGNING_LINK_ID)
-            self._check = SignatureCheck(self._packer.signing)
+            self._check, self._timestamps = start_signing(
+                self._packer, signing_key, _SIGNING_LINK_ID
+            )
         self._rejected = 0
         self._first_rejection: str | None = None
         self._saw_signed = False
@@ -94,18 +100,20 @@ class Link:
 
     # -- lifecycle ----------------------------------------------------------------------
     def start(self) -> Link:
-        """Open now (a bad URL raises LinkError) and start reading."""
+        """Open now (a bad URL raises LinkError, a busy port PortInUseError) and start reading."""
         self._open()
         self._thread = threading.Thread(target=self._run, name="octogcs-link", daemon=True)
         self._thread.start()
         return self
 
     def stop(self) -> None:
-        """Stop the thread and close the connection."""
+        """Stop the thread, close the connection, save the signing timestamp."""
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=2.0)
         self._close()
+        if self._timestamps is not None:
+            self._timestamps.close()
 
     def __enter__(self) -> Link:
         return self.start()
@@ -203,7 +211,13 @@ class Link:
                 source_component=self.component_id,
                 autoreconnect=True,
             )
-        except (OSError, ValueError) as exc:
+        except OSError as exc:
+            address = listen_address(self.url)
+            if exc.errno == errno.EADDRINUSE and address is not None:
+                protocol, host, port = address
+                raise port_in_use(protocol, host, int(port)) from None
+            raise LinkError(f"cannot open {self.url}: {exc}") from exc
+        except ValueError as exc:
             raise LinkError(f"cannot open {self.url}: {exc}") from exc
         except Exception as exc:  # pymavlink raises bare Exceptions for unknown URL forms
             raise LinkError(f"cannot open {self.url}: {exc}") from exc
@@ -228,7 +242,7 @@ class Link:
             if self._conn is None:
                 try:
                     self._open()
-                except LinkError as exc:
+                except (LinkError, PortInUseError) as exc:
                     self._error = str(exc)
                     self._stop.wait(_RECONNECT_DELAY_S)
                     continue
@@ -236,6 +250,8 @@ class Link:
             if now >= next_heartbeat:
                 next_heartbeat = now + _HEARTBEAT_PERIOD_S
                 self._send_heartbeat()
+                if self._timestamps is not None:
+                    self._timestamps.tick(now)
             try:
                 self._drain()
             except OSError as exc:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
+import signal
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -18,6 +20,7 @@ from ..link import LinkError, LinkState
 from ..services import CommandError, ParamError, ProfileError, ProfileSpec, write_param_file
 from ..session import GcsSession
 from . import render
+from .flight import FLIGHT_ROWS, render_flight
 from .screens import AllocatorScreen, ConfirmScreen, ParamsScreen, ProfileScreen
 
 __all__ = ["OctoGcsApp"]
@@ -42,15 +45,22 @@ class OctoGcsApp(App[int]):
         Binding("m", "params", "Params"),
         Binding("r", "record", "Rec"),
         Binding("q", "quit", "Quit"),
+        Binding("ctrl+c", "quit", "Quit", show=False, priority=True),  # Textual's: a hint only
     ]
 
     def __init__(
-        self, session: GcsSession, record: Path | None = None, log_dir: Path = Path("logs")
+        self,
+        session: GcsSession,
+        record: Path | None = None,
+        log_dir: Path = Path("logs"),
+        stop_on_signals: bool = False,  # SIGTERM quits as `q` does
     ) -> None:
         super().__init__()
         self.session = session
         self.record_path = record
         self.log_dir = log_dir
+        self.stop_on_signals = stop_on_signals
+        self._signal_handlers: dict[int, Any] = {}
         self._shown: dict[str, tuple[str, tuple[Any, ...]]] = {}
         self._log_seen_s = -1.0
         self._params_requested = False
@@ -67,6 +77,7 @@ class OctoGcsApp(App[int]):
             with Vertical(id="right"):
                 yield Static(id="motors")
                 yield Static(id="units")
+        yield Static(id="flight")  # the rows beyond 80×24
         yield RichLog(id="log", max_lines=300, wrap=False, markup=False)
         yield Footer()
 
@@ -77,6 +88,9 @@ class OctoGcsApp(App[int]):
         self._log_pane = self.query_one(RichLog)
         if self.record_path is not None:
             self._start_recording(self.record_path)
+        if self.stop_on_signals:  # SIGTERM: quit as on q (SIGHUP: see run_session)
+            self._signal_handlers[signal.SIGTERM] = signal.getsignal(signal.SIGTERM)
+            asyncio.get_running_loop().add_signal_handler(signal.SIGTERM, self.exit)
         self.set_interval(_REFRESH_S, self.refresh_view)
         self.refresh_view()
 
@@ -100,6 +114,11 @@ class OctoGcsApp(App[int]):
         self._put("profile", render.render_profile(snap))
         self._put("motors", render.render_motors(snap))
         self._put("units", render.render_units(snap))
+        flight = self._panels["flight"].size
+        self._put(
+            "flight",
+            render_flight(snap, flight.width) if flight.height >= FLIGHT_ROWS else Text(),
+        )
         for line in snap.log:
             if line.time_s > self._log_seen_s:
                 self._log_pane.write(render.render_log_line(line))
@@ -248,5 +267,9 @@ class OctoGcsApp(App[int]):
             self.note(f"recording to {path}")
 
     def on_unmount(self) -> None:
-        """Finish the recording and close the link."""
+        """Finish the recording, close the link, give the signals back to the process."""
         self.session.stop()
+        loop = asyncio.get_running_loop()
+        for signum, handler in self._signal_handlers.items():
+            loop.remove_signal_handler(signum)
+            signal.signal(signum, handler)

@@ -25,6 +25,7 @@ from .state import (
     StatusState,
     VehicleSnapshot,
 )
+from .unit_trace import UnitTraceRecorder, unit_thrusts_n
 
 __all__ = ["FALLBACK_HOLD_S", "KGF_N", "MAV_RESULT_CANCELLED", "PROFILE_COMMAND", "VehicleModel"]
 
@@ -63,6 +64,7 @@ class VehicleModel:
         self.param_count: int | None = None
         self._log: deque[LogLine] = deque(maxlen=_LOG_LINES)
         self._history = {key: deque[float](maxlen=_HISTORY) for key in _HISTORY_KEYS}
+        self._units = UnitTraceRecorder()
         self._target: tuple[int, int] | None = None
         self._last_fallback_s: float | None = None
         self._handlers: dict[int, Callable[[Any], None]] = {
@@ -117,6 +119,7 @@ class VehicleModel:
                 motor_limit_n=self.motor_limit_n,
                 log=tuple(self._log),
                 history={key: tuple(values) for key, values in self._history.items()},
+                unit_trace=self._units.snapshot(),
             )
 
     def log_lines_since(self, time_s: float) -> list[LogLine]:
@@ -208,6 +211,7 @@ class VehicleModel:
         if msg.flags & mavlink.OCTO_ALLOCATION_FALLBACK:
             self._last_fallback_s = now
         recent = self._last_fallback_s is not None and now - self._last_fallback_s < FALLBACK_HOLD_S
+        self._units.add(now, unit_thrusts_n(msg.motor_thrust), msg.tilt)
         self.allocation = replace(
             self.allocation,
             allocator=enum_label("OCTO_ALLOCATOR", msg.allocator),
