@@ -17,7 +17,7 @@ import signal
 import sys
 from types import FrameType
 
-__all__ = ["PARENT_PID_ENV", "child_env", "follow_parent", "interrupt_on_stop_signals"]
+__all__ = ["PARENT_PID_ENV", "child_env", "die_with", "follow_parent", "interrupt_on_stop_signals"]
 
 PARENT_PID_ENV = "OCTO_PARENT_PID"
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
@@ -35,12 +35,19 @@ def follow_parent() -> None:
     Exits at once (status 1) when the parent is already gone; a no-op without the variable.
     """
     parent = os.environ.pop(PARENT_PID_ENV, None)  # not for our own children
-    if parent is None or not sys.platform.startswith("linux"):
+    if parent is not None:
+        die_with(int(parent))
+
+
+def die_with(parent_pid: int) -> None:
+    """Get SIGTERM as soon as `parent_pid`, this process's parent, dies (Linux only); exit
+    at once (status 1) when it already has. Also a pool initializer, given the pool's pid."""
+    if not sys.platform.startswith("linux"):
         return
     libc = ctypes.CDLL(None, use_errno=True)
     if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0) != 0:
         raise OSError(ctypes.get_errno(), "prctl(PR_SET_PDEATHSIG) failed")
-    if str(os.getppid()) != parent:
+    if os.getppid() != parent_pid:
         os._exit(1)  # the parent died before prctl: nobody will signal us
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import multiprocessing
+import os
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -21,6 +22,7 @@ from firmware_model import (
     make_allocator,
 )
 from firmware_model.rotation import Vec, euler_to_rot
+from octogcs.host import die_with
 
 from .. import inprocess
 from ..scenarios import get_scenario
@@ -200,7 +202,9 @@ def generate(
         ("flight", vehicle_path, job, target) for job in flight_jobs(flights, seed)
     ] + [("envelope", vehicle_path, c, target) for c in chunks]
     results: list[tuple[str, Any, Vec, Vec]] = []
-    with multiprocessing.get_context("spawn").Pool(max(1, jobs)) as pool:
+    pool_context = multiprocessing.get_context("spawn")
+    # die_with: a worker ends with `octo train-nn`, however that was killed.
+    with pool_context.Pool(max(1, jobs), die_with, (os.getpid(),)) as pool:
         for done in pool.imap_unordered(_task, tasks):
             results.append(done)
             if progress is not None:

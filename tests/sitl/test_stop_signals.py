@@ -150,3 +150,26 @@ def test_octo_sim_with_its_tui_stops_everything_when_its_terminal_closes(tmp_pat
             if _alive(pid):
                 os.kill(pid, signal.SIGKILL)
         sim.wait(timeout=10)
+
+
+def test_train_nn_pool_workers_die_with_a_killed_octo_train_nn(tmp_path: Path) -> None:
+    argv = octo_command("train-nn", "--flights", "4", "--envelope", "2000", "--jobs", "2")
+    proc = subprocess.Popen(
+        [*argv, "--out", str(tmp_path)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    try:
+        deadline = time.monotonic() + 60.0
+        while len(workers := _children(proc.pid)) < 2 and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert len(workers) >= 2, workers  # the pool's spawned workers (and its tracker)
+        time.sleep(1.0)  # past their start-up, into the flights
+        proc.kill()
+        proc.wait(10)
+        deadline = time.monotonic() + _GONE_WITHIN_S
+        while any(_alive(pid) for pid in workers) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not [cmd for pid, cmd in workers.items() if _alive(pid)]
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
