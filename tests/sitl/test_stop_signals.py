@@ -95,6 +95,9 @@ def test_octo_sim_leaves_no_process_and_no_port_after_a_signal(
         assert not [children[pid] for pid in children if _alive(pid)]
 
         with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            # As `octo physics` binds it: a killed link leaves TIME_WAIT behind, which only
+            # SO_REUSEADDR passes; a process still listening there fails the bind all the same.
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             probe.bind(("127.0.0.1", sim_port))  # the physics port is free again
         while _heard(gcs, 0.0):
             pass  # what was sent before the end
