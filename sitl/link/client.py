@@ -25,6 +25,12 @@ _SO_TIMESTAMPNS = 35 if sys.platform == "linux" else None
 _TIMESPEC = struct.Struct("@ll")
 
 
+def _stamp_s(value: bytes) -> float:
+    """An SO_TIMESTAMPNS control message's time (s, wall clock)."""
+    seconds, nanoseconds = _TIMESPEC.unpack(value[: _TIMESPEC.size])
+    return seconds + nanoseconds * 1e-9
+
+
 class MavClient:
     """Binds a UDP port the FC streams to (`--udp-out`), and answers to wherever it heard from."""
 
@@ -37,9 +43,10 @@ class MavClient:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, _RCVBUF_BYTES)
         self.sock.bind(("127.0.0.1", 0))
+        self.port: int = self.sock.getsockname()[1]
         if _SO_TIMESTAMPNS is not None:
             self.sock.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
-        self.port: int = self.sock.getsockname()[1]
+            self._await_arrival_stamps()
         self.codec = Codec(
             system_id,
             component_id,
@@ -49,6 +56,24 @@ class MavClient:
         self.vehicle: tuple[str, int] | None = None
         self.statustext: list[str] = []
         self._backlog: deque[Any] = deque()  # parsed, not yet yielded (one datagram, many)
+
+    def _await_arrival_stamps(self, timeout_s: float = 2.0) -> None:
+        """Wait until the kernel stamps datagrams on arrival: the first socket to ask switches
+        stamping on in deferred work, and until it runs datagrams are stamped when read."""
+        deadline = time.monotonic() + timeout_s
+        self.sock.settimeout(timeout_s)
+        try:
+            while time.monotonic() < deadline:
+                self.sock.sendto(b"", ("127.0.0.1", self.port))
+                time.sleep(0.002)
+                _, ancillary, _, _ = self.sock.recvmsg(1, socket.CMSG_SPACE(16))
+                read_s = time.time()
+                if any(_stamp_s(value) < read_s - 0.001 for _, _, value in ancillary):
+                    return
+        except TimeoutError:
+            pass  # no stamps at all: drain() times datagrams as it reads them
+        finally:
+            self.sock.settimeout(None)
 
     def close(self) -> None:
         """Close the socket and save the signing timestamp."""
@@ -112,8 +137,7 @@ class MavClient:
                 arrival_s = time.time()  # where the kernel gives no timestamp
                 for level, kind, value in ancillary:
                     if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS:
-                        seconds, nanoseconds = _TIMESPEC.unpack(value[: _TIMESPEC.size])
-                        arrival_s = seconds + nanoseconds * 1e-9
+                        arrival_s = _stamp_s(value)
                 datagrams.append((arrival_s, data))
                 self.sock.settimeout(0.0)
         except (TimeoutError, BlockingIOError):
