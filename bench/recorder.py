@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 from octogcs.recorder import iter_log
-from octogcs.recorder.bench import bench_recorder
+from sitl.bench.recorder import bench_recorder
 
 
 def _free_udp_port() -> int:
@@ -31,7 +31,7 @@ def _free_udp_port() -> int:
 
 def bench_live(timeout_s: float) -> dict[str, float]:
     """pitch45 at --speed max, recorded by `octogcs profile`."""
-    from sitl.launcher import SitlProcesses
+    from sitl.processes.launcher import SitlProcesses
 
     port = _free_udp_port()
     with tempfile.TemporaryDirectory() as scratch:

@@ -1,5 +1,5 @@
 """`python -m sitl` is `octo`."""
 
-from .cli import main
+from .cli.main import main
 
 raise SystemExit(main())

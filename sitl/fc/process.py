@@ -17,7 +17,6 @@ import numpy as np
 
 from firmware_model import ALLOCATORS, Vehicle, VehicleEstimate
 
-from ..cpu import SchedSample, sched_sample
 from ..geo import origin_from_fix
 from ..link import (
     Codec,
@@ -29,6 +28,7 @@ from ..link import (
     mavlink,
     wait_readable,
 )
+from ..processes.schedstat import SchedSample, sched_sample
 from .commander import Commander
 from .gcs import GcsHandler
 from .params import ALLOCATOR_IDS, ParamSpec, ParamStore, param_table

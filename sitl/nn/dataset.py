@@ -24,8 +24,8 @@ from firmware_model import (
 from firmware_model.rotation import Vec, euler_to_rot
 from octogcs.host import die_with
 
-from .. import inprocess
-from ..scenarios import get_scenario
+from ..runs import inprocess
+from ..runs.scenarios import get_scenario
 from ..vehicle_file import load_vehicle
 
 __all__ = [

@@ -21,9 +21,9 @@ import numpy as np
 
 from firmware_model import Vehicle
 
-from ..cpu import SchedSample, sched_sample
 from ..geo import DEFAULT_HOME, GeoOrigin
 from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink, wait_readable
+from ..processes.schedstat import SchedSample, sched_sample
 from .model import OctoPhysics
 from .sensors import SensorModel
 

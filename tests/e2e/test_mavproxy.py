@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 from sitl.fc.params import param_table
-from sitl.launcher import SitlProcesses, free_udp_port
 from sitl.link import MavClient
+from sitl.processes.launcher import SitlProcesses, free_udp_port
 
 pytestmark = pytest.mark.timeout(120)
 MAVPROXY = Path(sys.executable).with_name("mavproxy.py")

@@ -12,7 +12,7 @@ from mavsdk.plugins.action import Action
 from mavsdk.plugins.offboard import Attitude, Offboard
 from mavsdk.plugins.telemetry import Telemetry
 
-from sitl.launcher import SitlProcesses, free_udp_port
+from sitl.processes.launcher import SitlProcesses, free_udp_port
 
 pytestmark = pytest.mark.timeout(120)
 

@@ -10,8 +10,8 @@ import time
 
 import pytest
 
-from sitl.launcher import SitlProcesses
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 
 from .budget import survived, thrown
 from .live import answers_timesync, sim_time_s

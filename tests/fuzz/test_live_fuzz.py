@@ -13,8 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sitl.launcher import SitlProcesses
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 from sitl.vehicle_file import load_vehicle
 
 from .budget import examples, survived, thrown, timeout_s

@@ -23,7 +23,7 @@ from .conftest import free_udp_port
 from .foxglove_schemas import BY_NAME
 from .tui_helpers import run_app, screen_text, wait_for
 
-launcher = pytest.importorskip("sitl.launcher")
+launcher = pytest.importorskip("sitl.processes.launcher")
 pytestmark = pytest.mark.timeout(120)
 
 

@@ -171,7 +171,7 @@ def test_sigkill_loses_at_most_the_last_second(
 
 
 def test_bench_recorder_writes_every_message() -> None:
-    from octogcs.recorder.bench import bench_recorder
+    from sitl.bench.recorder import bench_recorder
 
     report = bench_recorder(seconds_of_stream=2)
     assert report["errors"] == 0

@@ -18,7 +18,7 @@ from octogcs.session import GcsSession
 
 from .conftest import free_udp_port
 
-launcher = pytest.importorskip("sitl.launcher")
+launcher = pytest.importorskip("sitl.processes.launcher")
 pytestmark = pytest.mark.timeout(120)
 PASSPHRASE = "tilt rotors, not servos"
 KEY = hashlib.sha256(PASSPHRASE.encode()).digest()

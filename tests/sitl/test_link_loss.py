@@ -11,8 +11,8 @@ import pytest
 
 from sitl.fc.modes import FlightMode
 from sitl.fc.params import INT32, REAL32
-from sitl.launcher import SitlProcesses
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
 pytestmark = pytest.mark.timeout(120)

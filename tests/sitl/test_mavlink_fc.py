@@ -7,8 +7,8 @@ import time
 import pytest
 
 from sitl.fc.params import INT32, REAL32, encode_value, param_table
-from sitl.launcher import SitlProcesses
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
 pytestmark = pytest.mark.timeout(120)

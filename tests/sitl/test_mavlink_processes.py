@@ -11,8 +11,8 @@ import time
 
 import pytest
 
-from sitl.launcher import SitlProcesses
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
 pytestmark = pytest.mark.timeout(90)

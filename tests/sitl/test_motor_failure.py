@@ -9,11 +9,16 @@ import pytest
 
 from firmware_model import KGF_N, AllocationInput, make_allocator
 from firmware_model.rotation import euler_to_rot
-from sitl.launcher import SitlProcesses
 from sitl.link import Endpoint, MavClient, mavlink
-from sitl.motor_failure import PITCH_DEG, fly_inprocess, fly_processes, least_peak_unit_thrust_n
 from sitl.physics import OctoPhysics
 from sitl.physics.process import PhysicsConfig, PhysicsServer
+from sitl.processes.launcher import SitlProcesses
+from sitl.runs.motor_failure import (
+    PITCH_DEG,
+    fly_inprocess,
+    fly_processes,
+    least_peak_unit_thrust_n,
+)
 
 M = mavlink
 

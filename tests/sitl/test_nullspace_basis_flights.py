@@ -11,7 +11,7 @@ import pytest
 
 from firmware_model import Effectiveness, FlightCore
 from sitl import inprocess
-from sitl.scenarios import get_scenario
+from sitl.runs.scenarios import get_scenario
 
 from ..blas_kernels import on_x86_64, run_python
 

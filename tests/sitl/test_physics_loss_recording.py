@@ -11,8 +11,8 @@ import pytest
 from mcap.reader import make_reader
 
 from octogcs.recorder import iter_log
-from sitl.launcher import SitlProcesses, free_udp_port
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses, free_udp_port
 
 M = mavlink
 pytestmark = pytest.mark.timeout(90)

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from octogcs.host import port_in_use
-from sitl.launcher import free_udp_port
+from sitl.processes.launcher import free_udp_port
 
 pytestmark = pytest.mark.timeout(120)
 

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from sitl.launcher import SitlProcesses
 from sitl.link import Codec, MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
 pytestmark = pytest.mark.timeout(120)

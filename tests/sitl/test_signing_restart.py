@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from octogcs.link.signing_store import state_dir
-from sitl.launcher import SitlProcesses
 from sitl.link import MavClient, mavlink
+from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
 pytestmark = pytest.mark.timeout(120)

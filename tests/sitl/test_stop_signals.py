@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from sitl.launcher import free_udp_port, octo_command
+from sitl.processes.launcher import free_udp_port, octo_command
 
 pytestmark = pytest.mark.timeout(120)
 _GONE_WITHIN_S = 3.0

@@ -27,7 +27,7 @@ class LiveView:
         self._wall_start: float | None = None
 
     def __call__(self, sample: Sample) -> None:
-        """Observer hook of `sitl.inprocess.run`."""
+        """Observer hook of `sitl.runs.inprocess.run`."""
         sim_s = sample.truth.time_s
         if self._wall_start is None:
             self._wall_start = time.perf_counter()

@@ -20,8 +20,8 @@ from firmware_model import (
     VehicleEstimate,
 )
 
+from ..physics import OctoPhysics, PhysicsTruth
 from .metrics import FlightMetrics
-from .physics import OctoPhysics, PhysicsTruth
 from .scenarios import Scenario
 
 __all__ = ["INITIAL_ATT_SIGMA_RAD", "INITIAL_POS_SIGMA_M", "Sample", "ideal_estimate", "run"]

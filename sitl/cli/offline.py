@@ -10,9 +10,9 @@ from typing import Any
 
 from firmware_model import default_vehicle_path
 
-from .bench_alloc import bench_alloc, format_alloc_table, record
-from .nn.dataset import TARGETS
-from .vehicle_file import load_vehicle
+from ..bench.alloc import bench_alloc, format_alloc_table, record
+from ..nn.dataset import TARGETS
+from ..vehicle_file import load_vehicle
 
 __all__ = ["add_bench_alloc", "add_bench_recorder", "add_paper", "add_train_nn", "check_seed"]
 
@@ -58,7 +58,7 @@ def add_bench_recorder(bench_sub: Any) -> None:
 
 
 def _cmd_bench_recorder(args: argparse.Namespace) -> int:
-    from octogcs.recorder.bench import bench_recorder
+    from sitl.bench.recorder import bench_recorder
 
     result = bench_recorder(args.seconds)
     if args.json:
@@ -152,7 +152,7 @@ def add_paper(sub: Any) -> None:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from .paper import run_paper
+    from ..runs.paper import run_paper
 
     check_seed(args.seed)
     report = run_paper(load_vehicle(args.vehicle), Path(args.out), args.seed)
@@ -181,7 +181,7 @@ def _cmd_bench_alloc(args: argparse.Namespace) -> int:
 
 
 def _cmd_train_nn(args: argparse.Namespace) -> int:
-    from .nn.command import TrainOptions, train_nn  # torch loads only for this command
+    from ..nn.command import TrainOptions, train_nn  # torch loads only for this command
 
     check_seed(args.seed)
     vehicle_path = args.vehicle or str(default_vehicle_path())

@@ -8,8 +8,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..dialect import mavlink
-from .writer import Recorder
+from octogcs.dialect import mavlink
+from octogcs.recorder.writer import Recorder
 
 __all__ = ["bench_recorder", "sample_stream"]
 

@@ -28,12 +28,12 @@ from firmware_model import (
 )
 from firmware_model.rotation import Vec, quat_to_rot
 
+from ..link import MavClient, expect, is_control_step, mavlink
+from ..physics import OctoPhysics
+from ..processes.launcher import SitlProcesses
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M, ideal_estimate
-from .launcher import SitlProcesses
-from .link import MavClient, expect, is_control_step, mavlink
-from .mavlink_run import airborne_args
+from .lockstep import airborne_args
 from .metrics import DIVERGED_ATT_DEG, DIVERGED_POS_M
-from .physics import OctoPhysics
 
 __all__ = [
     "FAIL_AT_S",

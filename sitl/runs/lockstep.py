@@ -31,12 +31,12 @@ from firmware_model import (
 from firmware_model.rotation import quat_to_rot
 from octogcs.host import child_env
 
-from .fc.params import REAL32
+from ..fc.params import REAL32
+from ..link import MavClient, expect, is_control_step, mavlink
+from ..physics import PhysicsTruth
+from ..processes.launcher import SitlProcesses, free_udp_port
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
-from .launcher import SitlProcesses, free_udp_port
-from .link import MavClient, expect, is_control_step, mavlink
 from .metrics import FlightMetrics, lost_control
-from .physics import PhysicsTruth
 from .scenarios import Scenario
 
 __all__ = ["airborne_args", "run_mavlink"]

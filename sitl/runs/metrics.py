@@ -10,7 +10,7 @@ import numpy as np
 from firmware_model import KGF_N, AllocationFlags, FlightOutput, Vehicle
 from firmware_model.rotation import Vec, quat_to_rot, rot_to_euler
 
-from .physics import PhysicsTruth
+from ..physics import PhysicsTruth
 
 __all__ = ["DIVERGED_ATT_DEG", "DIVERGED_POS_M", "FlightMetrics", "lost_control"]
 

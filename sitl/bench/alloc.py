@@ -11,8 +11,8 @@ import numpy as np
 from firmware_model import ALLOCATORS, AllocationInput, Effectiveness, Vehicle, make_allocator
 from firmware_model.rotation import Vec
 
-from . import inprocess
-from .scenarios import get_scenario
+from ..runs import inprocess
+from ..runs.scenarios import get_scenario
 
 __all__ = ["PAPER_MS", "TARGETS", "RecordedCall", "bench_alloc", "format_alloc_table", "record"]
 

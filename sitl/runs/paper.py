@@ -19,8 +19,8 @@ from octogcs.analysis import LogScores, load_series, score_log
 from octogcs.analysis.plots import plot_log
 from octogcs.analysis.series import LogError
 
-from .bench_alloc import PAPER_MS, bench_alloc, record
-from .mavlink_run import run_mavlink
+from ..bench.alloc import PAPER_MS, bench_alloc, record
+from .lockstep import run_mavlink
 from .motor_failure import (
     FAIL_AT_S,
     PITCH_DEG,

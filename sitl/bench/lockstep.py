@@ -11,10 +11,10 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from . import inprocess
-from .mavlink_run import run_mavlink
-from .scenarios import get_scenario
-from .vehicle_file import load_vehicle
+from ..runs import inprocess
+from ..runs.lockstep import run_mavlink
+from ..runs.scenarios import get_scenario
+from ..vehicle_file import load_vehicle
 
 __all__ = ["DEFAULT_ROUNDS", "MIN_MAVLINK_RTF", "MIN_SPEED_RATIO", "bench_sitl", "format_bench"]
 

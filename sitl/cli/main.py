@@ -16,18 +16,18 @@ from firmware_model import ALLOCATORS, VehicleFileError
 from octogcs.host import follow_parent, interrupt_on_stop_signals
 from octogcs.link import load_signing_key
 
-from . import inprocess
-from .bench_sitl import DEFAULT_ROUNDS, bench_sitl, format_bench
-from .cli_offline import add_bench_alloc, add_bench_recorder, add_paper, add_train_nn, check_seed
-from .fc import FcConfig, FlightController
-from .fc.params import ALLOCATOR_IDS, default_allocator
-from .launcher import SitlProcessError, SitlProcesses
-from .link import Endpoint, check_exposure, parse_endpoint
-from .live import LiveView
-from .mavlink_run import run_mavlink
-from .physics.process import PhysicsConfig, PhysicsServer
-from .scenarios import SCENARIOS, Scenario, get_scenario
-from .vehicle_file import load_vehicle
+from ..bench.lockstep import DEFAULT_ROUNDS, bench_sitl, format_bench
+from ..fc import FcConfig, FlightController
+from ..fc.params import ALLOCATOR_IDS, default_allocator
+from ..link import Endpoint, check_exposure, parse_endpoint
+from ..physics.process import PhysicsConfig, PhysicsServer
+from ..processes.launcher import SitlProcessError, SitlProcesses
+from ..runs import inprocess
+from ..runs.live import LiveView
+from ..runs.lockstep import run_mavlink
+from ..runs.scenarios import SCENARIOS, Scenario, get_scenario
+from ..vehicle_file import load_vehicle
+from .offline import add_bench_alloc, add_bench_recorder, add_paper, add_train_nn, check_seed
 
 __all__ = ["DEFAULT_GCS_OUT", "DEFAULT_SIM_PORT", "main"]
 

@@ -1,0 +1,1 @@
+"""Benchmarks: allocator time and quality, lockstep real-time factor, recorder throughput."""

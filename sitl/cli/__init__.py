@@ -1,0 +1,1 @@
+"""The `octo` command line: one module per command family."""
