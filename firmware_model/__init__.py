@@ -12,7 +12,13 @@ from .allocators import (
     make_allocator,
 )
 from .controller import NominalController, WrenchCommand
-from .effectiveness import UNIT_COUNT, Effectiveness, unit_thrust_and_tilt
+from .effectiveness import (
+    ROTOR_COUNT,
+    UNIT_COUNT,
+    Effectiveness,
+    peak_unit_thrust_n,
+    unit_thrust_and_tilt,
+)
 from .flight_core import FlightCore, FlightOutput
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
@@ -23,6 +29,7 @@ __all__ = [
     "ALLOCATORS",
     "AXES",
     "KGF_N",
+    "ROTOR_COUNT",
     "UNIT_COUNT",
     "Allocation",
     "AllocationFlags",
@@ -44,5 +51,6 @@ __all__ = [
     "default_vehicle_path",
     "make_allocator",
     "parse_vehicle",
+    "peak_unit_thrust_n",
     "unit_thrust_and_tilt",
 ]

@@ -16,9 +16,17 @@ import numpy as np
 from .rotation import Vec, hat
 from .vehicle import GeometryParams
 
-__all__ = ["UNIT_COUNT", "Effectiveness", "nullspace_basis", "unit_thrust_and_tilt"]
+__all__ = [
+    "ROTOR_COUNT",
+    "UNIT_COUNT",
+    "Effectiveness",
+    "nullspace_basis",
+    "peak_unit_thrust_n",
+    "unit_thrust_and_tilt",
+]
 
 UNIT_COUNT = 4
+ROTOR_COUNT = 2 * UNIT_COUNT  # two rotors on each unit's lever
 _E_Z = np.array([0.0, 0.0, 1.0])
 _MIN_ANCHOR_GRAM = 1e-6
 """Smallest det(GᵀPG) (of at most 1) for which unit 1's forces pin the nullspace basis down."""
@@ -108,3 +116,9 @@ def unit_thrust_and_tilt(F: Vec) -> tuple[Vec, Vec]:
     """T_i = hypot(Fs_i, Fc_i) and α_i = atan2(Fs_i, Fc_i) (eq. 25)."""
     fs, fc = F[0::2], F[1::2]
     return np.hypot(fs, fc), np.arctan2(fs, fc)
+
+
+def peak_unit_thrust_n(F: Vec) -> Vec:
+    """The largest unit thrust T_i = |(Fs_i, Fc_i)| of F (8,) or of each row of F (n×8): the
+    quantity the min–max allocators minimise."""
+    return np.max(np.hypot(F[..., 0::2], F[..., 1::2]), axis=-1)

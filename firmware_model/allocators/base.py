@@ -9,7 +9,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..effectiveness import UNIT_COUNT, Effectiveness, unit_thrust_and_tilt
+from ..effectiveness import UNIT_COUNT, Effectiveness, peak_unit_thrust_n, unit_thrust_and_tilt
 from ..rotation import Vec
 from ..vehicle import Vehicle
 
@@ -105,7 +105,7 @@ class Allocator(ABC):
         F = pinv @ u_d
         flags = AllocationFlags.UNIT_OUT
         residual = float(np.linalg.norm(self.eff.W @ F - u_d))
-        peak = float(np.max(np.hypot(F[0::2], F[1::2])))
+        peak = float(peak_unit_thrust_n(F))
         if residual > _WRENCH_TOL * max(1.0, float(np.linalg.norm(u_d))):
             flags |= AllocationFlags.INFEASIBLE
         if peak > inp.unit_limit_n:
