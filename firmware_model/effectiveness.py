@@ -121,4 +121,5 @@ def unit_thrust_and_tilt(F: Vec) -> tuple[Vec, Vec]:
 def peak_unit_thrust_n(F: Vec) -> Vec:
     """The largest unit thrust T_i = |(Fs_i, Fc_i)| of F (8,) or of each row of F (n×8): the
     quantity the min–max allocators minimise."""
-    return np.max(np.hypot(F[..., 0::2], F[..., 1::2]), axis=-1)
+    peaks: Vec = np.max(np.hypot(F[..., 0::2], F[..., 1::2]), axis=-1)
+    return peaks
