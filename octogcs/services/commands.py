@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import queue
-import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -11,6 +10,7 @@ from ..dialect import mavlink
 from ..link import Link, LinkError
 from ..vehicle import MAV_RESULT_CANCELLED, VehicleModel, enum_label
 from .events import EventBus
+from .inbox import arrivals, await_reply
 
 __all__ = ["CommandError", "CommandOutcome", "CommandService", "command_name", "result_name"]
 
@@ -105,32 +105,17 @@ class CommandService:
                 )
             except LinkError as exc:
                 raise CommandError(f"{command_name(command)}: {exc}") from exc
-            deadline = time.monotonic() + self.ack_timeout_s
-            while (left := deadline - time.monotonic()) > 0:
-                try:
-                    msg = inbox.get(timeout=left)
-                except queue.Empty:
-                    break
-                if msg.get_msgId() == _STATUSTEXT:
-                    texts.append(msg)
-                else:
-                    return msg, texts, attempt + 1
+            new_texts, reply = await_reply(inbox, self.ack_timeout_s)
+            texts += new_texts
+            if reply is not None:
+                return reply, texts, attempt + 1
         return None, texts, self.retries
 
 
 def _drain(inbox: queue.Queue[Any], wait_s: float) -> list[Any]:
-    """STATUSTEXTs arriving within `wait_s` (a reason may follow its ACK)."""
-    texts = []
-    deadline = time.monotonic() + wait_s
-    while (left := deadline - time.monotonic()) > 0:
-        try:
-            msg = inbox.get(timeout=left)
-        except queue.Empty:
-            break
-        if msg.get_msgId() == _STATUSTEXT:
-            texts.append(msg)
-            break
-    return texts
+    """The first STATUSTEXT arriving within `wait_s` (a reason may follow its ACK)."""
+    text = next((m for m in arrivals(inbox, wait_s) if m.get_msgId() == _STATUSTEXT), None)
+    return [] if text is None else [text]
 
 
 def _reason(texts: list[Any]) -> str | None:

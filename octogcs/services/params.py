@@ -13,6 +13,7 @@ from ..dialect import mavlink
 from ..link import Link, LinkError
 from ..vehicle import ParamValue, VehicleModel, encode_param
 from .events import EventBus
+from .inbox import await_reply
 
 __all__ = ["ParamError", "ParamService", "read_param_file", "write_param_file"]
 
@@ -121,7 +122,7 @@ class ParamService:
                         system, component, name.encode(), wire, current.param_type
                     )
                 )
-                texts, echo = _await_echo(inbox, self.timeout_s)
+                texts, echo = await_reply(inbox, self.timeout_s)
                 if echo is None:
                     continue
                 result = self.model.params[name]
@@ -145,21 +146,6 @@ class ParamService:
 
 def _is_value_of(msg: Any, name: str) -> bool:
     return bool(msg.get_msgId() == _PARAM_VALUE and msg.param_id == name)
-
-
-def _await_echo(inbox: queue.Queue[Any], timeout_s: float) -> tuple[list[Any], Any | None]:
-    texts: list[Any] = []
-    deadline = time.monotonic() + timeout_s
-    while (left := deadline - time.monotonic()) > 0:
-        try:
-            msg = inbox.get(timeout=left)
-        except queue.Empty:
-            break
-        if msg.get_msgId() == _STATUSTEXT:
-            texts.append(msg)
-        else:
-            return texts, msg
-    return texts, None
 
 
 def write_param_file(path: Path, params: Iterable[ParamValue], system_id: int = 1) -> int:
