@@ -1,8 +1,8 @@
 """How hard the fuzz suite pushes: a bounded "ci" run by default, `OCTO_FUZZ=long` for more.
 
 Every fuzz test counts the inputs it threw and how many the target survived (answered as the
-protocol says, kept its loop); conftest prints the totals, which the README's Fuzzing section
-quotes.
+protocol says, kept its loop); conftest prints the totals, which docs/developers.md's Fuzzing
+section quotes.
 """
 
 from __future__ import annotations
