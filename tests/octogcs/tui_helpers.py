@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import asyncio
+import re
 from collections.abc import Awaitable, Callable
 from typing import Any
+from xml.etree import ElementTree
 
+from rich.cells import cell_len
 from textual.pilot import Pilot
 
 from octogcs.dialect import mavlink
@@ -14,11 +17,31 @@ from octogcs.tui import OctoGcsApp
 
 from .conftest import free_udp_port
 
+_SVG_TEXT = "{http://www.w3.org/2000/svg}text"
+_SVG_ROW = re.compile(r"-line-(\d+)\)$")
+
 
 def screen_text(app: OctoGcsApp) -> str:
-    """What the terminal shows, one line per row (a text capture)."""
-    strips = app.screen._compositor.render_strips()
-    return "\n".join(strip.text.rstrip() for strip in strips)
+    """What the terminal shows, one line per row, read from Textual's public screenshot.
+
+    `App.export_screenshot` draws the screen (and any screen showing through a dialog) as an
+    SVG with one `<text>` per run of styled characters, clipped to its terminal row and placed
+    at x = column × cell width, the cell width being `textLength` / characters; blank runs
+    are left out, so the row is rebuilt from each run's column.
+    """
+    width, height = app.size
+    rows = [[" "] * width for _ in range(height)]
+    for run in ElementTree.fromstring(app.export_screenshot()).iter(_SVG_TEXT):
+        row = _SVG_ROW.search(run.get("clip-path", ""))
+        if row is None or not run.text:  # the window title, not a terminal row
+            continue
+        text = run.text.replace("\xa0", " ")  # Rich writes every space as &#160;
+        column = round(float(run.get("x", "0")) * len(text) / float(run.get("textLength", "1")))
+        cells = rows[int(row.group(1))]
+        for char in text:
+            cells[column : column + cell_len(char)] = [char] + [""] * (cell_len(char) - 1)
+            column += cell_len(char)
+    return "\n".join("".join(cells).rstrip() for cells in rows)
 
 
 async def wait_for(
