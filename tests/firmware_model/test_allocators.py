@@ -6,8 +6,9 @@ from firmware_model import (
     AllocationFlags,
     AllocationInput,
     make_allocator,
-    unit_thrust_and_tilt,
 )
+
+from .hand_geometry import body_wrench, tilted_thrust_n
 
 rng = np.random.default_rng(5)
 
@@ -32,15 +33,23 @@ def test_every_allocator_reproduces_a_feasible_wrench(name, vehicle, eff):
         u_d = _hover_wrench(vehicle) + rng.standard_normal(6) * [10, 10, 10, 1, 1, 1]
         result = allocator.allocate(u_d, _input(vehicle))
         np.testing.assert_allclose(eff.W @ result.F, u_d, atol=1e-9)
-        thrust, tilt = unit_thrust_and_tilt(result.F)
-        np.testing.assert_allclose(result.thrust_n, thrust)
-        np.testing.assert_allclose(result.tilt_rad, tilt)
+        # T_i and α_i checked by trigonometry and by the airframe itself, not by the
+        # unit_thrust_and_tilt the allocator uses: T ≥ 0, α ∈ [−π, π], (T sin α, T cos α) =
+        # (Fs, Fc), and the four units' thrusts tilted by α_i give u_d back as Σ f_i, Σ r_i × f_i.
+        thrust, tilt = result.thrust_n, result.tilt_rad
+        assert np.all(thrust >= 0.0) and np.all(np.abs(tilt) <= np.pi)
+        np.testing.assert_allclose(thrust * np.sin(tilt), result.F[0::2], atol=1e-9)
+        np.testing.assert_allclose(thrust * np.cos(tilt), result.F[1::2], atol=1e-9)
+        forces = [tilted_thrust_n(i + 1, thrust[i], tilt[i]) for i in range(4)]
+        np.testing.assert_allclose(body_wrench(vehicle.geometry, forces), u_d, atol=1e-9)
 
 
 def test_fd_is_the_pseudo_inverse_with_no_nullspace_term(vehicle, eff):
     u_d = _hover_wrench(vehicle) + [5, -3, 0, 0.2, 0, -0.1]
     result = make_allocator("fd", eff, vehicle).allocate(u_d, _input(vehicle))
-    np.testing.assert_allclose(result.F, eff.W_pinv @ u_d)
+    # The least-norm solution of W F = u_d by LAPACK's SVD (gelsd), not Wᵀ(WWᵀ)⁻¹.
+    least_norm, *_ = np.linalg.lstsq(eff.W, u_d, rcond=None)
+    np.testing.assert_allclose(result.F, least_norm, rtol=0, atol=1e-9)
     np.testing.assert_array_equal(result.Z, [0.0, 0.0])
     assert result.flags == AllocationFlags.NONE
 
