@@ -8,22 +8,22 @@ from firmware_model import KGF_N, Effectiveness, unit_thrust_and_tilt
 from firmware_model.effectiveness import nullspace_basis
 from firmware_model.rotation import euler_to_rot
 
+from .hand_geometry import arm_axis, body_wrench, unit_force_n
+
 rng = np.random.default_rng(11)
 
 
-def _direct_wrench(eff, F):
+def _unit_forces(F):
+    """Each unit's f_i^B from [Fs_i, Fc_i], by hand (hand_geometry), not through E."""
+    forces = [unit_force_n(i + 1, F[2 * i], F[2 * i + 1]) for i in range(4)]
+    for i, f in enumerate(forces):
+        assert abs(f @ arm_axis(i + 1)) < 1e-12  # thrust stays perpendicular to the arm
+    return forces
+
+
+def _direct_wrench(geometry, F):
     """Σ f_i and Σ r_i × f_i, built from eq. 6's r_i and the unit's thrust direction."""
-    force, moment = np.zeros(3), np.zeros(3)
-    for i in range(4):
-        theta = math.pi / 2 * (i + 1)
-        arm = np.array([math.cos(theta), math.sin(theta), 0.0])
-        r = eff.joint_pos_m[i]
-        lateral = np.cross([0.0, 0.0, 1.0], arm)
-        f = F[2 * i] * lateral - F[2 * i + 1] * np.array([0.0, 0.0, 1.0])
-        assert abs(f @ arm) < 1e-12  # thrust stays perpendicular to the arm
-        force += f
-        moment += np.cross(r, f)
-    return np.concatenate([force, moment])
+    return body_wrench(geometry, _unit_forces(F))
 
 
 def _static_hover_wrench(vehicle, roll_deg, pitch_deg):
@@ -40,16 +40,27 @@ def test_joint_positions_follow_eq_6(eff, vehicle):
     )
 
 
-def test_W_reproduces_the_wrench_of_random_unit_forces(eff):
+def test_W_reproduces_the_wrench_of_random_unit_forces(eff, vehicle):
     for _ in range(100):
         F = rng.standard_normal(8) * 20.0
-        np.testing.assert_allclose(eff.W @ F, _direct_wrench(eff, F), atol=1e-12)
+        np.testing.assert_allclose(eff.W @ F, _direct_wrench(vehicle.geometry, F), atol=1e-12)
 
 
-def test_W_is_Q_times_E_and_W_pinv_is_its_right_inverse(eff):
-    np.testing.assert_allclose(eff.W, eff.Q @ eff.E)
-    np.testing.assert_allclose(eff.W @ eff.W_pinv, np.eye(6), atol=1e-12)
+def test_W_is_Q_times_E_and_W_pinv_is_its_right_inverse(eff, vehicle):
     assert eff.Q.shape == (6, 12) and eff.E.shape == (12, 8) and eff.W.shape == (6, 8)
+    np.testing.assert_allclose(eff.W, eff.Q @ eff.E)
+    for _ in range(20):
+        # Q maps stacked unit forces to [Σ f_i; Σ r_i × f_i] (eq. 11), E maps [Fs_i, Fc_i]
+        # to f_i = Fs_i s_i − Fc_i e_z (eq. 12): both against the airframe by hand.
+        forces = list(rng.standard_normal((4, 3)) * 20.0)
+        np.testing.assert_allclose(
+            eff.Q @ np.concatenate(forces), body_wrench(vehicle.geometry, forces), atol=1e-12
+        )
+        F = rng.standard_normal(8) * 20.0
+        np.testing.assert_allclose(eff.E @ F, np.concatenate(_unit_forces(F)), atol=1e-12)
+    np.testing.assert_allclose(eff.W @ eff.W_pinv, np.eye(6), atol=1e-12)
+    # …and it is the Moore–Penrose inverse (LAPACK's SVD), not just any right inverse.
+    np.testing.assert_allclose(eff.W_pinv, np.linalg.pinv(eff.W), rtol=0, atol=1e-12)
 
 
 def test_nullspace_basis_is_orthonormal_and_annihilated_by_W(eff):
