@@ -51,7 +51,9 @@ def test_mm_lp_satisfies_every_constraint_it_claims(vehicle, eff):
         assert result.optimal
         assert c @ result.x == pytest.approx(reference.fun, rel=1e-9, abs=1e-9)
         Z, t, elastic = result.x[:2], result.x[2], result.x[3]
-        linear_thrust = np.einsum("ij,ij->i", point.d, (p + eff.N_W @ Z).reshape(4, 2))
+        # T_i linearised at α0: ∂T/∂(Fs, Fc) = (sin α0, cos α0), written out, not point.d.
+        direction = np.column_stack([np.sin(tilt), np.cos(tilt)])
+        linear_thrust = np.einsum("ij,ij->i", direction, (p + eff.N_W @ Z).reshape(4, 2))
         assert t == pytest.approx(linear_thrust.max(), abs=1e-9)  # t is the max thrust
         assert np.all(linear_thrust >= mm.min_thrust_n - elastic - 1e-9)
         assert np.all(np.abs(Z) <= mm.nullspace_limit_n + 1e-9)
