@@ -23,6 +23,7 @@ from .flight_core import FlightCore, FlightOutput
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
 from .unit_controller import MotorCommands, UnitControllers
+from .unit_out import least_peak_unit_thrust_n
 from .vehicle import KGF_N, Vehicle, VehicleFileError, default_vehicle_path, parse_vehicle
 
 __all__ = [
@@ -49,6 +50,7 @@ __all__ = [
     "VehicleFileError",
     "WrenchCommand",
     "default_vehicle_path",
+    "least_peak_unit_thrust_n",
     "make_allocator",
     "parse_vehicle",
     "peak_unit_thrust_n",

@@ -13,6 +13,7 @@ from firmware_model.rotation import Vec
 
 from ..runs import inprocess
 from ..runs.scenarios import get_scenario
+from ..runs.step import StepSample
 
 __all__ = ["PAPER_MS", "TARGETS", "RecordedCall", "bench_alloc", "format_alloc_table", "record"]
 
@@ -39,16 +40,9 @@ def record(vehicle: Vehicle, scenario_name: str = "pitch45", seed: int = 0) -> l
     calls: list[RecordedCall] = []
     unit_limit_n = vehicle.unit_limit_n
 
-    def keep(sample: inprocess.Sample) -> None:
-        allocation = sample.output.allocation
-        calls.append(
-            RecordedCall(
-                sample.output.wrench.u_d,
-                AllocationInput(
-                    sample.truth.time_s, sample.truth.tilt_rad, allocation.thrust_n, unit_limit_n
-                ),
-            )
-        )
+    def keep(sample: StepSample) -> None:
+        inp = AllocationInput(sample.time_s, sample.tilt_rad, sample.thrust_sp_n, unit_limit_n)
+        calls.append(RecordedCall(sample.u_d, inp))
 
     inprocess.run(get_scenario(scenario_name), vehicle, _RECORD_ALLOCATOR, seed, keep)
     return calls

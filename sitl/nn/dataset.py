@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from firmware_model import (
+    UNIT_COUNT,
     AllocationInput,
     Effectiveness,
     TrapezoidProfile,
@@ -26,6 +27,7 @@ from octogcs.host import die_with
 
 from ..runs import inprocess
 from ..runs.scenarios import get_scenario
+from ..runs.step import StepSample
 from ..vehicle_file import load_vehicle
 
 __all__ = [
@@ -117,9 +119,9 @@ def fly(job: FlightJob, vehicle: Vehicle) -> Vec:
     wrenches: list[Vec] = []
     step = [0]
 
-    def keep(sample: inprocess.Sample) -> None:
+    def keep(sample: StepSample) -> None:
         if step[0] % _SAMPLE_EVERY == 0:
-            wrenches.append(sample.output.wrench.u_d)
+            wrenches.append(sample.u_d)
         step[0] += 1
 
     inprocess.run(scenario, vehicle, _FLIGHT_ALLOCATOR, job.seed, keep)
@@ -133,7 +135,7 @@ def envelope_wrenches(count: int, seed: int, vehicle: Vehicle, max_tilt_deg: flo
     eff = Effectiveness.from_geometry(vehicle.geometry)
     exact = make_allocator("mmx", eff, vehicle)
     limit = vehicle.design_unit_limit_n
-    inp = AllocationInput(0.0, np.zeros(4), np.zeros(4), limit)
+    inp = AllocationInput(0.0, np.zeros(UNIT_COUNT), np.zeros(UNIT_COUNT), limit)
     mass, g = vehicle.body.mass_kg, vehicle.body.gravity_mps2
     kept: list[Vec] = []
     while len(kept) < count:
@@ -155,7 +157,7 @@ def targets_for(u_d: Vec, target: str, vehicle: Vehicle) -> Vec:
         raise ValueError(f"target must be one of {', '.join(TARGETS)}, got {target!r}")
     eff = Effectiveness.from_geometry(vehicle.geometry)
     limit = vehicle.design_unit_limit_n
-    hover = np.full(4, vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 4.0)
+    hover = np.full(UNIT_COUNT, vehicle.body.mass_kg * vehicle.body.gravity_mps2 / UNIT_COUNT)
     allocator = make_allocator(target, eff, vehicle)
     period = 1.0 / vehicle.allocation.slow_rate_hz
     Z = np.empty((len(u_d), 2))
@@ -164,7 +166,7 @@ def targets_for(u_d: Vec, target: str, vehicle: Vehicle) -> Vec:
         allocator.reset()
         for s in range(solves):
             result = allocator.allocate(
-                wrench, AllocationInput(s * period, np.zeros(4), hover, limit)
+                wrench, AllocationInput(s * period, np.zeros(UNIT_COUNT), hover, limit)
             )
         Z[k] = result.Z
     return Z

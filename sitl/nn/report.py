@@ -7,7 +7,14 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import AllocationInput, Effectiveness, Vehicle, make_allocator
+from firmware_model import (
+    UNIT_COUNT,
+    AllocationInput,
+    Effectiveness,
+    Vehicle,
+    make_allocator,
+    peak_unit_thrust_n,
+)
 from firmware_model.allocators.mn import MlpWeights, NeuralMinMax
 from firmware_model.rotation import Vec, euler_to_rot
 
@@ -19,14 +26,15 @@ def evaluate(weights: MlpWeights, u_d: Vec, vehicle: Vehicle) -> dict[str, Any]:
     eff = Effectiveness.from_geometry(vehicle.geometry)
     exact = make_allocator("mmx", eff, vehicle)
     guarded = NeuralMinMax(eff, vehicle, weights)
-    inp = AllocationInput(0.0, np.zeros(4), np.zeros(4), vehicle.design_unit_limit_n)
+    zeros = np.zeros(UNIT_COUNT)
+    inp = AllocationInput(0.0, zeros, zeros, vehicle.design_unit_limit_n)
     raw_excess, guarded_excess, inside = [], [], 0
     for wrench in u_d:
         best = exact.allocate(wrench, inp).thrust_n.max()
         x = weights.normalise(wrench)
         inside += weights.inside(x)
         F = eff.W_pinv @ wrench + eff.N_W @ guarded.network_z(x)
-        raw_excess.append(np.hypot(F[0::2], F[1::2]).max() / best - 1.0)
+        raw_excess.append(peak_unit_thrust_n(F) / best - 1.0)
         guarded_excess.append(guarded.allocate(wrench, inp).thrust_n.max() / best - 1.0)
     raw, safe = np.array(raw_excess), np.array(guarded_excess)
     return {

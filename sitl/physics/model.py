@@ -10,23 +10,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from firmware_model import UNIT_COUNT, Effectiveness, Vehicle
+from firmware_model import ROTOR_COUNT, UNIT_COUNT, Effectiveness, Vehicle
 from firmware_model.rotation import Vec
 
 __all__ = ["STATE_SIZE", "OctoPhysics", "PhysicsTruth"]
 
-ROTOR_COUNT = 2 * UNIT_COUNT
-# State layout: p(3) v(3) q(4) ω(3) α(4) α̇(4) Ω(8)
+# State layout: p(3) v(3) q(4) ω(3) α(units) α̇(units) Ω(rotors); offsets as plain ints for
+# the derivative's inner loop.
+_A0 = 13
+_AD0 = _A0 + UNIT_COUNT
+_OM0 = _AD0 + UNIT_COUNT
+STATE_SIZE = _OM0 + ROTOR_COUNT
 _P, _V, _Q, _W, _A, _AD, _OM = (
     slice(0, 3),
     slice(3, 6),
     slice(6, 10),
-    slice(10, 13),
-    slice(13, 17),
-    slice(17, 21),
-    slice(21, 29),
+    slice(10, _A0),
+    slice(_A0, _AD0),
+    slice(_AD0, _OM0),
+    slice(_OM0, STATE_SIZE),
 )
-STATE_SIZE = 29
 _E_Z = np.array([0.0, 0.0, 1.0])
 
 
@@ -211,8 +214,8 @@ class OctoPhysics:
             self.hinge_inertia,
         )
         for i, (k1, k2, d1, d2, lateral, r_cross_s, r_cross_z, arm) in enumerate(self._units):
-            tilt, tilt_rate = x[13 + i], x[17 + i]
-            s1, s2 = x[21 + 2 * i], x[22 + 2 * i]
+            tilt, tilt_rate = x[_A0 + i], x[_AD0 + i]
+            s1, s2 = x[_OM0 + 2 * i], x[_OM0 + 1 + 2 * i]
             t1 = k1 * s1 * s1
             t2 = k2 * s2 * s2
             drag = d1 * s1 * s1 + d2 * s2 * s2
@@ -285,7 +288,7 @@ class OctoPhysics:
             wdx,
             wdy,
             wdz,
-            *x[17:21],
+            *x[_AD0:_OM0],
             *tilt_acc,
             *speed_dot,
         ]

@@ -19,7 +19,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import Vehicle
+from firmware_model import ROTOR_COUNT, Vehicle
 
 from ..geo import DEFAULT_HOME, GeoOrigin
 from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink, wait_readable
@@ -32,8 +32,7 @@ __all__ = ["SIM_COMPONENT_ID", "PhysicsConfig", "PhysicsServer"]
 SIM_COMPONENT_ID = 51  # the simulator's component id on the HIL link (the FC ignores ids there)
 _SAFETY_ARMED = 128
 _LOCKSTEP_FLAG = 1
-_ROTORS = 8
-_STOPPED = np.zeros(_ROTORS)
+_STOPPED = np.zeros(ROTOR_COUNT)
 _GROUND_Z_M = 0.0
 _REPLY_SPIN_S = 0.002  # the FC replies within a control step's compute time: poll that long
 
@@ -145,7 +144,7 @@ class PhysicsServer:
                     stats.ended = "FC disconnected"
                     break
                 armed = bool(reply.mode & _SAFETY_ARMED)
-                throttle = reply.controls[:_ROTORS]  # advance() clips, NaN to 0
+                throttle = reply.controls[:ROTOR_COUNT]  # advance() clips, NaN to 0
                 if held and armed:
                     flying_from = time.perf_counter()
                     sched_from = sched_sample()
@@ -237,7 +236,7 @@ class PhysicsServer:
             msg.command != mavlink.MAV_CMD_INJECT_FAILURE
             or msg.param1 != mavlink.FAILURE_UNIT_SYSTEM_MOTOR
             or msg.param2 not in (mavlink.FAILURE_TYPE_OK, mavlink.FAILURE_TYPE_OFF)
-            or msg.param3 not in range(_ROTORS + 1)  # NaN and fractions are not in it
+            or msg.param3 not in range(ROTOR_COUNT + 1)  # NaN and fractions are not in it
         ):
             self.ignored_commands += 1
             if self.ignored_commands == 1:  # once: a flood must not flood the log too
@@ -245,7 +244,7 @@ class PhysicsServer:
             return
         failed = msg.param2 == mavlink.FAILURE_TYPE_OFF
         instance = int(msg.param3)
-        for rotor in range(_ROTORS) if instance == 0 else (instance - 1,):
+        for rotor in range(ROTOR_COUNT) if instance == 0 else (instance - 1,):
             physics.fail_rotor(rotor, failed)
         which = "every motor" if instance == 0 else f"motor {instance}"
         self._say(f"{which} {'failed' if failed else 'restored'} at t={physics.time_s:.3f} s")

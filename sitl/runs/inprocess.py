@@ -6,40 +6,23 @@ import math
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from firmware_model import (
-    FlightCore,
-    FlightOutput,
-    ProfilePhase,
-    Setpoint,
-    Vehicle,
-    VehicleEstimate,
-)
+from firmware_model import FlightCore, Setpoint, Vehicle, VehicleEstimate
 
 from ..physics import OctoPhysics, PhysicsTruth
 from .metrics import FlightMetrics
 from .scenarios import Scenario
+from .step import StepSample
 
-__all__ = ["INITIAL_ATT_SIGMA_RAD", "INITIAL_POS_SIGMA_M", "Sample", "ideal_estimate", "run"]
+__all__ = ["INITIAL_ATT_SIGMA_RAD", "INITIAL_POS_SIGMA_M", "ideal_estimate", "run"]
 
 INITIAL_POS_SIGMA_M = 0.02
 """1-sigma of the seeded initial position offset from the hover point (an assumption)."""
 INITIAL_ATT_SIGMA_RAD = math.radians(0.5)
 """1-sigma of the seeded initial attitude offset, per axis (an assumption)."""
-
-
-@dataclass(frozen=True)
-class Sample:
-    """One control step, as an observer (live display, recorder) sees it."""
-
-    truth: PhysicsTruth
-    setpoint: Setpoint
-    output: FlightOutput
-    phase: ProfilePhase | None
 
 
 def ideal_estimate(truth: PhysicsTruth) -> VehicleEstimate:
@@ -59,9 +42,10 @@ def run(
     vehicle: Vehicle,
     allocator: str,
     seed: int = 0,
-    observer: Callable[[Sample], None] | None = None,
+    observer: Callable[[StepSample], None] | None = None,
 ) -> dict[str, Any]:
-    """Fly `scenario` and return the scores of `octo scenario --json`."""
+    """Fly `scenario` and return the scores of `octo scenario --json`; `observer` sees each
+    step as the FC would send it."""
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     core = FlightCore(vehicle, allocator)
@@ -72,7 +56,7 @@ def run(
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
     control_dt = core.dt_s
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
-    metrics = FlightMetrics(vehicle.motor_limit_n, control_dt, scenario.score_from_s)
+    metrics = FlightMetrics(scenario, vehicle)
     profile = scenario.profile
     steps = round(scenario.duration_s * vehicle.rates.control_hz)
     wall_start = time.perf_counter()
@@ -81,13 +65,14 @@ def run(
         truth = physics.truth()
         R_d = profile.attitude(time_s) if profile is not None else np.eye(3)
         setpoint = Setpoint(hold_pos, R_d)
-        output = core.step(time_s, ideal_estimate(truth), setpoint)
+        estimate = ideal_estimate(truth)
+        output = core.step(time_s, estimate, setpoint)
         phase = profile.phase(time_s) if profile is not None else None
-        in_hold = phase is ProfilePhase.HOLD if profile is not None else True
+        sample = StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase)
         if observer is not None:
-            observer(Sample(truth, setpoint, output, phase))
-        if not metrics.add(truth, setpoint.pos_ned_m, R_d, output, in_hold):
+            observer(sample)
+        if not metrics.add(sample.time_s, sample):
             break
         physics.advance(output.motors.throttle, substeps)
     wall_time_s = time.perf_counter() - wall_start
-    return metrics.report(scenario.name, allocator, seed, wall_time_s, vehicle)
+    return metrics.report(allocator, seed, wall_time_s)

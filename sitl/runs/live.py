@@ -8,10 +8,10 @@ from typing import TextIO
 
 import numpy as np
 
-from firmware_model import KGF_N
+from firmware_model import KGF_N, UNIT_COUNT
 from firmware_model.rotation import quat_to_rot, rot_to_euler
 
-from .inprocess import Sample
+from .step import StepSample
 
 __all__ = ["LiveView"]
 
@@ -26,9 +26,9 @@ class LiveView:
         self._next_print_s = 0.0
         self._wall_start: float | None = None
 
-    def __call__(self, sample: Sample) -> None:
+    def __call__(self, sample: StepSample) -> None:
         """Observer hook of `sitl.runs.inprocess.run`."""
-        sim_s = sample.truth.time_s
+        sim_s = sample.time_s
         if self._wall_start is None:
             self._wall_start = time.perf_counter()
         if math.isfinite(self.speed):
@@ -41,22 +41,23 @@ class LiveView:
             self.out.flush()
 
     @staticmethod
-    def _line(sample: Sample) -> str:
-        truth, motors = sample.truth, sample.output.motors
-        att = np.degrees(rot_to_euler(quat_to_rot(truth.q_wb)))
-        att_sp = np.degrees(rot_to_euler(sample.setpoint.R_wb))
-        pos_err = truth.pos_ned_m - sample.setpoint.pos_ned_m
-        unit_kgf = truth.unit_thrust_n / KGF_N
+    def _line(sample: StepSample) -> str:
+        att = np.degrees(rot_to_euler(quat_to_rot(sample.q_wb)))
+        att_sp = np.degrees(rot_to_euler(sample.R_sp_wb))
+        pos_err = sample.pos_ned_m - sample.pos_sp_ned_m
+        unit_kgf = sample.unit_thrust_n / KGF_N
+        saturated = sample.motor_saturated
         saturated_units = [
-            str(i + 1) for i in range(4) if motors.saturated[2 * i : 2 * i + 2].any()
+            str(i + 1) for i in range(UNIT_COUNT) if saturated[2 * i : 2 * i + 2].any()
         ]
-        phase = sample.phase.name.lower() if sample.phase is not None else "hover"
+        phase = sample.profile_phase
+        phase_name = phase.name.lower() if phase is not None else "hover"
         return (
-            f"t={truth.time_s:5.1f}s {phase:<9} "
+            f"t={sample.time_s:5.1f}s {phase_name:<9} "
             f"rpy={att[0]:6.1f} {att[1]:6.1f} {att[2]:6.1f}° "
             f"(sp {att_sp[0]:5.1f} {att_sp[1]:5.1f}) "
             f"|Δp|={np.linalg.norm(pos_err):5.2f}m "
             f"T={' '.join(f'{t:4.2f}' for t in unit_kgf)}kgf "
-            f"tilt={' '.join(f'{a:4.0f}' for a in np.degrees(truth.tilt_rad))}° "
+            f"tilt={' '.join(f'{a:4.0f}' for a in np.degrees(sample.tilt_rad))}° "
             f"sat={','.join(saturated_units) or '-'}"
         )

@@ -1,10 +1,11 @@
 """`octo scenario NAME --mavlink`: the scenario flown by the real physics and FC processes.
 
-It starts both processes on loopback and scores every OCTO_CONTROL_STEP with the same
-FlightMetrics as the in-process run, so both print the same JSON. Without a log, its own client
-commands the flight: it streams an offboard position target, queues the profile
-(MAV_CMD_USER_1, starting `start_s` after arming) and arms. With `log_file`, the headless
-ground station `octogcs profile` commands it and records the MCAP log, as a user's would.
+It starts both processes on loopback and scores every OCTO_CONTROL_STEP, decoded as a
+StepSample, with the same FlightMetrics as the in-process run, so both print the same JSON.
+Without a log, its own client commands the flight: it streams an offboard position target,
+queues the profile (MAV_CMD_USER_1, starting `start_s` after arming) and arms. With
+`log_file`, the headless ground station `octogcs profile` commands it and records the MCAP
+log, as a user's would.
 """
 
 from __future__ import annotations
@@ -16,28 +17,16 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from firmware_model import (
-    AXES,
-    Allocation,
-    AllocationFlags,
-    FlightOutput,
-    MotorCommands,
-    ProfilePhase,
-    Vehicle,
-    WrenchCommand,
-)
-from firmware_model.rotation import quat_to_rot
+from firmware_model import AXES, Vehicle
 from octogcs.host import child_env
 
 from ..fc.params import REAL32
 from ..link import MavClient, expect, is_control_step, mavlink
-from ..physics import PhysicsTruth
 from ..processes.launcher import SitlProcesses, free_udp_port
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
 from .metrics import FlightMetrics, lost_control
 from .scenarios import Scenario
+from .step import StepSample
 
 __all__ = ["airborne_args", "run_mavlink"]
 
@@ -217,13 +206,11 @@ def _fly(
         if _lost(latest) or _step_index(latest, first, dt) >= steps - 1:
             break
     flown, arrivals = stream.flight(dt, steps)
-    metrics = FlightMetrics(vehicle.motor_limit_n, dt, scenario.score_from_s)
+    metrics = FlightMetrics(scenario, vehicle)
     for index, msg in enumerate(flown):
-        truth, output, pos_sp, R_sp = _sample(msg, index * dt)
-        in_hold = scenario.profile is None or msg.profile_phase == ProfilePhase.HOLD
-        if not metrics.add(truth, pos_sp, R_sp, output, in_hold):
+        if not metrics.add(index * dt, StepSample.from_message(msg)):
             break
-    return metrics.report(scenario.name, allocator, seed, arrivals[-1] - arrivals[0], vehicle)
+    return metrics.report(allocator, seed, arrivals[-1] - arrivals[0])
 
 
 class _Datagrams:
@@ -292,38 +279,6 @@ class _Datagrams:
 def _step_index(step: Any, first: Any, dt: float) -> int:
     """Which control step of the flight `step` is, counted from `first` (0)."""
     return round((step.time_usec - first.time_usec) * 1e-6 / dt)
-
-
-def _sample(msg: Any, time_s: float) -> tuple[PhysicsTruth, FlightOutput, np.ndarray, np.ndarray]:
-    """One OCTO_CONTROL_STEP as the truth and FC output FlightMetrics reads."""
-    motor = np.array(msg.motor_thrust)
-    zeros3, zeros4 = np.zeros(3), np.zeros(4)
-    truth = PhysicsTruth(
-        time_s=time_s,
-        pos_ned_m=np.array(msg.pos_ned),
-        vel_ned_mps=zeros3,
-        q_wb=np.array(msg.q),
-        rates_body_rps=zeros3,
-        tilt_rad=np.array(msg.tilt),
-        tilt_rate_rps=zeros4,
-        unit_rate_rps=zeros4,
-        motor_thrust_n=motor,
-        unit_thrust_n=motor[0::2] + motor[1::2],
-    )
-    saturated = np.array([bool(msg.motor_saturated >> i & 1) for i in range(8)])
-    output = FlightOutput(
-        wrench=WrenchCommand(np.array(msg.u_d), zeros3, zeros3, zeros3),
-        allocation=Allocation(
-            F=np.zeros(8),
-            Z=np.array(msg.z),
-            thrust_n=np.array(msg.thrust_sp),
-            tilt_rad=np.array(msg.tilt_sp),
-            flags=AllocationFlags(msg.flags),
-        ),
-        motors=MotorCommands(np.zeros(8), np.zeros(8), saturated, zeros4),
-        alloc_time_us=float(msg.alloc_time),
-    )
-    return truth, output, np.array(msg.pos_sp_ned), quat_to_rot(np.array(msg.q_sp))
 
 
 def _lost(msg: Any) -> bool:

@@ -7,10 +7,11 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import KGF_N, AllocationFlags, FlightOutput, Vehicle
+from firmware_model import KGF_N, ROTOR_COUNT, UNIT_COUNT, AllocationFlags, ProfilePhase, Vehicle
 from firmware_model.rotation import Vec, quat_to_rot, rot_to_euler
 
-from ..physics import PhysicsTruth
+from .scenarios import Scenario
+from .step import StepSample
 
 __all__ = ["DIVERGED_ATT_DEG", "DIVERGED_POS_M", "FlightMetrics", "lost_control"]
 
@@ -33,20 +34,24 @@ def _wrap_deg(angle_deg: Vec) -> Vec:
 class FlightMetrics:
     """Accumulates errors, thrusts, tilts, saturation and allocator timing over a flight."""
 
-    def __init__(self, motor_limit_n: float, dt_s: float, score_from_s: float) -> None:
-        self.motor_limit_n = motor_limit_n
-        self.dt_s = dt_s
-        self.score_from_s = score_from_s
+    def __init__(self, scenario: Scenario, vehicle: Vehicle) -> None:
+        """`vehicle` as flown (the scenario's motor cap applied)."""
+        self.scenario = scenario
+        self.vehicle = vehicle
+        self.motor_limit_n = vehicle.motor_limit_n
+        self.dt_s = 1.0 / vehicle.rates.control_hz
+        self.score_from_s = scenario.score_from_s
+        self.hold_phase_only = scenario.profile is not None  # else the whole flight is a hold
         self.pos_sq = np.zeros(3)
         self.att_sq = np.zeros(3)
         self.att_max = np.zeros(3)
         self.samples = 0
-        self.max_unit_thrust_n = np.zeros(4)
-        self.max_motor_thrust_n = np.zeros(8)
-        self.motor_saturated_s = np.zeros(8)
-        self.motor_first_saturated_at_s: list[float | None] = [None] * 8
-        self.max_tilt_rad = np.zeros(4)
-        self.hold_thrust_sum_n = np.zeros(4)
+        self.max_unit_thrust_n = np.zeros(UNIT_COUNT)
+        self.max_motor_thrust_n = np.zeros(ROTOR_COUNT)
+        self.motor_saturated_s = np.zeros(ROTOR_COUNT)
+        self.motor_first_saturated_at_s: list[float | None] = [None] * ROTOR_COUNT
+        self.max_tilt_rad = np.zeros(UNIT_COUNT)
+        self.hold_thrust_sum_n = np.zeros(UNIT_COUNT)
         self.hold_samples = 0
         self.alloc_us: list[float] = []
         self.fallback_steps = 0  # control steps MN's guard (or a unit out) sent to its fallback
@@ -54,26 +59,19 @@ class FlightMetrics:
         self.end_reason = "completed"
         self.last_time_s = 0.0
 
-    def add(
-        self,
-        truth: PhysicsTruth,
-        pos_sp_ned_m: Vec,
-        R_sp: Vec,
-        output: FlightOutput,
-        in_hold: bool,
-    ) -> bool:
-        """Record one control step; returns False once the vehicle is lost and the run must end."""
-        time_s = truth.time_s
+    def add(self, time_s: float, sample: StepSample) -> bool:
+        """Record one control step, `time_s` into the flight (a FC's clock starts at its boot,
+        not at the flight); returns False once the vehicle is lost and the run must end."""
         self.last_time_s = time_s
-        self.alloc_us.append(output.alloc_time_us)
-        if output.allocation.flags & AllocationFlags.FALLBACK:
+        self.alloc_us.append(sample.alloc_time_us)
+        if sample.flags & AllocationFlags.FALLBACK:
             self.fallback_steps += 1
-        if not truth.finite:
+        if not sample.finite:
             self._diverge(time_s)
             self.end_reason = "non-finite state"
             return False
-        R = quat_to_rot(truth.q_wb)
-        pos_err = truth.pos_ned_m - pos_sp_ned_m
+        R, R_sp = quat_to_rot(sample.q_wb), sample.R_sp_wb
+        pos_err = sample.pos_ned_m - sample.pos_sp_ned_m
         att_err_deg = _wrap_deg(np.degrees(rot_to_euler(R) - rot_to_euler(R_sp)))
         cos_angle = (np.trace(R_sp.T @ R) - 1.0) / 2.0
         att_err_total_deg = math.degrees(math.acos(max(-1.0, min(1.0, cos_angle))))
@@ -85,29 +83,29 @@ class FlightMetrics:
             self.pos_sq += pos_err**2
             self.att_sq += att_err_deg**2
             self.att_max = np.maximum(self.att_max, np.abs(att_err_deg))
-            self.max_unit_thrust_n = np.maximum(self.max_unit_thrust_n, truth.unit_thrust_n)
-            self.max_motor_thrust_n = np.maximum(self.max_motor_thrust_n, truth.motor_thrust_n)
-            self.max_tilt_rad = np.maximum(self.max_tilt_rad, np.abs(truth.tilt_rad))
-            self.motor_saturated_s += self.dt_s * output.motors.saturated
-            for motor in np.flatnonzero(output.motors.saturated):
+            unit_thrust_n = sample.unit_thrust_n
+            self.max_unit_thrust_n = np.maximum(self.max_unit_thrust_n, unit_thrust_n)
+            self.max_motor_thrust_n = np.maximum(self.max_motor_thrust_n, sample.motor_thrust_n)
+            self.max_tilt_rad = np.maximum(self.max_tilt_rad, np.abs(sample.tilt_rad))
+            self.motor_saturated_s += self.dt_s * sample.motor_saturated
+            for motor in np.flatnonzero(sample.motor_saturated):
                 if self.motor_first_saturated_at_s[motor] is None:
                     self.motor_first_saturated_at_s[motor] = time_s
-            if in_hold:
-                self.hold_thrust_sum_n += truth.unit_thrust_n
+            if not self.hold_phase_only or sample.profile_phase is ProfilePhase.HOLD:
+                self.hold_thrust_sum_n += unit_thrust_n
                 self.hold_samples += 1
         if lost_control(pos_err_norm, att_err_total_deg):
             self.end_reason = "lost control"
             return False
         return True
 
-    def report(
-        self, scenario: str, allocator: str, seed: int, wall_time_s: float, vehicle: Vehicle
-    ) -> dict[str, Any]:
+    def report(self, allocator: str, seed: int, wall_time_s: float) -> dict[str, Any]:
         """The whole `octo scenario --json` object: what was flown, then `result()`; MN's
         fallbacks (over the whole flight, null for the other allocators) after the scores."""
         is_mn = allocator == "mn"
+        vehicle = self.vehicle
         return {
-            "scenario": scenario,
+            "scenario": self.scenario.name,
             "allocator": allocator,
             "seed": seed,
             "sim_time_s": round(self.last_time_s + self.dt_s, 4),

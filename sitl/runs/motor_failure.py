@@ -19,14 +19,14 @@ import numpy as np
 
 from firmware_model import (
     KGF_N,
+    UNIT_COUNT,
     AllocationFlags,
-    Effectiveness,
     FlightCore,
     Setpoint,
     TrapezoidProfile,
     Vehicle,
 )
-from firmware_model.rotation import Vec, quat_to_rot
+from firmware_model.rotation import quat_to_rot
 
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
@@ -34,6 +34,7 @@ from ..processes.launcher import SitlProcesses
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M, ideal_estimate
 from .lockstep import airborne_args
 from .metrics import DIVERGED_ATT_DEG, DIVERGED_POS_M
+from .step import StepSample
 
 __all__ = [
     "FAIL_AT_S",
@@ -42,7 +43,6 @@ __all__ = [
     "MotorOutResult",
     "fly_inprocess",
     "fly_processes",
-    "least_peak_unit_thrust_n",
     "with_rotors",
 ]
 
@@ -89,32 +89,24 @@ class _Score:
         self.lost_after_s: float | None = None
         self.unit_out = False
 
-    def add(
-        self,
-        time_s: float,
-        pos: Vec,
-        pos_sp: Vec,
-        R: Vec,
-        R_sp: Vec,
-        asked_n: Vec,
-        unit_n: Vec,
-        flags: int,
-    ) -> bool:
-        """One control step; False once the window is over."""
+    def add(self, time_s: float, sample: StepSample) -> bool:
+        """One control step at `time_s` of the flight; False once the window is over."""
         since = time_s - self.fail_at_s
         if since < 0.0:
             return True
         if since > WINDOW_S:
             return False
+        R, R_sp = quat_to_rot(sample.q_wb), sample.R_sp_wb
         cos_angle = (float(np.trace(R_sp.T @ R)) - 1.0) / 2.0
         att_err = math.degrees(math.acos(max(-1.0, min(1.0, cos_angle))))
+        pos, pos_sp = sample.pos_ned_m, sample.pos_sp_ned_m
         pos_err = float(np.linalg.norm(pos - pos_sp))
         self.altitude_loss_m = max(self.altitude_loss_m, float(pos[2] - pos_sp[2]))
         self.att_err_deg = max(self.att_err_deg, att_err)
         if self.asked_n is None:  # later demands are the controller's reaction to the fall
-            self.asked_n = float(np.max(asked_n))
-        self.peak_n = max(self.peak_n, float(np.max(unit_n)))
-        self.unit_out |= bool(flags & AllocationFlags.UNIT_OUT)
+            self.asked_n = float(np.max(sample.thrust_sp_n))
+        self.peak_n = max(self.peak_n, float(np.max(sample.unit_thrust_n)))
+        self.unit_out |= bool(sample.flags & AllocationFlags.UNIT_OUT)
         lost = pos_err > DIVERGED_POS_M or att_err > DIVERGED_ATT_DEG
         if lost and self.lost_after_s is None:
             self.lost_after_s = since
@@ -137,7 +129,7 @@ class _Score:
 
 def _health_without(motor: int | None) -> tuple[bool, ...]:
     unit = None if motor is None else (motor - 1) // 2
-    return tuple(i != unit for i in range(4))
+    return tuple(i != unit for i in range(UNIT_COUNT))
 
 
 def fly_inprocess(
@@ -157,12 +149,13 @@ def fly_inprocess(
             physics.fail_rotor(motor - 1)
             core.set_unit_health(_health_without(motor))
         truth = physics.truth()
-        R_sp = _PROFILE.attitude(time_s)
-        output = core.step(time_s, ideal_estimate(truth), Setpoint(hold, R_sp))
+        estimate, setpoint = ideal_estimate(truth), Setpoint(hold, _PROFILE.attitude(time_s))
+        output = core.step(time_s, estimate, setpoint)
+        phase = _PROFILE.phase(time_s)
         score.add(
-            time_s, truth.pos_ned_m, hold, quat_to_rot(truth.q_wb), R_sp,
-            output.allocation.thrust_n, truth.unit_thrust_n, int(output.allocation.flags),
-        )  # fmt: skip
+            time_s,
+            StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase),
+        )
         physics.advance(output.motors.throttle, substeps)
     return score.result(allocator, motor, vehicle)
 
@@ -230,33 +223,8 @@ def _fly(client: MavClient, vehicle: Vehicle, allocator: str, motor: int) -> Mot
             score = _Score(time_s)
         if score is None:
             continue
-        motor_n = np.array(msg.motor_thrust)
-        if not score.add(
-            time_s, np.array(msg.pos_ned), np.array(msg.pos_sp_ned),
-            quat_to_rot(np.array(msg.q)), quat_to_rot(np.array(msg.q_sp)),
-            np.array(msg.thrust_sp), motor_n[0::2] + motor_n[1::2], msg.flags,
-        ):  # fmt: skip
+        if not score.add(time_s, StepSample.from_message(msg)):
             return score.result(allocator, motor, vehicle)
-
-
-def least_peak_unit_thrust_n(vehicle: Vehicle, unit_out: int, directions: int = 4000) -> float:
-    """Smallest largest-unit thrust that holds the weight with `unit_out` (0-based) shut down,
-    over every body attitude (a Fibonacci sphere of weight directions), moments zero.
-
-    With one unit out the allocation is unique, so this is what any allocator needs to hover.
-    """
-    eff = Effectiveness.from_geometry(vehicle.geometry)
-    columns = [c for c in range(8) if c // 2 != unit_out]
-    W_inv = np.linalg.inv(eff.W[:, columns])
-    k = np.arange(directions) + 0.5
-    polar = np.arccos(1.0 - 2.0 * k / directions)
-    azimuth = math.pi * (1.0 + math.sqrt(5.0)) * k
-    d = np.column_stack(
-        [np.sin(polar) * np.cos(azimuth), np.sin(polar) * np.sin(azimuth), np.cos(polar)]
-    )
-    weight = vehicle.body.mass_kg * vehicle.body.gravity_mps2
-    F = np.hstack([weight * d, np.zeros((directions, 3))]) @ W_inv.T
-    return float(np.min(np.max(np.hypot(F[:, 0::2], F[:, 1::2]), axis=1)))
 
 
 def with_rotors(vehicle: Vehicle, max_thrust_kgf: float) -> Vehicle:

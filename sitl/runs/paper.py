@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from firmware_model import ALLOCATORS, KGF_N, Vehicle
+from firmware_model import ALLOCATORS, KGF_N, UNIT_COUNT, Vehicle, least_peak_unit_thrust_n
 from octogcs.analysis import LogScores, load_series, score_log
 from octogcs.analysis.plots import plot_log
 from octogcs.analysis.series import LogError
@@ -28,7 +28,6 @@ from .motor_failure import (
     MotorOutResult,
     fly_inprocess,
     fly_processes,
-    least_peak_unit_thrust_n,
     with_rotors,
 )
 from .scenarios import get_scenario
@@ -107,7 +106,7 @@ def _motor_out_caps(vehicle: Vehicle) -> list[float]:
 
 def _needed_motor_kgf(vehicle: Vehicle) -> float:
     """The least per-motor thrust that could hover on three units (any unit out, any attitude)."""
-    return min(least_peak_unit_thrust_n(vehicle, unit) for unit in range(4)) / KGF_N / 2.0
+    return min(least_peak_unit_thrust_n(vehicle, unit) for unit in range(UNIT_COUNT)) / KGF_N / 2.0
 
 
 def _motor_out_runs(vehicle: Vehicle, seed: int, out_dir: Path) -> list[tuple[str, MotorOutResult]]:
@@ -221,7 +220,7 @@ def _claims(runs: list[PaperRun]) -> list[tuple[str, bool, str]]:
     fd_roll, mn_roll = _find(runs, "roll35", "fd"), _find(runs, "roll35", "mn")
     limit = next(r.unit_limit_kgf for r in runs if r.scenario == "pitch45")
 
-    fd_first = [_first(fd, u) for u in range(4)]
+    fd_first = [_first(fd, u) for u in range(UNIT_COUNT)]
     lost = fd.diverged_at_s if fd.diverged_at_s is not None else float("inf")
     claims = [
         ("§6.1: FD diverges on the 45° pitch trapezoid", fd.diverged,
@@ -251,7 +250,7 @@ def _claims(runs: list[PaperRun]) -> list[tuple[str, bool, str]]:
         "max unit thrust " + " ".join(f"{v:.2f}" for v in ns.max_unit_thrust_kgf)
         + f" kgf (limit {limit:g})",
     ))  # fmt: skip
-    roll_first = [_first(fd_roll, u) for u in range(4)]
+    roll_first = [_first(fd_roll, u) for u in range(UNIT_COUNT)]
     claims.append((
         "§6.2: under the 1.4 kgf cap FD saturates units 2 and 4, before units 1 and 3",
         max(roll_first[1], roll_first[3]) < min(roll_first[0], roll_first[2]),

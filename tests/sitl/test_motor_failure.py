@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from firmware_model import KGF_N, AllocationInput, make_allocator
+from firmware_model import KGF_N, AllocationInput, least_peak_unit_thrust_n, make_allocator
 from firmware_model.rotation import euler_to_rot
 from sitl.link import Endpoint, MavClient, mavlink
 from sitl.physics import OctoPhysics
@@ -17,7 +17,6 @@ from sitl.runs.motor_failure import (
     PITCH_DEG,
     fly_inprocess,
     fly_processes,
-    least_peak_unit_thrust_n,
 )
 
 M = mavlink
