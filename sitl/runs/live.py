@@ -1,4 +1,4 @@
-"""A paced, printed view of an in-process flight for `octo sim` (until the TUI lands)."""
+"""`octo scenario --live`: an in-process flight paced to wall time, printed as it goes."""
 
 from __future__ import annotations
 

@@ -13,6 +13,7 @@ from firmware_model import (
     FlightCore,
     Setpoint,
     VehicleEstimate,
+    least_peak_unit_thrust_n,
     make_allocator,
 )
 from firmware_model.rotation import euler_to_rot
@@ -121,3 +122,11 @@ def test_every_allocation_flag_is_in_the_mavlink_dialect():
     for flag in AllocationFlags:
         if flag:
             assert entries[flag.value].name == f"OCTO_ALLOCATION_{flag.name}"
+
+
+def test_least_peak_over_attitudes_bounds_the_level_hover(vehicle):
+    """At any attitude no better than level hover's mg/2 on two units, but not far below."""
+    level = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 2.0
+    for unit in range(4):
+        least = least_peak_unit_thrust_n(vehicle, unit)
+        assert 0.9 * level < least <= level * (1.0 + 1e-9)

@@ -44,14 +44,6 @@ def test_allocation_asked_at_the_failure_is_the_unique_three_unit_one(vehicle, e
     assert result.asked_unit_kgf == pytest.approx(static.thrust_n.max() / KGF_N, rel=0.03)
 
 
-def test_least_peak_over_attitudes_bounds_the_level_hover(vehicle, eff):
-    """At any attitude no better than level hover's mg/2 on two units, but not far below."""
-    level = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 2.0
-    for unit in range(4):
-        least = least_peak_unit_thrust_n(vehicle, unit)
-        assert 0.9 * level < least <= level * (1.0 + 1e-9)
-
-
 def test_no_allocator_holds_where_the_static_bound_exceeds_the_unit_limit(vehicle):
     feasible = min(least_peak_unit_thrust_n(vehicle, u) for u in range(4)) <= vehicle.unit_limit_n
     for allocator in ("fd", "ns", "mm", "mmx", "mn"):
