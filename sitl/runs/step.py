@@ -37,7 +37,7 @@ class StepSample:
     time_s: float  # time_usec: simulation time of the step (the physics' clock)
     q_wb: Vec  # estimated attitude [w, x, y, z], body FRD → NED
     pos_ned_m: Vec  # estimated position
-    R_sp_wb: Vec  # 3×3 attitude setpoint R_d (q_sp on the wire)
+    R_sp_wb: Vec  # 3×3 attitude setpoint R_d, as the FC holds it (q_sp on the wire)
     pos_sp_ned_m: Vec
     u_d: Vec  # body force (N) and moment (N·m), eq. 8
     Z_n: Vec  # nullspace coordinates Z
