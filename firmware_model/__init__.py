@@ -19,6 +19,7 @@ from .effectiveness import (
     peak_unit_thrust_n,
     unit_thrust_and_tilt,
 )
+from .errors import FirmwareModelError
 from .flight_core import FlightCore, FlightOutput
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
@@ -36,6 +37,7 @@ __all__ = [
     "AllocationInput",
     "Allocator",
     "Effectiveness",
+    "FirmwareModelError",
     "FlightCore",
     "FlightOutput",
     "MotorCommands",

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .errors import FirmwareModelError
+
 __all__ = [
     "KGF_N",
     "AllocationParams",
@@ -35,7 +37,7 @@ KGF_N = 9.80665
 Vec3 = tuple[float, float, float]
 
 
-class VehicleFileError(ValueError):
+class VehicleFileError(FirmwareModelError, ValueError):
     """A vehicle file that cannot be read or has a missing, unknown or out-of-range value."""
 
 
