@@ -11,25 +11,19 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .analysis.report import FORMATS
-from .host import PortInUseError, follow_parent, interrupt_on_stop_signals
-from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, LinkError, load_signing_key
+from .errors import OctoGcsError
+from .host import follow_parent, interrupt_on_stop_signals
+from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, load_signing_key
 from .link.exposure import check_listen_url
-from .live import (
-    DEFAULT_HOST,
-    DEFAULT_PORT,
-    LiveAddressError,
-    LiveViewError,
-    live_view,
-    parse_address,
-)
-from .services import PRESETS, CommandError, ParamError, ProfileError
+from .live import DEFAULT_HOST, DEFAULT_PORT, LiveAddressError, live_view, parse_address
+from .services import PRESETS
 from .services.actions import ALLOCATORS
 from .services.profile import AXES, PRESET_MOTOR_CAP_KGF
 from .session import DEFAULT_URL, GcsSession
 
 __all__ = ["main"]
 
-_EXPECTED = (LinkError, CommandError, ParamError, ProfileError, TimeoutError, OSError, ValueError)
+_EXPECTED = (TimeoutError, OSError, ValueError)  # besides OctoGcsError: the OS, plain checks
 
 
 class _Parser(argparse.ArgumentParser):
@@ -223,9 +217,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("octogcs: interrupted", file=sys.stderr)
         return 130
-    except (LiveAddressError, LiveViewError, PortInUseError) as exc:
+    except OctoGcsError as exc:
         print(f"octogcs: error: {exc}", file=sys.stderr)
-        return 2
+        return exc.exit_code
     except _EXPECTED as exc:
         print(f"octogcs: error: {exc}", file=sys.stderr)
         return 1

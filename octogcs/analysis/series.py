@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..dialect import mavlink
+from ..errors import OctoGcsError
 from ..recorder.reader import LogFileError, iter_log
 from ..recorder.writer import EVENT_TOPIC, LINK_TOPIC
 from ..vehicle._rotation import quat_to_euler
@@ -27,7 +28,7 @@ _ALLOCATOR_NAMES = {
 }
 
 
-class LogError(ValueError):
+class LogError(OctoGcsError, ValueError):
     """A log the analyser cannot use, with a reason a user can act on."""
 
 

@@ -6,6 +6,8 @@ import contextlib
 import os
 from pathlib import Path
 
+from ..errors import OctoGcsError
+
 __all__ = ["PortInUseError", "port_in_use", "port_owner"]
 
 _PROC = Path("/proc")
@@ -13,8 +15,10 @@ _TABLES = {"tcp": ("tcp", "tcp6"), "udp": ("udp", "udp6")}
 _COMMAND_CHARS = 60  # of the owner's command line in the message
 
 
-class PortInUseError(ValueError):
+class PortInUseError(OctoGcsError, ValueError):
     """A port another socket holds; the message says which and, when known, whose."""
+
+    exit_code = 2  # the user asks for another port, as after a usage error
 
 
 def port_in_use(protocol: str, host: str, port: int) -> PortInUseError:

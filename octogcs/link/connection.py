@@ -17,6 +17,7 @@ from typing import Any
 from pymavlink import mavutil
 
 from ..dialect import mavlink
+from ..errors import OctoGcsError
 from ..host import PortInUseError, port_in_use
 from .exposure import listen_address
 from .signing import SignatureCheck
@@ -48,7 +49,7 @@ HEARTBEAT_LOST_AFTER_S = 1.5
 operator knows within 2 s (QGroundControl waits longer; a flight test cannot)."""
 
 
-class LinkError(RuntimeError):
+class LinkError(OctoGcsError, RuntimeError):
     """The link cannot do what was asked (not open, bad URL)."""
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from ..dialect import mavlink
+from ..errors import OctoGcsError
 
 __all__ = [
     "KEY_BYTES",
@@ -41,7 +42,7 @@ _MIN_PASSPHRASE = 8
 _PRINTABLE = set(string.printable) - set("\t\n\r\x0b\x0c")
 
 
-class SigningKeyError(ValueError):
+class SigningKeyError(OctoGcsError, ValueError):
     """A signing key file that cannot be used; the message names the file, never its content."""
 
 

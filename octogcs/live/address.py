@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..errors import OctoGcsError
 from ..link.exposure import is_loopback
 
 __all__ = ["DEFAULT_HOST", "DEFAULT_PORT", "LiveAddressError", "check_live_host", "parse_address"]
@@ -10,8 +11,10 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765  # Foxglove's default WebSocket port
 
 
-class LiveAddressError(ValueError):
+class LiveAddressError(OctoGcsError, ValueError):
     """A `--foxglove` address that cannot be served, saying why."""
+
+    exit_code = 2  # a usage error
 
 
 def parse_address(text: str) -> tuple[str, int]:

@@ -15,6 +15,7 @@ import time
 from collections.abc import Callable, Iterator
 from typing import Any
 
+from ..errors import OctoGcsError
 from ..link import LinkStats
 from ..recorder import ROBOT_TOPIC, LogEncoder, LogEntry
 from ..services import GcsEvent
@@ -29,8 +30,10 @@ _STOP = object()
 _ROBOT = object()
 
 
-class LiveViewError(RuntimeError):
+class LiveViewError(OctoGcsError, RuntimeError):
     """The live view cannot start: the foxglove-sdk extra is missing, or the port is busy."""
+
+    exit_code = 2  # the user installs the extra or picks another port: a usage error
 
 
 def _sdk() -> Any:

@@ -18,13 +18,15 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 
+from ..errors import OctoGcsError
+
 __all__ = ["LogFileError", "LogRecord", "iter_log", "iter_raw", "read_metadata"]
 
 _MAGIC = b"\x89MCAP0\r\n"
 _RECORD_LIMIT_BYTES = 64 << 20  # octogcs chunks are a few MB: a larger length is damage
 
 
-class LogFileError(ValueError):
+class LogFileError(OctoGcsError, ValueError):
     """A file that cannot be read as an octogcs log, saying what is wrong with it."""
 
 

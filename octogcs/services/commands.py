@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..dialect import mavlink
+from ..errors import OctoGcsError
 from ..link import Link, LinkError
 from ..vehicle import MAV_RESULT_CANCELLED, VehicleModel, enum_label
 from .events import EventBus
@@ -30,7 +31,7 @@ def result_name(result: int) -> str:
     return "CANCELLED" if result == MAV_RESULT_CANCELLED else enum_label("MAV_RESULT", result)
 
 
-class CommandError(RuntimeError):
+class CommandError(OctoGcsError, RuntimeError):
     """A command was refused or never answered; the message says why in one line."""
 
     def __init__(self, message: str, result: int | None = None, reason: str | None = None):

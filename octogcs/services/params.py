@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..dialect import mavlink
+from ..errors import OctoGcsError
 from ..link import Link, LinkError
 from ..vehicle import ParamValue, VehicleModel, encode_param
 from .events import EventBus
@@ -21,7 +22,7 @@ _STATUSTEXT = mavlink.MAVLINK_MSG_ID_STATUSTEXT
 _FILE_HEADER = "# Onboard parameters (QGroundControl format: sysid compid name value type)"
 
 
-class ParamError(RuntimeError):
+class ParamError(OctoGcsError, RuntimeError):
     """A parameter operation failed; the message says why in one line."""
 
 

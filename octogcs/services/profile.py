@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from ..dialect import mavlink
+from ..errors import OctoGcsError
 from ..vehicle import PROFILE_COMMAND, enum_label
 from .actions import VehicleActions
 from .commands import CommandError, result_name
@@ -32,7 +33,7 @@ _STEP = mavlink.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
 _POLL_S = 0.1
 
 
-class ProfileError(RuntimeError):
+class ProfileError(OctoGcsError, RuntimeError):
     """The profile run failed; the message says why in one line."""
 
 

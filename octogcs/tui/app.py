@@ -16,8 +16,9 @@ from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Footer, RichLog, Static
 
-from ..link import LinkError, LinkState
-from ..services import CommandError, ParamError, ProfileError, ProfileSpec, write_param_file
+from ..errors import OctoGcsError
+from ..link import LinkState
+from ..services import ProfileSpec, write_param_file
 from ..session import GcsSession
 from . import render
 from .flight import FLIGHT_ROWS, render_flight
@@ -26,7 +27,7 @@ from .screens import AllocatorScreen, ConfirmScreen, ParamsScreen, ProfileScreen
 __all__ = ["OctoGcsApp"]
 
 _REFRESH_S = 0.1  # 10 Hz redraws
-_FAILURES = (CommandError, ParamError, ProfileError, LinkError, OSError, ValueError)
+_FAILURES = (OctoGcsError, OSError, ValueError)  # an action's failure, shown as a note
 
 
 class OctoGcsApp(App[int]):
