@@ -14,6 +14,7 @@ from typing import Any
 
 from firmware_model import AXES, TrapezoidProfile
 
+from ..errors import SitlError
 from ..link import mavlink
 from .commander import Commander
 from .modes import mode_from_custom
@@ -38,7 +39,7 @@ class CommandResult:
     reply: tuple[Any, ...] = ()  # messages to send after the ACK (REQUEST_MESSAGE)
 
 
-class _ParamError(Exception):
+class _ParamError(SitlError):
     """A parameter a command cannot use: the command is DENIED with this message."""
 
 

@@ -20,15 +20,17 @@ from typing import IO
 
 from octogcs.host import child_env
 
+from ..errors import SitlError
+
 __all__ = ["SitlProcessError", "SitlProcesses", "free_udp_port", "octo_command"]
 
 _LISTENING = re.compile(r"listening on tcpin:([\d.]+):(\d+)")
 _FC_UP = re.compile(r"^octo fc: system \d+, streaming")
 _ERROR_PREFIX = "octo: error: "
-_START_TIMEOUT_S = 30.0  # a loaded 2-core machine takes 8 s to import numpy, scipy and the dialect
+_START_TIMEOUT_S = 30.0  # a loaded 2-core machine takes 8 s to import numpy and the dialect
 
 
-class SitlProcessError(RuntimeError):
+class SitlProcessError(SitlError, RuntimeError):
     """A child ended: its own error line (a busy port, a bad flag) and its exit status."""
 
     def __init__(self, message: str, exit_code: int) -> None:
