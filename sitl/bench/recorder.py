@@ -1,17 +1,26 @@
-"""Recorder throughput: MAVLink messages per second through encode, Foxglove and zstd MCAP."""
+"""`octo bench recorder`: octogcs's MCAP recorder, fed a synthetic stream flat out and,
+with `bench_live`, recording a live sim flown at `--speed max`."""
 
 from __future__ import annotations
 
+import itertools
 import math
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 from octogcs.dialect import mavlink
+from octogcs.host import child_env
+from octogcs.recorder import iter_log
 from octogcs.recorder.writer import Recorder
 
-__all__ = ["bench_recorder", "sample_stream"]
+from ..errors import SitlError
+from ..processes.launcher import SitlProcesses, free_udp_port
+
+__all__ = ["bench_live", "bench_recorder", "sample_stream"]
 
 
 def sample_stream() -> list[Any]:
@@ -91,4 +100,48 @@ def bench_recorder(seconds_of_stream: int = 60, path: Path | None = None) -> dic
         "realtime_factor": round(mavlink_in / elapsed / len(stream), 1),
         "bytes_per_message": round(size / stats.messages, 1),
         "errors": stats.errors,
+    }
+
+
+def bench_live(timeout_s: float) -> dict[str, float]:
+    """pitch45 on `octo physics` + `octo fc` at --speed max, flown and recorded by `octogcs
+    profile` for up to `timeout_s`: the stream rate, what was written, the link's drops."""
+    port = free_udp_port()
+    with tempfile.TemporaryDirectory() as scratch:
+        log = Path(scratch) / "live.mcap"
+        physics = ["--speed", "max", "--airborne", "--start", "0,0,-2"]
+        fc = ["--allocator", "mm", "--udp-out", f"127.0.0.1:{port}"]
+        with SitlProcesses(physics, fc, log_dir=Path(scratch)):
+            start = time.perf_counter()
+            profile = subprocess.run(
+                [sys.executable, "-m", "octogcs", "profile", "--preset", "pitch45"]
+                + ["--offboard", "0,0,-2", "--start-delay", "1", "--then", "hold"]
+                + ["--record", str(log), "--connect", f"udpin:127.0.0.1:{port}"]
+                + ["--timeout", f"{timeout_s:g}"],
+                stdout=subprocess.DEVNULL,  # its report would break --json; its stderr is shown
+                env=child_env(),
+                check=False,
+            )
+            elapsed = time.perf_counter() - start
+        if profile.returncode != 0:
+            raise SitlError(f"octogcs profile exited with code {profile.returncode}")
+        return _live_report(log, elapsed)
+
+
+def _live_report(log: Path, wall_s: float) -> dict[str, float]:
+    steps = [r.data["time_usec"] for r in iter_log(log, {"/mavlink/OCTO_CONTROL_STEP"})]
+    links = [r.data for r in iter_log(log, {"/gcs/link"})]
+    times = [r.log_time_ns for r in iter_log(log) if r.topic.startswith("/mavlink/")]
+    if len(steps) < 2 or not links:
+        raise SitlError(f"the live run recorded {len(steps)} control steps: nothing to measure")
+    period_us = steps[1] - steps[0]
+    span_s = (max(times) - min(times)) / 1e9
+    return {
+        "wall_s": round(wall_s, 2),
+        "mavlink_messages": len(times),
+        "recorded_span_s": round(span_s, 2),
+        "mavlink_msgs_per_s": round(len(times) / span_s),
+        "control_steps": len(steps),
+        "control_step_gaps": sum(1 for a, b in itertools.pairwise(steps) if b - a != period_us),
+        "link_dropped": links[-1]["dropped"],
     }

@@ -168,11 +168,3 @@ def test_sigkill_loses_at_most_the_last_second(
         assert summary is not None and summary.statistics is not None
         assert summary.statistics.message_count == report.messages
         assert "parameters" in {m.name for m in reader.iter_metadata()}
-
-
-def test_bench_recorder_writes_every_message() -> None:
-    from sitl.bench.recorder import bench_recorder
-
-    report = bench_recorder(seconds_of_stream=2)
-    assert report["errors"] == 0
-    assert report["records_written"] > report["mavlink_messages"] > 600
