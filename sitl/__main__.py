@@ -1,5 +1,5 @@
 """`python -m sitl` is `octo`."""
 
-from .cli.main import main
+from .cli import main
 
 raise SystemExit(main())

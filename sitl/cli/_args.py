@@ -1,0 +1,235 @@
+"""What every `octo` command shares: the one-line parser, argument types and common flags.
+
+A flag's value is checked by its `type=` as it is parsed, so a bad one is refused in one line
+before any work; a check that needs two flags raises CliError from the command.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+from typing import NoReturn
+
+from firmware_model import ALLOCATORS
+from octogcs.link import load_signing_key
+
+from ..errors import SitlError
+from ..link import Endpoint, check_exposure, parse_endpoint
+
+__all__ = [
+    "DEFAULT_GCS_OUT",
+    "CliError",
+    "OctoParser",
+    "add_allow_remote",
+    "add_flight_options",
+    "add_link_options",
+    "add_seed",
+    "add_speed",
+    "add_vehicle",
+    "address",
+    "finite",
+    "links",
+    "ned",
+    "non_negative",
+    "positive",
+    "positive_int",
+    "signing_key",
+    "speed",
+    "speed_factor",
+    "url",
+]
+
+DEFAULT_GCS_OUT = ("127.0.0.1:14550", "127.0.0.1:14540")
+
+
+class CliError(SitlError):
+    """A request the flags make that cannot be served (two flags that exclude each other)."""
+
+    exit_code = 2
+
+
+class OctoParser(argparse.ArgumentParser):
+    """Usage errors as one line and exit code 2, as every other `octo` error."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"octo: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _checked(text: str, convert: Callable[[str], float], ok: Callable[[float], bool]) -> float:
+    """`convert(text)` if it gives a finite value `ok` accepts, else ValueError."""
+    value = convert(text)
+    if not math.isfinite(value) or not ok(value):
+        raise ValueError(text)
+    return value
+
+
+def finite(text: str) -> float:
+    """A finite number."""
+    try:
+        return _checked(text, float, lambda _: True)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}") from None
+
+
+def positive(text: str) -> float:
+    """A finite number > 0 (a time, a rate, a thrust)."""
+    try:
+        return _checked(text, float, lambda value: value > 0.0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number > 0, got {text}") from None
+
+
+def non_negative(text: str) -> float:
+    """A finite number >= 0 (a spread)."""
+    try:
+        return _checked(text, float, lambda value: value >= 0.0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}") from None
+
+
+def positive_int(text: str) -> int:
+    """A whole number >= 1 (a count)."""
+    try:
+        return int(_checked(text, int, lambda value: value >= 1))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text}") from None
+
+
+def _seed(text: str) -> int:
+    """A whole number >= 0: seeds feed numpy's generators, which take no negative ones."""
+    try:
+        return int(_checked(text, int, lambda value: value >= 0))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 0, got {text}") from None
+
+
+def speed_factor(text: str) -> float:
+    """Sim time per wall time of a `--speed` value: a number > 0, or `max` (infinite)."""
+    if text == "max":
+        return math.inf
+    try:
+        return _checked(text, float, lambda value: value > 0.0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number > 0 or 'max', got {text!r}") from None
+
+
+def speed(text: str) -> str:
+    """A `--speed` value, kept as typed (it is passed on to child processes and printed)."""
+    speed_factor(text)
+    return text
+
+
+def ned(text: str) -> tuple[float, float, float]:
+    """Three finite numbers N,E,D (metres, local NED)."""
+    try:
+        north, east, down = (_checked(value, float, lambda _: True) for value in text.split(","))
+    except ValueError:
+        message = f"must be three numbers N,E,D in metres, got {text!r}"
+        raise argparse.ArgumentTypeError(message) from None
+    return north, east, down
+
+
+def url(kind: str) -> Callable[[str], Endpoint]:
+    """The type of a flag taking a `kind:HOST:PORT` URL."""
+
+    def parse(text: str) -> Endpoint:
+        try:
+            return parse_endpoint(text, (kind,))
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    return parse
+
+
+def address(kind: str) -> Callable[[str], Endpoint]:
+    """The type of a flag taking `HOST:PORT`, read as a `kind` endpoint."""
+    parse_url = url(kind)
+    return lambda text: parse_url(f"{kind}:{text}")
+
+
+def add_vehicle(parser: argparse.ArgumentParser) -> None:
+    """`--vehicle FILE`: the vehicle TOML, the shipped one by default."""
+    parser.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
+
+
+def add_seed(parser: argparse.ArgumentParser, help: str = "seed (default 0)") -> None:
+    """`--seed N`, 0 by default."""
+    parser.add_argument("--seed", type=_seed, default=0, metavar="N", help=help)
+
+
+def add_speed(parser: argparse.ArgumentParser, default: str = "1") -> None:
+    """`--speed N|max`: read its factor with `speed_factor(args.speed)`."""
+    parser.add_argument(
+        "--speed",
+        type=speed,
+        default=default,
+        metavar="N|max",
+        help=f"sim time per wall time: any N > 0, or max (default {default})",
+    )
+
+
+def add_flight_options(parser: argparse.ArgumentParser) -> None:
+    """`--allocator`, `--seed` and `--vehicle` of a flight."""
+    parser.add_argument(
+        "--allocator",
+        default="fd",
+        choices=sorted(ALLOCATORS),
+        help="allocation method (default: fd)",
+    )
+    add_seed(parser, help="seed of the rotor spread and initial offset (default 0)")
+    add_vehicle(parser)
+
+
+def add_allow_remote(parser: argparse.ArgumentParser) -> None:
+    """`--allow-remote`: addresses beyond loopback are refused without it (`check_exposure`)."""
+    parser.add_argument(
+        "--allow-remote",
+        action="store_true",
+        help="allow addresses beyond 127.0.0.1: other machines can then command the vehicle",
+    )
+
+
+def add_link_options(parser: argparse.ArgumentParser) -> None:
+    """The FC's ground-station links: read them with `links(args)` and `signing_key(args)`."""
+    parser.add_argument(
+        "--udp-out",
+        type=address("udpout"),
+        action="append",
+        metavar="HOST:PORT",
+        help="stream to this UDP address (repeatable; without --udp-out/--udp-in: "
+        f"{DEFAULT_GCS_OUT[0]} and {DEFAULT_GCS_OUT[1]})",
+    )
+    parser.add_argument(
+        "--udp-in",
+        type=address("udpin"),
+        action="append",
+        metavar="HOST:PORT",
+        help="also listen on this UDP address and answer whoever sends (repeatable)",
+    )
+    parser.add_argument(
+        "--signing-key-file",
+        metavar="FILE",
+        help="sign the GCS links with this MAVLink 2 key (64 hex digits, or a passphrase "
+        "hashed with SHA-256 as MAVProxy does) and refuse what is not signed with it",
+    )
+    add_allow_remote(parser)
+
+
+def links(args: argparse.Namespace) -> tuple[tuple[Endpoint, ...], tuple[Endpoint, ...]]:
+    """The streams and listening addresses of `add_link_options`, each checked for exposure."""
+    outputs = tuple(args.udp_out or ())
+    inputs = tuple(args.udp_in or ())
+    if not outputs and not inputs:
+        outputs = tuple(address("udpout")(text) for text in DEFAULT_GCS_OUT)
+    for flag, endpoints in (("--udp-out", outputs), ("--udp-in", inputs)):
+        for endpoint in endpoints:
+            check_exposure(endpoint, flag, args.allow_remote)
+    return outputs, inputs
+
+
+def signing_key(args: argparse.Namespace) -> bytes | None:
+    """The key of --signing-key-file (SigningKeyError, a ValueError, in one line if bad)."""
+    return None if args.signing_key_file is None else load_signing_key(args.signing_key_file)

@@ -1,0 +1,125 @@
+"""`octo bench sitl|alloc|recorder`: the simulator's, the allocators' and the recorder's speed."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from firmware_model import ALLOCATORS
+
+from ..bench.alloc import bench_alloc, format_alloc_table, record
+from ..bench.lockstep import DEFAULT_ROUNDS, bench_sitl, format_bench
+from ..bench.recorder import bench_live, bench_recorder
+from ..vehicle_file import load_vehicle
+from ._args import add_vehicle, positive, positive_int
+
+__all__ = ["add_bench"]
+
+
+def add_bench(sub: Any) -> None:
+    """`octo bench BENCH`."""
+    bench = sub.add_parser("bench", help="benchmarks", description="Benchmarks.")
+    bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCH")
+    _add_sitl(bench_sub)
+    _add_alloc(bench_sub)
+    _add_recorder(bench_sub)
+
+
+def _add_sitl(bench_sub: Any) -> None:
+    parser = bench_sub.add_parser(
+        "sitl",
+        help="real-time factor of pitch45: MAVLink lockstep vs in-process, in one run",
+        description="Fly pitch45 in-process and through the MAVLink processes; compare speed.",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--allocator", default="fd", choices=sorted(ALLOCATORS), help="allocator (default fd)"
+    )
+    parser.add_argument(
+        "--rounds",
+        type=positive_int,
+        default=DEFAULT_ROUNDS,
+        metavar="N",
+        help=f"alternated runs of each; the fastest counts (default {DEFAULT_ROUNDS})",
+    )
+    parser.set_defaults(handler=_cmd_sitl)
+
+
+def _add_alloc(bench_sub: Any) -> None:
+    parser = bench_sub.add_parser(
+        "alloc",
+        help="per-call allocator time and quality on recorded pitch45 wrenches (Table 1)",
+        description=(
+            "Record the allocator calls of one pitch45 flight, then time every allocator on "
+            "them in one run; ratios to FD beside the paper's, and peak thrust vs MMX."
+        ),
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--rounds",
+        type=positive_int,
+        default=3,
+        metavar="N",
+        help="interleaved timing rounds (default 3)",
+    )
+    add_vehicle(parser)
+    parser.set_defaults(handler=_cmd_alloc)
+
+
+def _add_recorder(bench_sub: Any) -> None:
+    parser = bench_sub.add_parser(
+        "recorder",
+        help="messages per second the octogcs MCAP recorder writes",
+        description=(
+            "Feed N seconds of the FC's full-rate stream to the recorder, flat out. With "
+            "--live, also fly pitch45 through `octo physics` + `octo fc` at --speed max, "
+            "recorded by `octogcs profile`."
+        ),
+    )
+    parser.add_argument(
+        "--seconds",
+        type=positive_int,
+        default=60,
+        metavar="N",
+        help="seconds of stream to write (default 60)",
+    )
+    parser.add_argument(
+        "--live",
+        type=positive,
+        metavar="S",
+        help="also fly the sim for up to S s: its stream rate, what was written, link drops",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(handler=_cmd_recorder)
+
+
+def _cmd_sitl(args: argparse.Namespace) -> int:
+    report = bench_sitl(args.allocator, rounds=args.rounds)
+    print(json.dumps(report) if args.json else format_bench(report))
+    return 0
+
+
+def _cmd_alloc(args: argparse.Namespace) -> int:
+    vehicle = load_vehicle(args.vehicle)
+    result = bench_alloc(vehicle, record(vehicle), args.rounds)
+    print(json.dumps(result) if args.json else format_alloc_table(result))
+    return 0
+
+
+def _cmd_recorder(args: argparse.Namespace) -> int:
+    """The synthetic numbers; with --live, the live run's too, under the key `live`."""
+    synthetic = bench_recorder(args.seconds)
+    live = None if args.live is None else bench_live(args.live)
+    if args.json:
+        print(json.dumps(synthetic if live is None else {**synthetic, "live": live}))
+        return 0
+    print(_rows(synthetic))
+    if live is not None:
+        print(f"live\n{_rows(live, indent='  ')}")
+    return 0
+
+
+def _rows(values: dict[str, float], indent: str = "") -> str:
+    width = 28 - len(indent)
+    return "\n".join(f"{indent}{key:<{width}}{value:,.1f}" for key, value in values.items())
