@@ -10,7 +10,7 @@ import argparse
 import math
 import sys
 from collections.abc import Callable
-from typing import NoReturn
+from typing import NoReturn, TypeVar
 
 from firmware_model import ALLOCATORS
 from octogcs.link import load_signing_key
@@ -43,6 +43,8 @@ __all__ = [
 
 DEFAULT_GCS_OUT = ("127.0.0.1:14550", "127.0.0.1:14540")
 
+_N = TypeVar("_N", int, float)
+
 
 class CliError(SitlError):
     """A request the flags make that cannot be served (two flags that exclude each other)."""
@@ -58,62 +60,35 @@ class OctoParser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def _checked(text: str, convert: Callable[[str], float], ok: Callable[[float], bool]) -> float:
-    """`convert(text)` if it gives a finite value `ok` accepts, else ValueError."""
-    value = convert(text)
-    if not math.isfinite(value) or not ok(value):
-        raise ValueError(text)
-    return value
+def _number(
+    convert: Callable[[str], _N], accept: Callable[[_N], bool], wanted: str
+) -> Callable[[str], _N]:
+    """An argparse type: a finite number `accept` takes, else "must be {wanted}, got …"."""
+
+    def parse(text: str) -> _N:
+        try:
+            value: _N | None = convert(text)
+        except ValueError:
+            value = None
+        if value is None or not math.isfinite(value) or not accept(value):
+            raise argparse.ArgumentTypeError(f"must be {wanted}, got {text!r}")
+        return value
+
+    return parse
 
 
-def finite(text: str) -> float:
-    """A finite number."""
-    try:
-        return _checked(text, float, lambda _: True)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text}") from None
-
-
-def positive(text: str) -> float:
-    """A finite number > 0 (a time, a rate, a thrust)."""
-    try:
-        return _checked(text, float, lambda value: value > 0.0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number > 0, got {text}") from None
-
-
-def non_negative(text: str) -> float:
-    """A finite number >= 0 (a spread)."""
-    try:
-        return _checked(text, float, lambda value: value >= 0.0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}") from None
-
-
-def positive_int(text: str) -> int:
-    """A whole number >= 1 (a count)."""
-    try:
-        return int(_checked(text, int, lambda value: value >= 1))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text}") from None
-
-
-def _seed(text: str) -> int:
-    """A whole number >= 0: seeds feed numpy's generators, which take no negative ones."""
-    try:
-        return int(_checked(text, int, lambda value: value >= 0))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number >= 0, got {text}") from None
+finite = _number(float, lambda _: True, "a finite number")
+positive = _number(float, lambda value: value > 0.0, "a number > 0")  # a time, rate or thrust
+non_negative = _number(float, lambda value: value >= 0.0, "a finite number >= 0")  # a spread
+positive_int = _number(int, lambda value: value >= 1, "a whole number >= 1")  # a count
+# Seeds feed numpy's generators, which take no negative ones.
+_seed = _number(int, lambda value: value >= 0, "a whole number >= 0")
+_speed_number = _number(float, lambda value: value > 0.0, "a number > 0 or 'max'")
 
 
 def speed_factor(text: str) -> float:
     """Sim time per wall time of a `--speed` value: a number > 0, or `max` (infinite)."""
-    if text == "max":
-        return math.inf
-    try:
-        return _checked(text, float, lambda value: value > 0.0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number > 0 or 'max', got {text!r}") from None
+    return math.inf if text == "max" else _speed_number(text)
 
 
 def speed(text: str) -> str:
@@ -125,8 +100,8 @@ def speed(text: str) -> str:
 def ned(text: str) -> tuple[float, float, float]:
     """Three finite numbers N,E,D (metres, local NED)."""
     try:
-        north, east, down = (_checked(value, float, lambda _: True) for value in text.split(","))
-    except ValueError:
+        north, east, down = (finite(value) for value in text.split(","))
+    except (ValueError, argparse.ArgumentTypeError):
         message = f"must be three numbers N,E,D in metres, got {text!r}"
         raise argparse.ArgumentTypeError(message) from None
     return north, east, down

@@ -12,7 +12,7 @@ from sitl import cli
     [
         (["scenario", "loop"], "argument NAME: invalid choice: 'loop'", "scenario"),
         (["bench"], "the following arguments are required: BENCH", "bench"),
-        (["physics", "--seed", "1.5"], "--seed: must be a whole number >= 0, got 1.5", "physics"),
+        (["physics", "--seed", "1.5"], "--seed: must be a whole number >= 0, got '1.5'", "physics"),
         (["physics", "--start", "1,2,nan"], "--start: must be three numbers N,E,D", "physics"),
         (["fc", "--udp-in", "nohost"], "--udp-in: endpoint 'udpin:nohost' must look", "fc"),
         (["bench", "recorder", "--live", "0"], "--live: must be a number > 0", "bench recorder"),
