@@ -19,7 +19,6 @@ from ..errors import SitlError
 from ..link import Endpoint, check_exposure, parse_endpoint
 
 __all__ = [
-    "DEFAULT_GCS_OUT",
     "CliError",
     "OctoParser",
     "add_allow_remote",
@@ -41,7 +40,7 @@ __all__ = [
     "url",
 ]
 
-DEFAULT_GCS_OUT = ("127.0.0.1:14550", "127.0.0.1:14540")
+_DEFAULT_GCS_OUT = ("127.0.0.1:14550", "127.0.0.1:14540")
 
 _N = TypeVar("_N", int, float)
 
@@ -175,7 +174,7 @@ def add_link_options(parser: argparse.ArgumentParser) -> None:
         action="append",
         metavar="HOST:PORT",
         help="stream to this UDP address (repeatable; without --udp-out/--udp-in: "
-        f"{DEFAULT_GCS_OUT[0]} and {DEFAULT_GCS_OUT[1]})",
+        f"{_DEFAULT_GCS_OUT[0]} and {_DEFAULT_GCS_OUT[1]})",
     )
     parser.add_argument(
         "--udp-in",
@@ -198,7 +197,7 @@ def links(args: argparse.Namespace) -> tuple[tuple[Endpoint, ...], tuple[Endpoin
     outputs = tuple(args.udp_out or ())
     inputs = tuple(args.udp_in or ())
     if not outputs and not inputs:
-        outputs = tuple(address("udpout")(text) for text in DEFAULT_GCS_OUT)
+        outputs = tuple(address("udpout")(text) for text in _DEFAULT_GCS_OUT)
     for flag, endpoints in (("--udp-out", outputs), ("--udp-in", inputs)):
         for endpoint in endpoints:
             check_exposure(endpoint, flag, args.allow_remote)

@@ -35,11 +35,11 @@ from ._args import (
     url,
 )
 
-__all__ = ["DEFAULT_SIM_PORT", "add_processes"]
+__all__ = ["add_processes"]
 
-DEFAULT_SIM_PORT = 4560
-_DEFAULT_SIM_LISTEN = f"tcpin:127.0.0.1:{DEFAULT_SIM_PORT}"
-_DEFAULT_SIM_CONNECT = f"tcp:127.0.0.1:{DEFAULT_SIM_PORT}"
+_DEFAULT_SIM_PORT = 4560
+_DEFAULT_SIM_LISTEN = f"tcpin:127.0.0.1:{_DEFAULT_SIM_PORT}"
+_DEFAULT_SIM_CONNECT = f"tcp:127.0.0.1:{_DEFAULT_SIM_PORT}"
 
 
 def add_processes(sub: Any) -> None:
@@ -68,9 +68,9 @@ def _add_sim(sub: Any) -> None:
     parser.add_argument(
         "--sim-port",
         type=int,
-        default=DEFAULT_SIM_PORT,
+        default=_DEFAULT_SIM_PORT,
         metavar="PORT",
-        help=f"physics TCP port (default {DEFAULT_SIM_PORT}; 0 picks a free one)",
+        help=f"physics TCP port (default {_DEFAULT_SIM_PORT}; 0 picks a free one)",
     )
     add_flight_options(parser)
     parser.set_defaults(allocator=None)  # the FC's own default (CA_METHOD)
