@@ -31,8 +31,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SitlError as exc:  # ours; a child's own line keeps the child's status
         print(f"octo: error: {exc}", file=sys.stderr)
         return exc.exit_code
-    except (FirmwareModelError, ValueError) as exc:  # a value from the layers below: a bad
-        print(f"octo: error: {exc}", file=sys.stderr)  # vehicle file, key, endpoint, busy port
+    except (FirmwareModelError, ValueError) as exc:  # a vehicle file, key, endpoint, busy port
+        print(f"octo: error: {exc}", file=sys.stderr)
         return 2
     except (RuntimeError, TimeoutError) as exc:
         print(f"octo: error: {exc}", file=sys.stderr)
