@@ -16,6 +16,7 @@ from firmware_model import ALLOCATORS
 from octogcs.link import load_signing_key
 
 from ..errors import SitlError
+from ..fc.params import default_allocator
 from ..link import Endpoint, check_exposure, parse_endpoint
 
 __all__ = [
@@ -145,13 +146,15 @@ def add_speed(parser: argparse.ArgumentParser, default: str = "1") -> None:
     )
 
 
-def add_flight_options(parser: argparse.ArgumentParser) -> None:
-    """`--allocator`, `--seed` and `--vehicle` of a flight."""
+def add_flight_options(parser: argparse.ArgumentParser, allocator: str | None = "fd") -> None:
+    """`--allocator`, `--seed` and `--vehicle` of a flight; `allocator` None leaves the choice
+    to the FC (its CA_METHOD default)."""
+    shown = allocator or f"the FC's, {default_allocator()}"
     parser.add_argument(
         "--allocator",
-        default="fd",
+        default=allocator,
         choices=sorted(ALLOCATORS),
-        help="allocation method (default: fd)",
+        help=f"allocation method (default: {shown})",
     )
     add_seed(parser, help="seed of the rotor spread and initial offset (default 0)")
     add_vehicle(parser)

@@ -72,8 +72,7 @@ def _add_sim(sub: Any) -> None:
         metavar="PORT",
         help=f"physics TCP port (default {_DEFAULT_SIM_PORT}; 0 picks a free one)",
     )
-    add_flight_options(parser)
-    parser.set_defaults(allocator=None)  # the FC's own default (CA_METHOD)
+    add_flight_options(parser, allocator=None)
     add_speed(parser)
     add_link_options(parser)
     parser.set_defaults(handler=_cmd_sim)
