@@ -9,7 +9,7 @@ import numpy as np
 
 from .allocators import ALL_HEALTHY, Allocation, AllocationInput, Allocator, make_allocator
 from .controller import NominalController, WrenchCommand
-from .effectiveness import Effectiveness
+from .effectiveness import UNIT_COUNT, Effectiveness
 from .state import Setpoint, VehicleEstimate
 from .unit_controller import MotorCommands, UnitControllers
 from .vehicle import Vehicle
@@ -45,8 +45,13 @@ class FlightCore:
         return 1.0 / self.vehicle.rates.control_hz
 
     def set_allocator(self, name: str) -> None:
-        """Switch allocation method in flight; the controller's state carries over."""
-        self.allocator = make_allocator(name, self.eff, self.vehicle)
+        """Switch allocation method in flight: the controller's state and the thrust estimate
+        carry over, and the new method starts from the old one's last allocation."""
+        allocator = make_allocator(name, self.eff, self.vehicle)
+        handover = self.allocator.handover()
+        if handover is not None:
+            allocator.take_over(handover)
+        self.allocator = allocator
 
     def set_unit_health(self, healthy: tuple[bool, ...]) -> None:
         """Which units may fly: a unit with a failed rotor cannot balance its free hinge
@@ -91,7 +96,7 @@ class FlightCore:
 
     def _hover_unit_thrust_n(self) -> np.ndarray:
         body = self.vehicle.body
-        return np.full(4, body.mass_kg * body.gravity_mps2 / 4.0)
+        return np.full(UNIT_COUNT, body.mass_kg * body.gravity_mps2 / UNIT_COUNT)
 
 
 def _shut_down(motors: MotorCommands, healthy: tuple[bool, ...]) -> MotorCommands:

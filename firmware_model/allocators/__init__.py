@@ -4,7 +4,14 @@ from __future__ import annotations
 
 from ..effectiveness import Effectiveness
 from ..vehicle import Vehicle
-from .base import ALL_HEALTHY, Allocation, AllocationFlags, AllocationInput, Allocator
+from .base import (
+    ALL_HEALTHY,
+    Allocation,
+    AllocationFlags,
+    AllocationInput,
+    Allocator,
+    Handover,
+)
 from .fd import ForceDecomposition
 from .mm import MinMaxChangeLP, MinMaxLP
 from .mmx import ExactMinMax
@@ -20,6 +27,7 @@ __all__ = [
     "Allocator",
     "ExactMinMax",
     "ForceDecomposition",
+    "Handover",
     "MinMaxChangeLP",
     "MinMaxLP",
     "NeuralMinMax",

@@ -9,7 +9,7 @@ import numpy as np
 from ..effectiveness import Effectiveness, unit_thrust_and_tilt
 from ..rotation import Vec
 from ..vehicle import KGF_N, Vehicle
-from .base import AllocationFlags, AllocationInput, Allocator
+from .base import AllocationFlags, AllocationInput, Allocator, Handover
 
 __all__ = ["Linearisation", "SlowNullspaceAllocator"]
 
@@ -58,6 +58,16 @@ class SlowNullspaceAllocator(Allocator):
         self._next_solve_s = None
         self._last = None
         self._flags = AllocationFlags.NONE
+
+    def take_over(self, handover: Handover) -> None:
+        """Hold the previous method's Z and linearise the first solve, due at once, at its
+        (α, T): the step bound of MM and the warm start of NS start where the vehicle is."""
+        super().take_over(handover)
+        previous = handover.allocation
+        if previous.flags & AllocationFlags.UNIT_OUT:
+            return  # a three-unit answer has no nullspace state for the four-unit problem
+        self.Z = np.array(previous.Z, dtype=float)
+        self._last = (previous.tilt_rad, previous.thrust_n)
 
     def _solve(self, u_d: Vec, inp: AllocationInput) -> tuple[Vec, Vec, AllocationFlags]:
         p = self.eff.W_pinv @ u_d

@@ -13,7 +13,14 @@ from ..effectiveness import UNIT_COUNT, Effectiveness, peak_unit_thrust_n, unit_
 from ..rotation import Vec
 from ..vehicle import Vehicle
 
-__all__ = ["ALL_HEALTHY", "Allocation", "AllocationFlags", "AllocationInput", "Allocator"]
+__all__ = [
+    "ALL_HEALTHY",
+    "Allocation",
+    "AllocationFlags",
+    "AllocationInput",
+    "Allocator",
+    "Handover",
+]
 
 _MIN_DEFINED_THRUST_N = 1e-3
 """Below this unit thrust the tilt atan2(Fs, Fc) is undefined: the unit keeps its tilt."""
@@ -60,6 +67,15 @@ class Allocation:
     flags: AllocationFlags
 
 
+@dataclass(frozen=True)
+class Handover:
+    """What a method leaves its successor on a switch in flight, as PX4's control_allocator
+    hands actuator_sp on: the last finite u_d and the last allocation made from it."""
+
+    u_d: Vec  # [F_B; M_B], the last finite wrench the method was given
+    allocation: Allocation
+
+
 class Allocator(ABC):
     """Base of every allocation method: validates u_d and turns F into unit setpoints."""
 
@@ -71,6 +87,7 @@ class Allocator(ABC):
         self.vehicle = vehicle
         self.notice: str | None = None  # why the method cannot run as designed here, to say once
         self._last_u_d = np.zeros(6)
+        self._last_allocation: Allocation | None = None
         self._healthy_pinv: dict[tuple[bool, ...], Vec] = {}
 
     def allocate(self, u_d: Vec, inp: AllocationInput) -> Allocation:
@@ -84,11 +101,26 @@ class Allocator(ABC):
             F, Z, solve_flags = self._solve(self._last_u_d, inp)
         else:
             F, Z, solve_flags = self._solve_units_out(self._last_u_d, inp)
-        return self._finish(F, Z, inp, flags | solve_flags)
+        self._last_allocation = self._finish(F, Z, inp, flags | solve_flags)
+        return self._last_allocation
 
     def reset(self) -> None:
         """Forget internal state (warm starts, slow-rate terms) before a new flight."""
         self._last_u_d = np.zeros(6)
+        self._last_allocation = None
+
+    def handover(self) -> Handover | None:
+        """This method's last finite u_d and answer, for the method replacing it (None: it has
+        not allocated since its last reset)."""
+        if self._last_allocation is None:
+            return None
+        return Handover(self._last_u_d.copy(), self._last_allocation)
+
+    def take_over(self, handover: Handover) -> None:
+        """Start from the previous method's state: its last finite u_d stands in for a
+        non-finite one. FD, MMX and MN keep nothing else between steps (MN's counters count its
+        own calls); NS and MM seed their warm start from the previous allocation."""
+        self._last_u_d = np.array(handover.u_d, dtype=float)
 
     def _solve_units_out(self, u_d: Vec, inp: AllocationInput) -> tuple[Vec, Vec, AllocationFlags]:
         """F = W_h⁺ u_d over the healthy units' columns of W, zero on the units that are out.
