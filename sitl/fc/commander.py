@@ -27,7 +27,7 @@ from firmware_model.rotation import euler_to_rot, quat_to_rot, rot_to_euler
 
 from ..link import mavlink
 from .modes import FlightMode
-from .params import ALLOCATOR_IDS, ParamStore, vehicle_from
+from .params import ALLOCATOR_NAMES, ParamStore, vehicle_from
 
 __all__ = ["Commander", "Reporter"]
 
@@ -37,7 +37,6 @@ _TOUCHDOWN_SPEED_MPS = 0.05
 _TOUCHDOWN_HOLD_S = 0.5
 _MAX_ARMING_TILT_RAD = math.radians(30.0)
 _MIN_SETPOINT_RATE_HZ = 2.0
-_ALLOCATOR_NAMES = {v: k for k, v in ALLOCATOR_IDS.items()}
 _SEV_INFO = mavlink.MAV_SEVERITY_INFO
 _SEV_WARNING = mavlink.MAV_SEVERITY_WARNING
 _SEV_CRITICAL = mavlink.MAV_SEVERITY_CRITICAL
@@ -114,7 +113,7 @@ class Commander:
     @property
     def allocator_name(self) -> str:
         """The allocator CA_METHOD selects."""
-        return _ALLOCATOR_NAMES[int(self.params["CA_METHOD"])]
+        return ALLOCATOR_NAMES[int(self.params["CA_METHOD"])]
 
     def param_changed(self, name: str) -> None:
         """Apply a parameter: the allocator switches live, the rest on the next arming."""

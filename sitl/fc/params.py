@@ -21,6 +21,7 @@ from ..link import mavlink
 
 __all__ = [
     "ALLOCATOR_IDS",
+    "ALLOCATOR_NAMES",
     "ParamSpec",
     "ParamStore",
     "decode_value",
@@ -32,8 +33,22 @@ __all__ = [
 
 REAL32 = mavlink.MAV_PARAM_TYPE_REAL32
 INT32 = mavlink.MAV_PARAM_TYPE_INT32
-ALLOCATOR_IDS = {"fd": 0, "ns": 1, "mm": 2, "mmx": 3, "mn": 4, "mmdt": 5}  # OCTO_ALLOCATOR
-_PREFERENCE = ("mn", "mmx", "mm", "ns", "fd")  # DESIGN.md: MN by default, else the best built
+_ALLOCATOR_PREFIX = "OCTO_ALLOCATOR_"
+ALLOCATOR_IDS: dict[str, int] = {
+    entry.name.removeprefix(_ALLOCATOR_PREFIX).lower(): value
+    for value, entry in sorted(mavlink.enums["OCTO_ALLOCATOR"].items())
+    if not entry.name.endswith("_ENUM_END")
+}
+"""CA_METHOD value of each allocator name, from the dialect's OCTO_ALLOCATOR enum."""
+ALLOCATOR_NAMES: dict[int, str] = {value: name for name, value in ALLOCATOR_IDS.items()}
+"""The allocator name of each CA_METHOD value."""
+_PREFERENCE = (
+    mavlink.OCTO_ALLOCATOR_MN,
+    mavlink.OCTO_ALLOCATOR_MMX,
+    mavlink.OCTO_ALLOCATOR_MM,
+    mavlink.OCTO_ALLOCATOR_NS,
+    mavlink.OCTO_ALLOCATOR_FD,
+)  # DESIGN.md: MN by default, else the best one built
 _AXES_XYZ = ("X", "Y", "Z")
 _AXES_RPY = ("R", "P", "Y")
 
@@ -58,7 +73,7 @@ class ParamSpec:
 
 def default_allocator() -> str:
     """The FC's default allocator: MN (DESIGN.md), until it exists the best registered one."""
-    return next(name for name in _PREFERENCE if name in ALLOCATORS)
+    return next(ALLOCATOR_NAMES[i] for i in _PREFERENCE if ALLOCATOR_NAMES[i] in ALLOCATORS)
 
 
 def _gain_specs(vehicle: Vehicle) -> list[ParamSpec]:
@@ -112,7 +127,9 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             0,
             max(ALLOCATOR_IDS.values()),
             "",
-            "allocator (OCTO_ALLOCATOR): 0 FD, 1 NS, 2 MM, 3 MMX, 4 MN, 5 MMDT; built ones only",
+            "allocator (OCTO_ALLOCATOR): "
+            + ", ".join(f"{value} {name.upper()}" for value, name in ALLOCATOR_NAMES.items())
+            + "; built ones only",
         ),
         ParamSpec(
             "MOT_CAP_KGF",

@@ -31,7 +31,7 @@ from ..link import (
 from ..processes.schedstat import SchedSample, sched_sample
 from .commander import Commander
 from .gcs import GcsHandler
-from .params import ALLOCATOR_IDS, ParamSpec, ParamStore, param_table
+from .params import ALLOCATOR_IDS, ALLOCATOR_NAMES, ParamSpec, ParamStore, param_table
 from .telemetry import FcStatus, Telemetry
 
 __all__ = ["FcConfig", "FlightController"]
@@ -133,7 +133,7 @@ class FlightController:
 
     def _validate(self, spec: ParamSpec, value: float) -> str | None:
         if spec.name == "CA_METHOD":
-            name = {v: k for k, v in ALLOCATOR_IDS.items()}[int(value)]
+            name = ALLOCATOR_NAMES[int(value)]
             if name not in ALLOCATORS:
                 return f"allocator {name} is not built into this FC yet"
         if spec.name == "CTRL_RATE_HZ" and self.config.vehicle.rates.control_hz % value:
