@@ -12,7 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from firmware_model import AXES, TrapezoidProfile
+from firmware_model import AXES, ROTOR_COUNT, TrapezoidProfile
 
 from ..link import mavlink
 from .commander import Commander
@@ -23,7 +23,6 @@ __all__ = ["CommandResult", "handle_command"]
 
 M = mavlink
 _FORCE_MAGIC = 21196
-_MOTORS = 8
 _MAX_PROFILE_S = 600.0  # per phase and for the start delay: longer is no test a user means
 _MAX_YAW_AMPLITUDE_DEG = 360.0
 _INTERVAL_OFF_US = -1.0
@@ -161,9 +160,9 @@ def _inject_failure(cmd: Commander, p: list[float], wall: float, tel: Telemetry)
         return CommandResult(M.MAV_RESULT_UNSUPPORTED, "only motor failures are simulated")
     if kind not in (M.FAILURE_TYPE_OK, M.FAILURE_TYPE_OFF):
         return CommandResult(M.MAV_RESULT_UNSUPPORTED, "motor failures: OK or OFF only")
-    if not 0 <= instance <= _MOTORS:
-        return _denied(f"motor instance must be 1..8 (0 all), got {instance}")
-    motors = list(range(_MOTORS)) if instance == 0 else [instance - 1]
+    if not 0 <= instance <= ROTOR_COUNT:
+        return _denied(f"motor instance must be 1..{ROTOR_COUNT} (0 all), got {instance}")
+    motors = list(range(ROTOR_COUNT)) if instance == 0 else [instance - 1]
     cmd.inject_motor_failure(motors, failed=kind == M.FAILURE_TYPE_OFF)
     return CommandResult(M.MAV_RESULT_ACCEPTED)
 

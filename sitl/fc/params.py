@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, KGF_N, Vehicle
+from firmware_model import ALLOCATORS, KGF_N, ROTOR_COUNT, Vehicle
 
 from ..link import mavlink
 
@@ -117,7 +117,7 @@ def _gain_specs(vehicle: Vehicle) -> list[ParamSpec]:
 
 def param_table(vehicle: Vehicle) -> list[ParamSpec]:
     """Every FC parameter, in PARAM_VALUE index order."""
-    hover_kgf = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / 8.0 / KGF_N
+    hover_kgf = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / ROTOR_COUNT / KGF_N
     control_hz = vehicle.rates.control_hz
     return [
         ParamSpec(

@@ -15,7 +15,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, Vehicle, VehicleEstimate
+from firmware_model import ALLOCATORS, ROTOR_COUNT, Vehicle, VehicleEstimate
 
 from ..geo import origin_from_fix
 from ..link import (
@@ -32,7 +32,8 @@ from ..processes.schedstat import SchedSample, sched_sample
 from .commander import Commander
 from .gcs import GcsHandler
 from .params import ALLOCATOR_IDS, ALLOCATOR_NAMES, ParamSpec, ParamStore, param_table
-from .telemetry import FcStatus, Telemetry
+from .status import FcStatus
+from .telemetry import Telemetry
 
 __all__ = ["FcConfig", "FlightController"]
 
@@ -42,6 +43,7 @@ _MAX_SELECT_S = 0.02
 _FLUSH_S = 0.01  # GCS output goes out in datagrams at most this old: fewer wake-ups
 _CHORES_S = 0.002  # link checks, failsafes and wall-time streams run at most this often
 _LOCKSTEP = 1
+_CONTROL_SLOTS = 16  # HIL_ACTUATOR_CONTROLS.controls
 _FRAME_SPIN_S = 0.001  # poll for the next frame while frames follow replies this closely
 # With a key, only these may come unsigned (as ArduPilot): a GCS heartbeat feeds the GCS-loss
 # failsafe and a parameter request answers with a burst, so neither is taken from a stranger.
@@ -307,7 +309,7 @@ class FlightController:
             msg.lat / 1e7, msg.lon / 1e7, msg.alt / 1000.0, north, east, down
         )
         self.status.home_local_m = (north, east, down)
-        self.commander.home_set = True
+        self.commander.home_found()
         self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
 
     def _on_frame(self, time_us: int, wall: float) -> None:
@@ -320,8 +322,7 @@ class FlightController:
         )
         if self._silent:
             self._silent = False
-            self.commander.failsafe = None
-            self.commander.home_set = self.status.home is not None  # same run, same home
+            self.commander.simulator_resumed(home_known=self.status.home is not None)
             self.reporter.say(M.MAV_SEVERITY_INFO, "Simulator data resumed")
         if time_us == self._last_frame_us:  # a resent frame: same answer, no second step
             self.sim.send(self._actuator)
@@ -331,7 +332,7 @@ class FlightController:
         self._last_frame_us = time_us
         hsq, units = self._hsq, self._units
         if hsq is None or units is None or not hsq.time_usec == units.time_usec == time_us:
-            throttle = self.commander.throttle  # no state for this frame: hold, still reply
+            throttle = self.commander.snapshot.throttle  # no state for this frame: hold, reply
         else:
             est = VehicleEstimate(
                 pos_ned_m=np.array(units.pos_ned),
@@ -342,15 +343,14 @@ class FlightController:
                 unit_rate_rps=np.array(units.unit_rate),
             )
             throttle = self.commander.on_estimate(time_us / 1e6, est)
-        controls = throttle.tolist() + [0.0] * 8
+        controls = throttle.tolist() + [0.0] * (_CONTROL_SLOTS - ROTOR_COUNT)
         mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
         self._actuator = self.sim.codec.encode(
             M.MAVLink_hil_actuator_controls_message, (time_us, controls, mode, _LOCKSTEP)
         )
-        outbox = self.commander.sim_outbox
+        outbox = self.commander.take_sim_messages()
         if outbox:  # an injected failure reaches the physics ahead of this frame's reply
             self.sim.send(b"".join(self.sim.codec.pack(m) for m in outbox))
-            outbox.clear()
         self.sim.send(self._actuator)
         self._replied_wall = time.monotonic()
         self.frames += 1
@@ -358,7 +358,7 @@ class FlightController:
             if self._sched_from is None:
                 self._sched_from = sched_sample()  # count from the first armed frame
             self._run_frames += 1
-        if self.commander.stepped and self.telemetry.control_step_due():
+        if self.commander.snapshot.stepped and self.telemetry.control_step_due():
             step = self.telemetry.control_step()
             if step is not None:
                 self.broadcast(step)

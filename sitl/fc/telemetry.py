@@ -10,29 +10,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from firmware_model import ROTOR_COUNT
 from firmware_model.rotation import rot_to_euler, rot_to_quat
 
-from ..geo import GeoOrigin
 from ..link import mavlink
+from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
 from .commander import Commander
 from .drops import DropWindow
 from .modes import base_mode_flags
-from .params import ALLOCATOR_IDS
+from .status import FcStatus
 
-__all__ = ["CONTROL_STEP_ID", "FcStatus", "Telemetry", "capabilities"]
+__all__ = ["CONTROL_STEP_ID", "Telemetry", "capabilities"]
 
 M = mavlink
 CONTROL_STEP_ID = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
-_UINT16 = 0xFFFF
-_INT16 = 0x7FFF
-_INT32 = 0x7FFFFFFF
-_UINT64 = 0xFFFFFFFFFFFFFFFF
-_FLOAT32_MAX = float(np.finfo(np.float32).max)
+_OUTPUT_SLOTS = 32  # ACTUATOR_OUTPUT_STATUS.actuator
 _SENSORS = (
     M.MAV_SYS_STATUS_SENSOR_3D_GYRO
     | M.MAV_SYS_STATUS_SENSOR_3D_ACCEL
@@ -74,20 +70,6 @@ def _default_interval(msg_id: int) -> float:
     return math.inf if math.isinf(hz) else 0.0 if hz == 0.0 else 1.0 / hz
 
 
-def _clamped(value: float, limit: int) -> int:
-    """A finite value rounded into a signed integer field of ±limit."""
-    return max(-limit, min(limit, round(value)))
-
-
-def _usec(time_s: float) -> int:
-    """Microseconds for a uint64 field."""
-    return max(0, min(_UINT64, round(time_s * 1e6)))
-
-
-def _finite(*values: Any) -> bool:
-    return bool(np.all(np.isfinite(np.concatenate([np.ravel(v) for v in values]))))
-
-
 def _warning(text: str) -> Any:
     return M.MAVLink_statustext_message(M.MAV_SEVERITY_WARNING, text.encode(), 0, 0)
 
@@ -102,19 +84,6 @@ def capabilities() -> int:
         | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
         | M.MAV_PROTOCOL_CAPABILITY_MISSION_INT
     )
-
-
-@dataclass
-class FcStatus:
-    """Link facts telemetry reports besides the commander's state."""
-
-    sim_fresh: bool = False
-    home: GeoOrigin | None = None  # geodetic point of local (0, 0, 0)
-    home_local_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    dropped: int = 0  # every message dropped on any link (the FC process sums it)
-    rejected: int = 0  # of those, well-framed GCS messages dropped for their content
-    received: int = 0  # messages decoded on the GCS links
-    motor_thrust_n: np.ndarray = field(default_factory=lambda: np.zeros(8))  # measured
 
 
 class Telemetry:
@@ -177,7 +146,7 @@ class Telemetry:
     # -- builders --------------------------------------------------------------------------
     @property
     def _time_boot_ms(self) -> int:
-        return int(self.cmd.time_s * 1000.0) & 0xFFFFFFFF
+        return int(self.cmd.snapshot.time_s * 1000.0) & 0xFFFFFFFF
 
     def heartbeat(self) -> Any:
         """HEARTBEAT as PX4 sends it (MAV_AUTOPILOT_PX4; see docs/mavlink.md)."""
@@ -216,8 +185,8 @@ class Telemetry:
             -1,
             -1,
             self.drops.rate_cpct,
-            min(status.dropped, _UINT16),
-            min(status.rejected, _UINT16),
+            min(status.dropped, UINT16),
+            min(status.rejected, UINT16),
             0,
             0,
             0,
@@ -238,7 +207,7 @@ class Telemetry:
 
     def attitude(self) -> Any | None:
         """ATTITUDE (Euler ZYX)."""
-        est = self.cmd.estimate
+        est = self.cmd.snapshot.estimate
         if est is None:
             return None
         roll, pitch, yaw = (float(v) for v in rot_to_euler(est.R_wb))
@@ -247,7 +216,7 @@ class Telemetry:
 
     def attitude_quaternion(self) -> Any | None:
         """ATTITUDE_QUATERNION."""
-        est = self.cmd.estimate
+        est = self.cmd.snapshot.estimate
         if est is None:
             return None
         w, x, y, z = (float(v) for v in est.q_wb)
@@ -258,12 +227,11 @@ class Telemetry:
 
     def attitude_target(self) -> Any | None:
         """ATTITUDE_TARGET: the attitude setpoint; thrust is the collective share of the limit."""
-        sp, out = self.cmd.setpoint, self.cmd.output
+        snap = self.cmd.snapshot
+        sp, out = snap.setpoint, snap.output
         if sp is None or out is None:
             return None
-        thrust = float(np.sum(out.allocation.thrust_n)) / (
-            8.0 * self.cmd.core.vehicle.motor_limit_n
-        )
+        thrust = float(np.sum(out.allocation.thrust_n)) / (ROTOR_COUNT * snap.motor_limit_n)
         return M.MAVLink_attitude_target_message(
             self._time_boot_ms,
             M.ATTITUDE_TARGET_TYPEMASK_BODY_ROLL_RATE_IGNORE
@@ -278,7 +246,7 @@ class Telemetry:
 
     def local_position(self) -> Any | None:
         """LOCAL_POSITION_NED."""
-        est = self.cmd.estimate
+        est = self.cmd.snapshot.estimate
         if est is None:
             return None
         return M.MAVLink_local_position_ned_message(
@@ -289,7 +257,7 @@ class Telemetry:
 
     def position_target(self) -> Any | None:
         """POSITION_TARGET_LOCAL_NED: the position setpoint (velocity and acceleration unused)."""
-        sp = self.cmd.setpoint
+        sp = self.cmd.snapshot.setpoint
         if sp is None:
             return None
         ignore = 0b110111111000  # only x, y, z and yaw are set
@@ -309,16 +277,16 @@ class Telemetry:
         )
 
     def _global(self) -> tuple[float, float, float] | None:
-        est, home = self.cmd.estimate, self.status.home
+        est, home = self.cmd.snapshot.estimate, self.status.home
         if est is None or home is None:  # the commander keeps only finite estimates
             return None
         where = home.to_global(*(float(v) for v in est.pos_ned_m))
-        return where if _finite(where) else None
+        return where if finite(where) else None
 
     def global_position(self) -> Any | None:
         """GLOBAL_POSITION_INT; relative altitude is above home."""
         where = self._global()
-        est = self.cmd.estimate
+        est = self.cmd.snapshot.estimate
         if where is None or est is None:
             return None
         lat, lon, alt = where
@@ -328,13 +296,13 @@ class Telemetry:
         relative_alt_m = self.status.home_local_m[2] - float(est.pos_ned_m[2])
         return M.MAVLink_global_position_int_message(
             self._time_boot_ms,
-            _clamped(lat * 1e7, _INT32),
-            _clamped(lon * 1e7, _INT32),
-            _clamped(alt * 1000.0, _INT32),
-            _clamped(relative_alt_m * 1000.0, _INT32) if math.isfinite(relative_alt_m) else 0,
-            _clamped(vn * 100.0, _INT16),
-            _clamped(ve * 100.0, _INT16),
-            _clamped(vd * 100.0, _INT16),
+            clamped(lat * 1e7, INT32),
+            clamped(lon * 1e7, INT32),
+            clamped(alt * 1000.0, INT32),
+            clamped(relative_alt_m * 1000.0, INT32) if math.isfinite(relative_alt_m) else 0,
+            clamped(vn * 100.0, INT16),
+            clamped(ve * 100.0, INT16),
+            clamped(vd * 100.0, INT16),
             round(heading * 100.0) % 36000,
         )
 
@@ -345,11 +313,11 @@ class Telemetry:
             return None
         lat, lon, alt = where
         return M.MAVLink_gps_raw_int_message(
-            _usec(self.cmd.time_s),
+            usec(self.cmd.snapshot.time_s),
             M.GPS_FIX_TYPE_3D_FIX,
-            _clamped(lat * 1e7, _INT32),
-            _clamped(lon * 1e7, _INT32),
-            _clamped(alt * 1000.0, _INT32),
+            clamped(lat * 1e7, INT32),
+            clamped(lon * 1e7, INT32),
+            clamped(alt * 1000.0, INT32),
             100,
             100,
             65535,
@@ -364,13 +332,13 @@ class Telemetry:
             return None
         x, y, z = self.status.home_local_m
         where = home.to_global(x, y, z)
-        if not _finite(where, self.status.home_local_m):
+        if not finite(where, self.status.home_local_m):
             return None
         lat, lon, alt = where
         return M.MAVLink_home_position_message(
-            _clamped(lat * 1e7, _INT32),
-            _clamped(lon * 1e7, _INT32),
-            _clamped(alt * 1000.0, _INT32),
+            clamped(lat * 1e7, INT32),
+            clamped(lon * 1e7, INT32),
+            clamped(alt * 1000.0, INT32),
             x,
             y,
             z,
@@ -378,13 +346,14 @@ class Telemetry:
             0.0,
             0.0,
             0.0,
-            _usec(self.cmd.time_s),
+            usec(self.cmd.snapshot.time_s),
         )
 
     def actuator_output_status(self) -> Any:
         """ACTUATOR_OUTPUT_STATUS: the eight motor throttles (0..1), unit-major."""
-        throttle = [float(v) for v in self.cmd.throttle] + [0.0] * 24
-        return M.MAVLink_actuator_output_status_message(_usec(self.cmd.time_s), 0xFF, throttle)
+        snap = self.cmd.snapshot
+        throttle = [float(v) for v in snap.throttle] + [0.0] * (_OUTPUT_SLOTS - ROTOR_COUNT)
+        return M.MAVLink_actuator_output_status_message(usec(snap.time_s), 0xFF, throttle)
 
     def autopilot_version(self) -> Any:
         """AUTOPILOT_VERSION with the capability bits peers check."""
@@ -394,8 +363,8 @@ class Telemetry:
 
     def control_step(self) -> Any | None:
         """OCTO_CONTROL_STEP: estimate, setpoint, u_d, allocation and units of this step."""
-        cmd = self.cmd
-        est, sp, out = cmd.estimate, cmd.setpoint, cmd.output
+        snap = self.cmd.snapshot
+        est, sp, out = snap.estimate, snap.setpoint, snap.output
         if est is None or sp is None or out is None:
             return None
         alloc = out.allocation
@@ -415,15 +384,15 @@ class Telemetry:
             est.unit_tilt_rad,
             self.status.motor_thrust_n,
         ]
-        if not np.abs(np.concatenate(fields)).max() <= _FLOAT32_MAX:
+        if not np.abs(np.concatenate(fields)).max() <= FLOAT32_MAX:
             # A diverged or hostile state: clip what float32 cannot carry (clip keeps NaN).
-            fields = [np.clip(values, -_FLOAT32_MAX, _FLOAT32_MAX) for values in fields]
+            fields = [np.clip(values, -FLOAT32_MAX, FLOAT32_MAX) for values in fields]
         return M.MAVLink_octo_control_step_message(
-            _usec(cmd.time_s),
+            usec(snap.time_s),
             *(values.tolist() for values in fields),
             out.alloc_time_us,
             int(alloc.flags),
             saturated,
-            ALLOCATOR_IDS[cmd.allocator_name],
-            cmd.profile_phase,
+            snap.allocator_id,
+            snap.profile_phase,
         )

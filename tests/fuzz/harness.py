@@ -51,9 +51,8 @@ class InProcessFc:
         fc = self.fc
         fc.status.home = DEFAULT_HOME
         fc.status.sim_fresh = True
-        fc.commander.home_set = True
-        fc.commander.failsafe = None
-        fc.commander.on_estimate(fc.commander.time_s, level_estimate())
+        fc.commander.simulator_resumed(home_known=True)
+        fc.commander.on_estimate(fc.commander.snapshot.time_s, level_estimate())
 
     def handle(self, msg: Any) -> list[Any]:
         """Hand one message to the GCS handler; returns what the FC sent in reply."""

@@ -50,7 +50,7 @@ def _flying(fc: InProcessFc) -> float:
     fc.make_ready()
     assert cmd.arm() is None
     assert cmd.takeoff(2.0) is None
-    time_s = cmd.time_s
+    time_s = cmd.snapshot.time_s
     for _ in range(3):
         time_s += _STEP_S
         cmd.on_estimate(time_s, level_estimate())
@@ -82,7 +82,7 @@ def test_hostile_estimates_never_raise_and_every_stream_still_packs(fc, armed_st
 @pytest.mark.parametrize("tilt", [math.inf, -math.inf])
 def test_an_infinite_unit_tilt_while_flying_does_not_raise(fc, tilt):
     time_s = _flying(fc) + _STEP_S
-    held = fc.fc.commander.throttle
+    held = fc.fc.commander.snapshot.throttle
     try:
         throttle = fc.fc.commander.on_estimate(
             time_s, level_estimate(unit_tilt_rad=np.full(4, tilt))

@@ -24,24 +24,33 @@ class _Said:
         pass
 
 
+def _level_at(down_m: float) -> VehicleEstimate:
+    return VehicleEstimate(
+        np.array([0.0, 0.0, down_m]), np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3),
+        np.zeros(4), np.zeros(4),
+    )  # fmt: skip
+
+
 @pytest.fixture
 def flying(vehicle):
     """A commander hovering in LOITER at 2 m with a GCS last heard at wall time 0."""
     said = _Said()
     cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), said)
-    cmd.estimate = VehicleEstimate(
-        np.array([0.0, 0.0, -2.0]), np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3),
-        np.zeros(4), np.zeros(4),
-    )  # fmt: skip
-    cmd.armed, cmd.landed, cmd.mode = True, False, FlightMode.LOITER
+    cmd.home_found()
+    cmd.on_estimate(0.0, _level_at(0.0))
+    assert cmd.arm() is None and cmd.takeoff(2.0) is None
+    cmd.on_estimate(0.004, _level_at(0.1))  # below the climb setpoint: lifting off
+    cmd.on_estimate(0.008, _level_at(-2.0))  # at the takeoff height
+    assert (cmd.armed, cmd.landed, cmd.mode) == (True, False, FlightMode.LOITER)
     cmd.params.values.update(NAV_DLL_ACT=2.0, COM_DL_LOSS_T=10.0, COM_FAIL_ACT_T=5.0)
+    said.texts.clear()
     return cmd, said
 
 
 def test_gcs_loss_from_loiter_holds_then_lands_once(flying):
     cmd, said = flying
     cmd.wall_tick(9.9, 0.0)
-    assert not cmd.gcs_lost and not said.texts
+    assert not cmd.failsafes.gcs_lost and not said.texts
     cmd.wall_tick(10.1, 0.0)
     assert said.texts == ["Failsafe: GCS link lost: holding, landing in 5 s"]
     cmd.wall_tick(15.0, 0.0)

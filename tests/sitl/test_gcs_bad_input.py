@@ -86,7 +86,8 @@ def test_a_flood_of_bad_setpoints_is_counted_each_and_noted_once(fc):
     assert fc.fc.gcs.rejected == 200
     notes = [m for m in sent if m.get_type() == "STATUSTEXT" and m.chunk_seq == 0]
     assert len(notes) == 2
-    assert fc.fc.commander.offboard_pos is None and fc.fc.commander.offboard_R is None
+    offboard = fc.fc.commander.offboard
+    assert offboard.pos_ned_m is None and offboard.R_wb is None
 
 
 def test_a_param_set_of_the_wrong_type_is_echoed_unchanged_and_explained(fc):

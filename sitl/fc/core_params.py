@@ -1,0 +1,79 @@
+"""The FlightCore the parameter table describes: CA_METHOD switches live, the rest on arming."""
+
+from __future__ import annotations
+
+from firmware_model import FlightCore, Vehicle
+
+from .params import ALLOCATOR_NAMES, ParamStore, vehicle_from
+from .reporter import SEV_WARNING, Reporter
+
+__all__ = ["LINK_PARAMS", "CoreParams"]
+
+LINK_PARAMS = frozenset(
+    {
+        "MIS_TAKEOFF_ALT",
+        "MPC_TKO_SPEED",
+        "MPC_LAND_SPEED",
+        "COM_OF_LOSS_T",
+        "COM_OBL_ACT",
+        "COM_DL_LOSS_T",
+        "NAV_DLL_ACT",
+        "COM_SIM_LOSS_T",
+        "COM_FAIL_ACT_T",
+    }
+)
+"""Parameters the commander reads live, which never need the controller rebuilt."""
+
+
+class CoreParams:
+    """Keeps `core` as the parameters say: the allocator switches at once, gains, the motor cap
+    and the control rate rebuild the controller at the next arming."""
+
+    def __init__(self, vehicle: Vehicle, params: ParamStore, report: Reporter) -> None:
+        self.base_vehicle = vehicle
+        self.params = params
+        self.report = report
+        self.core = FlightCore(vehicle_from(vehicle, params), self.allocator_name)
+        self._stale = False
+
+    @property
+    def allocator_id(self) -> int:
+        """CA_METHOD (OCTO_ALLOCATOR)."""
+        return int(self.params["CA_METHOD"])
+
+    @property
+    def allocator_name(self) -> str:
+        """The allocator CA_METHOD selects."""
+        return ALLOCATOR_NAMES[self.allocator_id]
+
+    def changed(self, name: str) -> None:
+        """Apply a parameter that was set: the allocator now, the rest on the next arming."""
+        if name == "CA_METHOD":
+            self.core.set_allocator(self.allocator_name)
+            self.say_notice()
+        elif self.params.spec(name) is not None and name not in LINK_PARAMS:
+            self._stale = True
+
+    def refusal(self, name: str, armed: bool) -> str | None:
+        """Why a parameter cannot change now (None: it can)."""
+        if armed and name not in LINK_PARAMS and name != "CA_METHOD":
+            return f"{name} changes only while disarmed (the controller is rebuilt on arming)"
+        return None
+
+    def for_flight(self, unit_healthy: tuple[bool, ...]) -> None:
+        """Before a flight: rebuild the controller if a parameter changed, else reset it."""
+        if self._stale:
+            self.core = FlightCore(
+                vehicle_from(self.base_vehicle, self.params), self.allocator_name
+            )
+            self.core.set_unit_health(unit_healthy)
+            self._stale = False
+        else:
+            self.core.reset()
+
+    def say_notice(self) -> None:
+        """Say once why the allocator cannot run as designed (MN weights of another vehicle or
+        nullspace), as it is chosen or armed with: every step it falls back, counted."""
+        notice = self.core.allocator.notice
+        if notice is not None:
+            self.report.say(SEV_WARNING, notice)

@@ -1,0 +1,67 @@
+"""Injected motor failures: the rotors off, the units that shuts down, the simulator told."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from firmware_model import ROTOR_COUNT, UNIT_COUNT
+
+from ..link import mavlink
+from .reporter import SEV_CRITICAL, SEV_INFO, Reporter
+
+__all__ = ["MotorFailures"]
+
+_ROTORS_PER_UNIT = ROTOR_COUNT // UNIT_COUNT
+
+
+class MotorFailures:
+    """MAV_CMD_INJECT_FAILURE for motors: the rotors off, and the messages that tell the
+    simulator (where the rotor stops), queued for its next frame."""
+
+    def __init__(self, report: Reporter) -> None:
+        self.report = report
+        self._off: set[int] = set()  # 0-based motor indices
+        self._outbox: list[Any] = []
+
+    def inject(self, motors: list[int], failed: bool) -> tuple[bool, ...]:
+        """Fail (or restore) `motors` (0-based); returns the unit health that follows."""
+        for motor in motors:
+            if failed:
+                self._off.add(motor)
+            else:
+                self._off.discard(motor)
+        instance = 0 if len(motors) > 1 else motors[0] + 1
+        self._outbox.append(
+            mavlink.MAVLink_command_long_message(
+                0, 0, mavlink.MAV_CMD_INJECT_FAILURE, 0,
+                mavlink.FAILURE_UNIT_SYSTEM_MOTOR,
+                mavlink.FAILURE_TYPE_OFF if failed else mavlink.FAILURE_TYPE_OK,
+                instance, 0, 0, 0, 0,
+            )
+        )  # fmt: skip
+        health = self.unit_health()
+        out = [i + 1 for i, ok in enumerate(health) if not ok]
+        which = "every motor" if instance == 0 else f"motor {instance}"
+        self.report.say(
+            SEV_CRITICAL if failed else SEV_INFO,
+            f"{which} {'failed' if failed else 'restored'}: "
+            + (f"unit {', '.join(map(str, out))} shut down" if out else "all units flying"),
+        )
+        return health
+
+    def unit_health(self) -> tuple[bool, ...]:
+        """A unit is healthy while none of its rotors has failed (its hinge needs both)."""
+        return tuple(
+            all(_ROTORS_PER_UNIT * unit + k not in self._off for k in range(_ROTORS_PER_UNIT))
+            for unit in range(UNIT_COUNT)
+        )
+
+    def take_outbox(self) -> list[Any]:
+        """The messages for the simulator since the last call, in order."""
+        outbox, self._outbox = self._outbox, []
+        return outbox
+
+    def clear(self) -> None:
+        """A new physics run starts with every rotor turning."""
+        self._off.clear()
+        self._outbox.clear()

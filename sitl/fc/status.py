@@ -1,0 +1,26 @@
+"""Link facts the FC process keeps for telemetry: simulator freshness, home, message counts."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from firmware_model import ROTOR_COUNT
+
+from ..geo import GeoOrigin
+
+__all__ = ["FcStatus"]
+
+
+@dataclass
+class FcStatus:
+    """Link facts telemetry reports besides the commander's state."""
+
+    sim_fresh: bool = False
+    home: GeoOrigin | None = None  # geodetic point of local (0, 0, 0)
+    home_local_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    dropped: int = 0  # every message dropped on any link (the FC process sums it)
+    rejected: int = 0  # of those, well-framed GCS messages dropped for their content
+    received: int = 0  # messages decoded on the GCS links
+    motor_thrust_n: np.ndarray = field(default_factory=lambda: np.zeros(ROTOR_COUNT))  # measured
