@@ -111,7 +111,7 @@ class Commander:
 
     # -- control, once per sensor frame -----------------------------------------------------
     def on_estimate(self, time_s: float, est: VehicleEstimate) -> np.ndarray:
-        """Run the control step due at `time_s`; returns the eight throttles to send.
+        """Run the control step due at `time_s`; returns the rotor throttles to send.
 
         A non-finite estimate is a lost sample: the last throttles hold (as a sample hold
         would) and the controller never sees it, so one bad frame cannot poison its state.

@@ -2,8 +2,9 @@
 
 Intervals are wall time, so a ground station sees normal rates at any sim speed; the one
 exception is OCTO_CONTROL_STEP, sent every control step (sim time), as a log must have each.
-SYS_STATUS carries the drop counters `drops` describes. Builders clamp integer fields, so a
-diverged or hostile state never makes a message unpackable.
+Builders read the commander's `ControlSnapshot` of the last sensor frame, its arming and mode
+state, and `FcStatus`; SYS_STATUS carries the drop counters `drops` describes. Integer fields
+are clamped (`_fields`), so a diverged or hostile state never makes a message unpackable.
 """
 
 from __future__ import annotations
