@@ -16,7 +16,6 @@ import numpy as np
 
 from firmware_model import (
     ROTOR_COUNT,
-    UNIT_COUNT,
     FlightCore,
     FlightOutput,
     Setpoint,
@@ -42,7 +41,6 @@ from .snapshot import ControlSnapshot
 __all__ = ["IDLE_THROTTLE", "Commander"]
 
 IDLE_THROTTLE = 0.15  # armed on the ground: rotors turn, no lift (1.7 kgf × 0.15² ≈ 0.04 kgf)
-_ROTORS_PER_UNIT = ROTOR_COUNT // UNIT_COUNT
 _TOUCHDOWN_SPEED_MPS = 0.05
 _TOUCHDOWN_HOLD_S = 0.5
 _MAX_ARMING_TILT_RAD = math.radians(30.0)
@@ -145,8 +143,7 @@ class Commander:
             return False
         if self._landed and self._mode is not FlightMode.TAKEOFF:
             # A unit that is out stays still on the ground too: its lone rotor would turn it.
-            running = np.repeat(np.array(self.core.unit_healthy, float), _ROTORS_PER_UNIT)
-            self._idle(IDLE_THROTTLE * running)
+            self._idle(IDLE_THROTTLE * self.motors.rotors_running())
             return False
         if self.clock.start_flight():
             self.profile.start(self.clock.flight_s())

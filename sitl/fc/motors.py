@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from firmware_model import ROTOR_COUNT, UNIT_COUNT
 
 from ..link import mavlink
@@ -55,6 +57,10 @@ class MotorFailures:
             all(_ROTORS_PER_UNIT * unit + k not in self._off for k in range(_ROTORS_PER_UNIT))
             for unit in range(UNIT_COUNT)
         )
+
+    def rotors_running(self) -> np.ndarray:
+        """1.0 for each rotor of a healthy unit, 0.0 for both rotors of a unit shut down."""
+        return np.repeat(np.array(self.unit_health(), dtype=float), _ROTORS_PER_UNIT)
 
     def take_outbox(self) -> list[Any]:
         """The messages for the simulator since the last call, in order."""
