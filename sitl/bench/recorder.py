@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from firmware_model import ROTOR_COUNT, UNIT_COUNT
 from octogcs.dialect import mavlink
 from octogcs.host import child_env
 from octogcs.recorder import iter_log
@@ -39,10 +40,10 @@ def sample_stream() -> list[Any]:
                 [0.0, 0.0, -2.0],
                 [0.1] * 6,
                 [0.2, 0.3],
-                [9.0] * 4,
-                [0.5] * 4,
-                [0.49] * 4,
-                [8.1] * 8,
+                [9.0] * UNIT_COUNT,
+                [0.5] * UNIT_COUNT,
+                [0.49] * UNIT_COUNT,
+                [8.1] * ROTOR_COUNT,
                 40.0,
                 0,
                 0,

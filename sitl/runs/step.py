@@ -18,13 +18,11 @@ from firmware_model import (
 )
 from firmware_model.rotation import Vec, quat_to_rot
 
-from ..fc.params import ALLOCATOR_IDS
+from ..fc.params import ALLOCATOR_NAMES
 from ..link import mavlink
 from ..physics import PhysicsTruth
 
 __all__ = ["StepSample"]
-
-_ALLOCATOR_NAMES = {number: name for name, number in ALLOCATOR_IDS.items()}
 
 
 @dataclass(frozen=True)
@@ -115,6 +113,6 @@ class StepSample:
             motor_saturated=np.array(
                 [bool(msg.motor_saturated >> m & 1) for m in range(ROTOR_COUNT)]
             ),
-            allocator=_ALLOCATOR_NAMES.get(msg.allocator, str(msg.allocator)),  # unknown: its id
+            allocator=ALLOCATOR_NAMES.get(msg.allocator, str(msg.allocator)),  # unknown: its id
             profile_phase=None if phase == mavlink.OCTO_PROFILE_NONE else ProfilePhase(phase),
         )
