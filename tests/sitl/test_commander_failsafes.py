@@ -4,43 +4,25 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
 import pytest
 
-from firmware_model import VehicleEstimate
 from sitl.fc.commander import Commander
 from sitl.fc.modes import FlightMode
 from sitl.fc.params import ALLOCATOR_IDS, ParamStore, param_table
 
-
-class _Said:
-    def __init__(self) -> None:
-        self.texts: list[str] = []
-
-    def say(self, severity: int, text: str) -> None:
-        self.texts.append(text)
-
-    def ack(self, command: int, result: int, progress: int = 0) -> None:
-        pass
-
-
-def _level_at(down_m: float) -> VehicleEstimate:
-    return VehicleEstimate(
-        np.array([0.0, 0.0, down_m]), np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3),
-        np.zeros(4), np.zeros(4),
-    )  # fmt: skip
+from .commander_helpers import Said, level_at
 
 
 @pytest.fixture
 def flying(vehicle):
     """A commander hovering in LOITER at 2 m with a GCS last heard at wall time 0."""
-    said = _Said()
+    said = Said()
     cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), said)
     cmd.home_found()
-    cmd.on_estimate(0.0, _level_at(0.0))
+    cmd.on_estimate(0.0, level_at(0.0))
     assert cmd.arm() is None and cmd.takeoff(2.0) is None
-    cmd.on_estimate(0.004, _level_at(0.1))  # below the climb setpoint: lifting off
-    cmd.on_estimate(0.008, _level_at(-2.0))  # at the takeoff height
+    cmd.on_estimate(0.004, level_at(0.1))  # below the climb setpoint: lifting off
+    cmd.on_estimate(0.008, level_at(-2.0))  # at the takeoff height
     assert (cmd.armed, cmd.landed, cmd.mode) == (True, False, FlightMode.LOITER)
     cmd.params.values.update(NAV_DLL_ACT=2.0, COM_DL_LOSS_T=10.0, COM_FAIL_ACT_T=5.0)
     said.texts.clear()
@@ -95,7 +77,7 @@ def test_no_action_only_says_so(flying):
 
 
 def test_mn_weights_the_fc_cannot_trust_are_said_when_mn_is_chosen(vehicle):
-    said = _Said()
+    said = Said()
     other = dataclasses.replace(vehicle, sha256="0" * 64)  # weights trained for another file
     cmd = Commander(other, ParamStore(param_table(other), lambda spec, v: None), said)
     cmd.params.values["CA_METHOD"] = float(ALLOCATOR_IDS["fd"])

@@ -7,44 +7,31 @@ import dataclasses
 import numpy as np
 import pytest
 
-from firmware_model import ROTOR_COUNT, VehicleEstimate
+from firmware_model import ROTOR_COUNT
 from sitl.fc.commander import Commander
 from sitl.fc.params import ALLOCATOR_IDS, ParamStore, param_table
 from sitl.link import mavlink
 
-
-class _Quiet:
-    def say(self, severity: int, text: str) -> None:
-        pass
-
-    def ack(self, command: int, result: int, progress: int = 0) -> None:
-        pass
-
-
-def _level_at(down_m: float) -> VehicleEstimate:
-    return VehicleEstimate(
-        np.array([0.0, 0.0, down_m]), np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3),
-        np.zeros(4), np.zeros(4),
-    )  # fmt: skip
+from .commander_helpers import Said, level_at
 
 
 def test_a_frames_snapshot_is_frozen_and_later_frames_replace_it(vehicle):
-    cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), _Quiet())
+    cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), Said())
     cmd.home_found()
-    cmd.on_estimate(0.0, _level_at(0.0))
+    cmd.on_estimate(0.0, level_at(0.0))
     idle = cmd.snapshot
     assert not idle.stepped and idle.output is None
     np.testing.assert_array_equal(idle.throttle, np.zeros(ROTOR_COUNT))
     with pytest.raises(dataclasses.FrozenInstanceError):
         idle.time_s = 1.0  # type: ignore[misc]
     assert cmd.arm() is None and cmd.takeoff(2.0) is None
-    cmd.on_estimate(0.004, _level_at(0.1))
+    cmd.on_estimate(0.004, level_at(0.1))
     flying = cmd.snapshot
     assert flying.stepped and flying.output is not None and flying.setpoint is not None
     assert flying.allocator_id == ALLOCATOR_IDS[cmd.core_params.allocator_name]
     assert flying.profile_phase == mavlink.OCTO_PROFILE_NONE
     assert (idle.time_s, idle.output) == (0.0, None)  # the earlier frame's record is unchanged
-    cmd.on_estimate(0.008, _level_at(float("nan")))  # a lost sample: the motors hold
+    cmd.on_estimate(0.008, level_at(float("nan")))  # a lost sample: the motors hold
     held = cmd.snapshot
     assert not held.stepped and held.time_s == 0.008 and held.estimate is flying.estimate
     np.testing.assert_array_equal(held.throttle, flying.throttle)
