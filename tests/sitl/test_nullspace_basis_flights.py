@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from firmware_model import Effectiveness, FlightCore
-from sitl import inprocess
+from sitl.runs import inprocess
 from sitl.runs.scenarios import get_scenario
 
 from ..blas_kernels import on_x86_64, run_python
