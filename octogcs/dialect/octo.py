@@ -9429,6 +9429,8 @@ MAVLINK_MSG_ID_BAD_DATA = -1
 MAVLINK_MSG_ID_UNKNOWN = -2
 MAVLINK_MSG_ID_OCTO_UNIT_STATE = 52500
 MAVLINK_MSG_ID_OCTO_CONTROL_STEP = 52501
+MAVLINK_MSG_ID_OCTO_UNIT_SENSOR = 52502
+MAVLINK_MSG_ID_OCTO_GROUND_TRUTH = 52503
 MAVLINK_MSG_ID_SYS_STATUS = 1
 MAVLINK_MSG_ID_SYSTEM_TIME = 2
 MAVLINK_MSG_ID_PING = 4
@@ -9948,6 +9950,157 @@ class MAVLink_octo_control_step_message(MAVLink_message):
 # Define name on the class for backwards compatibility (it is now msgname).
 # Done with setattr to hide the class variable from mypy.
 setattr(MAVLink_octo_control_step_message, "name", mavlink_msg_deprecated_name_property())
+
+
+class MAVLink_octo_unit_sensor_message(MAVLink_message):
+    """
+    Simulator to FC, with every HIL_SENSOR id 0: what each unit's sub-
+    controller IMU measures (paper 2: an IMU on each unit), with its
+    noise, bias and latency. The FC's estimator reads this, never
+    OCTO_UNIT_STATE's truth.
+    """
+
+    id = MAVLINK_MSG_ID_OCTO_UNIT_SENSOR
+    msgname = "OCTO_UNIT_SENSOR"
+    fieldnames = ["time_usec", "tilt", "unit_rate"]
+    ordered_fieldnames = ["time_usec", "tilt", "unit_rate"]
+    fieldtypes = ["uint64_t", "float", "float"]
+    fielddisplays_by_name: Dict[str, str] = {}
+    fieldenums_by_name: Dict[str, str] = {}
+    fieldunits_by_name: Dict[str, str] = {"time_usec": "us", "tilt": "rad", "unit_rate": "rad/s"}
+    native_format = bytearray(b"<Qff")
+    orders = [0, 1, 2]
+    lengths = [1, 4, 4]
+    array_lengths = [0, 4, 4]
+    crc_extra = 128
+    unpacker = struct.Struct("<Q4f4f")
+    instance_field = None
+    instance_offset = -1
+
+    def __init__(self, time_usec: int, tilt: Sequence[float], unit_rate: Sequence[float]):
+        MAVLink_message.__init__(
+            self, MAVLink_octo_unit_sensor_message.id, MAVLink_octo_unit_sensor_message.msgname
+        )
+        self._fieldnames = MAVLink_octo_unit_sensor_message.fieldnames
+        self._instance_field = MAVLink_octo_unit_sensor_message.instance_field
+        self._instance_offset = MAVLink_octo_unit_sensor_message.instance_offset
+        self.time_usec = time_usec
+        self.tilt = tilt
+        self.unit_rate = unit_rate
+
+    def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
+        return self._pack(
+            mav,
+            self.crc_extra,
+            self.unpacker.pack(
+                self.time_usec,
+                self.tilt[0],
+                self.tilt[1],
+                self.tilt[2],
+                self.tilt[3],
+                self.unit_rate[0],
+                self.unit_rate[1],
+                self.unit_rate[2],
+                self.unit_rate[3],
+            ),
+            force_mavlink1=force_mavlink1,
+        )
+
+
+# Define name on the class for backwards compatibility (it is now msgname).
+# Done with setattr to hide the class variable from mypy.
+setattr(MAVLink_octo_unit_sensor_message, "name", mavlink_msg_deprecated_name_property())
+
+
+class MAVLink_octo_ground_truth_message(MAVLink_message):
+    """
+    FC to ground station, once per control step: the simulator's true
+    state, forwarded for scoring and logs only (the FC never controls
+    on it outside EKF_TYPE truth).
+    """
+
+    id = MAVLINK_MSG_ID_OCTO_GROUND_TRUTH
+    msgname = "OCTO_GROUND_TRUTH"
+    fieldnames = ["time_usec", "q", "pos_ned", "vel_ned", "rates", "tilt", "wind_ned"]
+    ordered_fieldnames = ["time_usec", "q", "pos_ned", "vel_ned", "rates", "tilt", "wind_ned"]
+    fieldtypes = ["uint64_t", "float", "float", "float", "float", "float", "float"]
+    fielddisplays_by_name: Dict[str, str] = {}
+    fieldenums_by_name: Dict[str, str] = {}
+    fieldunits_by_name: Dict[str, str] = {
+        "time_usec": "us",
+        "pos_ned": "m",
+        "vel_ned": "m/s",
+        "rates": "rad/s",
+        "tilt": "rad",
+        "wind_ned": "m/s",
+    }
+    native_format = bytearray(b"<Qffffff")
+    orders = [0, 1, 2, 3, 4, 5, 6]
+    lengths = [1, 4, 3, 3, 3, 4, 3]
+    array_lengths = [0, 4, 3, 3, 3, 4, 3]
+    crc_extra = 254
+    unpacker = struct.Struct("<Q4f3f3f3f4f3f")
+    instance_field = None
+    instance_offset = -1
+
+    def __init__(
+        self,
+        time_usec: int,
+        q: Sequence[float],
+        pos_ned: Sequence[float],
+        vel_ned: Sequence[float],
+        rates: Sequence[float],
+        tilt: Sequence[float],
+        wind_ned: Sequence[float],
+    ):
+        MAVLink_message.__init__(
+            self, MAVLink_octo_ground_truth_message.id, MAVLink_octo_ground_truth_message.msgname
+        )
+        self._fieldnames = MAVLink_octo_ground_truth_message.fieldnames
+        self._instance_field = MAVLink_octo_ground_truth_message.instance_field
+        self._instance_offset = MAVLink_octo_ground_truth_message.instance_offset
+        self.time_usec = time_usec
+        self.q = q
+        self.pos_ned = pos_ned
+        self.vel_ned = vel_ned
+        self.rates = rates
+        self.tilt = tilt
+        self.wind_ned = wind_ned
+
+    def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
+        return self._pack(
+            mav,
+            self.crc_extra,
+            self.unpacker.pack(
+                self.time_usec,
+                self.q[0],
+                self.q[1],
+                self.q[2],
+                self.q[3],
+                self.pos_ned[0],
+                self.pos_ned[1],
+                self.pos_ned[2],
+                self.vel_ned[0],
+                self.vel_ned[1],
+                self.vel_ned[2],
+                self.rates[0],
+                self.rates[1],
+                self.rates[2],
+                self.tilt[0],
+                self.tilt[1],
+                self.tilt[2],
+                self.tilt[3],
+                self.wind_ned[0],
+                self.wind_ned[1],
+                self.wind_ned[2],
+            ),
+            force_mavlink1=force_mavlink1,
+        )
+
+
+# Define name on the class for backwards compatibility (it is now msgname).
+# Done with setattr to hide the class variable from mypy.
+setattr(MAVLink_octo_ground_truth_message, "name", mavlink_msg_deprecated_name_property())
 
 
 class MAVLink_sys_status_message(MAVLink_message):
@@ -34286,6 +34439,8 @@ setattr(MAVLink_heartbeat_message, "name", mavlink_msg_deprecated_name_property(
 mavlink_map: Dict[int, Type[MAVLink_message]] = {
     MAVLINK_MSG_ID_OCTO_UNIT_STATE: MAVLink_octo_unit_state_message,
     MAVLINK_MSG_ID_OCTO_CONTROL_STEP: MAVLink_octo_control_step_message,
+    MAVLINK_MSG_ID_OCTO_UNIT_SENSOR: MAVLink_octo_unit_sensor_message,
+    MAVLINK_MSG_ID_OCTO_GROUND_TRUTH: MAVLink_octo_ground_truth_message,
     MAVLINK_MSG_ID_SYS_STATUS: MAVLink_sys_status_message,
     MAVLINK_MSG_ID_SYSTEM_TIME: MAVLink_system_time_message,
     MAVLINK_MSG_ID_PING: MAVLink_ping_message,
@@ -35135,6 +35290,102 @@ class MAVLink(object):
                 allocator,
                 profile_phase,
             ),
+            force_mavlink1=force_mavlink1,
+        )
+
+    def octo_unit_sensor_encode(
+        self, time_usec: int, tilt: Sequence[float], unit_rate: Sequence[float]
+    ) -> MAVLink_octo_unit_sensor_message:
+        """
+        Simulator to FC, with every HIL_SENSOR id 0: what each unit's sub-
+        controller IMU measures (paper 2: an IMU on each unit), with
+        its noise, bias and latency. The FC's estimator reads this,
+        never OCTO_UNIT_STATE's truth.
+
+        time_usec                 : Simulation time, equal to the HIL_SENSOR it goes with. [us] (type:uint64_t)
+        tilt                      : Measured unit tilt alpha_i about its arm, relative to the body. [rad] (type:float)
+        unit_rate                 : Measured unit inertial rate about its arm (unit gyro). [rad/s] (type:float)
+
+        """
+        return MAVLink_octo_unit_sensor_message(time_usec, tilt, unit_rate)
+
+    def octo_unit_sensor_send(
+        self,
+        time_usec: int,
+        tilt: Sequence[float],
+        unit_rate: Sequence[float],
+        force_mavlink1: bool = False,
+    ) -> None:
+        """
+        Simulator to FC, with every HIL_SENSOR id 0: what each unit's sub-
+        controller IMU measures (paper 2: an IMU on each unit), with
+        its noise, bias and latency. The FC's estimator reads this,
+        never OCTO_UNIT_STATE's truth.
+
+        time_usec                 : Simulation time, equal to the HIL_SENSOR it goes with. [us] (type:uint64_t)
+        tilt                      : Measured unit tilt alpha_i about its arm, relative to the body. [rad] (type:float)
+        unit_rate                 : Measured unit inertial rate about its arm (unit gyro). [rad/s] (type:float)
+
+        """
+        self.send(
+            self.octo_unit_sensor_encode(time_usec, tilt, unit_rate), force_mavlink1=force_mavlink1
+        )
+
+    def octo_ground_truth_encode(
+        self,
+        time_usec: int,
+        q: Sequence[float],
+        pos_ned: Sequence[float],
+        vel_ned: Sequence[float],
+        rates: Sequence[float],
+        tilt: Sequence[float],
+        wind_ned: Sequence[float],
+    ) -> MAVLink_octo_ground_truth_message:
+        """
+        FC to ground station, once per control step: the simulator's true
+        state, forwarded for scoring and logs only (the FC never
+        controls on it outside EKF_TYPE truth).
+
+        time_usec                 : Simulation time of the state. [us] (type:uint64_t)
+        q                         : True attitude quaternion w, x, y, z (body FRD to NED). (type:float)
+        pos_ned                   : True position, local NED of the home point. [m] (type:float)
+        vel_ned                   : True velocity, NED. [m/s] (type:float)
+        rates                     : True body rates, FRD. [rad/s] (type:float)
+        tilt                      : True unit tilts alpha_i. [rad] (type:float)
+        wind_ned                  : Wind velocity at the vehicle, NED (mean plus turbulence and gusts). [m/s] (type:float)
+
+        """
+        return MAVLink_octo_ground_truth_message(
+            time_usec, q, pos_ned, vel_ned, rates, tilt, wind_ned
+        )
+
+    def octo_ground_truth_send(
+        self,
+        time_usec: int,
+        q: Sequence[float],
+        pos_ned: Sequence[float],
+        vel_ned: Sequence[float],
+        rates: Sequence[float],
+        tilt: Sequence[float],
+        wind_ned: Sequence[float],
+        force_mavlink1: bool = False,
+    ) -> None:
+        """
+        FC to ground station, once per control step: the simulator's true
+        state, forwarded for scoring and logs only (the FC never
+        controls on it outside EKF_TYPE truth).
+
+        time_usec                 : Simulation time of the state. [us] (type:uint64_t)
+        q                         : True attitude quaternion w, x, y, z (body FRD to NED). (type:float)
+        pos_ned                   : True position, local NED of the home point. [m] (type:float)
+        vel_ned                   : True velocity, NED. [m/s] (type:float)
+        rates                     : True body rates, FRD. [rad/s] (type:float)
+        tilt                      : True unit tilts alpha_i. [rad] (type:float)
+        wind_ned                  : Wind velocity at the vehicle, NED (mean plus turbulence and gusts). [m/s] (type:float)
+
+        """
+        self.send(
+            self.octo_ground_truth_encode(time_usec, q, pos_ned, vel_ned, rates, tilt, wind_ned),
             force_mavlink1=force_mavlink1,
         )
 

@@ -67,5 +67,21 @@
       <field type="uint8_t" name="allocator" enum="OCTO_ALLOCATOR">Allocator in use.</field>
       <field type="uint8_t" name="profile_phase" enum="OCTO_PROFILE_PHASE">Trapezoid profile phase.</field>
     </message>
+    <message id="52502" name="OCTO_UNIT_SENSOR">
+      <description>Simulator to FC, with every HIL_SENSOR id 0: what each unit's sub-controller IMU measures (paper 2: an IMU on each unit), with its noise, bias and latency. The FC's estimator reads this, never OCTO_UNIT_STATE's truth.</description>
+      <field type="uint64_t" name="time_usec" units="us">Simulation time, equal to the HIL_SENSOR it goes with.</field>
+      <field type="float[4]" name="tilt" units="rad">Measured unit tilt alpha_i about its arm, relative to the body.</field>
+      <field type="float[4]" name="unit_rate" units="rad/s">Measured unit inertial rate about its arm (unit gyro).</field>
+    </message>
+    <message id="52503" name="OCTO_GROUND_TRUTH">
+      <description>FC to ground station, once per control step: the simulator's true state, forwarded for scoring and logs only (the FC never controls on it outside EKF_TYPE truth).</description>
+      <field type="uint64_t" name="time_usec" units="us">Simulation time of the state.</field>
+      <field type="float[4]" name="q">True attitude quaternion w, x, y, z (body FRD to NED).</field>
+      <field type="float[3]" name="pos_ned" units="m">True position, local NED of the home point.</field>
+      <field type="float[3]" name="vel_ned" units="m/s">True velocity, NED.</field>
+      <field type="float[3]" name="rates" units="rad/s">True body rates, FRD.</field>
+      <field type="float[4]" name="tilt" units="rad">True unit tilts alpha_i.</field>
+      <field type="float[3]" name="wind_ned" units="m/s">Wind velocity at the vehicle, NED (mean plus turbulence and gusts).</field>
+    </message>
   </messages>
 </mavlink>
