@@ -13,7 +13,8 @@ __all__ = ["plot_log"]
 
 
 def plot_log(series: FlightSeries, out_dir: Path, motor_limit_kgf: float | None) -> Path:
-    """Position, attitude, unit tilts and unit thrusts over time; the thrust limit marked."""
+    """Position, attitude, unit tilts (true when logged, else estimated) and unit thrusts over
+    time; the thrust limit marked."""
     try:
         import matplotlib
 
@@ -25,19 +26,20 @@ def plot_log(series: FlightSeries, out_dir: Path, motor_limit_kgf: float | None)
         ) from None
     out_dir.mkdir(parents=True, exist_ok=True)
     t = series.time_s
+    flown = series.truth if series.truth is not None else series.estimate
     fig, axes = plt.subplots(4, 1, figsize=(9, 11), sharex=True)
     for k, name in enumerate("xyz"):
-        axes[0].plot(t, series.pos_ned_m[:, k], label=name)
+        axes[0].plot(t, flown.pos_ned_m[:, k], label=name)
         axes[0].plot(t, series.pos_sp_ned_m[:, k], "--", color=axes[0].lines[-1].get_color())
     axes[0].set_ylabel("position NED (m)")
     for k, name in enumerate(("roll", "pitch", "yaw")):
-        axes[1].plot(t, np.degrees(series.att_rpy_rad[:, k]), label=name)
+        axes[1].plot(t, np.degrees(flown.att_rpy_rad[:, k]), label=name)
         axes[1].plot(
             t, np.degrees(series.att_sp_rpy_rad[:, k]), "--", color=axes[1].lines[-1].get_color()
         )
     axes[1].set_ylabel("attitude (deg)")
     for unit in range(4):
-        axes[2].plot(t, np.degrees(series.tilt_rad[:, unit]), label=f"unit {unit + 1}")
+        axes[2].plot(t, np.degrees(flown.tilt_rad[:, unit]), label=f"unit {unit + 1}")
     axes[2].set_ylabel("tilt (deg)")
     unit_thrust = (series.motor_thrust_n[:, 0::2] + series.motor_thrust_n[:, 1::2]) / KGF_N
     for unit in range(4):

@@ -18,6 +18,7 @@ def _vector(values: Sequence[float] | None, digits: int) -> str:
 
 
 _ROWS: list[tuple[str, Callable[[LogScores], str]]] = [
+    ("scored on", lambda s: s.scored_on),
     ("window (s)", lambda s: f"{s.window_s:.1f}"),
     ("diverged", lambda s: "yes" if s.diverged else "no"),
     ("pos RMSE x y z (m)", lambda s: _vector(s.pos_rmse_m, 4)),
@@ -34,6 +35,9 @@ _ROWS: list[tuple[str, Callable[[LogScores], str]]] = [
     ("alloc time mean/p99 (us)", lambda s: f"{s.alloc_us['mean']:.1f} / {s.alloc_us['p99']:.1f}"),
     ("fallback steps (share)", lambda s: f"{s.fallback_steps} ({100 * s.fallback_share:.1f} %)"),
     ("dropped messages", lambda s: "-" if s.dropped_messages is None else str(s.dropped_messages)),
+    ("estimate att RMSE r p y (deg)", lambda s: _vector(s.est_att_rmse_deg, 3)),
+    ("estimate pos RMSE x y z (m)", lambda s: _vector(s.est_pos_rmse_m, 4)),
+    ("estimate tilt RMSE 1-4 (deg)", lambda s: _vector(s.est_tilt_rmse_deg, 3)),
 ]
 
 

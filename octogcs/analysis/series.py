@@ -16,10 +16,11 @@ from ..recorder.reader import LogFileError, iter_log
 from ..recorder.writer import EVENT_TOPIC, LINK_TOPIC
 from ..vehicle._rotation import quat_to_euler
 
-__all__ = ["FlightSeries", "LogError", "load_series"]
+__all__ = ["FlightSeries", "LogError", "Track", "load_series"]
 
 Array = NDArray[np.float64]
 _STEP = "/mavlink/OCTO_CONTROL_STEP"
+_TRUTH = "/mavlink/OCTO_GROUND_TRUTH"
 _FALLBACK = mavlink.OCTO_ALLOCATION_FALLBACK
 _ALLOCATOR_NAMES = {
     value: entry.name.removeprefix("OCTO_ALLOCATOR_").lower()
@@ -32,21 +33,29 @@ class LogError(OctoGcsError, ValueError):
     """A log the analyser cannot use, with a reason a user can act on."""
 
 
+@dataclass(frozen=True)
+class Track:
+    """Attitude, position and unit tilts over the control steps, as estimated or as true."""
+
+    att_rpy_rad: Array  # n×3
+    att_error_angle_deg: Array  # angle of the rotation from setpoint to attitude
+    pos_ned_m: Array  # n×3
+    tilt_rad: Array  # n×4
+
+
 @dataclass
 class FlightSeries:
     """Per-control-step arrays (sim time) plus what the log says about the flight."""
 
     file: str
     time_s: Array  # control step times
-    att_rpy_rad: Array  # n×3
+    estimate: Track  # the FC's view (OCTO_CONTROL_STEP)
+    truth: Track | None  # the simulator's (OCTO_GROUND_TRUTH at the same steps), if logged
     att_sp_rpy_rad: Array  # n×3
-    att_error_angle_deg: Array  # angle of the rotation from setpoint to attitude
-    pos_ned_m: Array  # n×3
     pos_sp_ned_m: Array  # n×3
     motor_thrust_n: Array  # n×8
     motor_saturated: NDArray[np.bool_]  # n×8
     fallback: NDArray[np.bool_]  # the step's allocator fell back (MN's guard, or a unit out)
-    tilt_rad: Array  # n×4
     alloc_time_us: Array
     profile_phase: NDArray[np.int64]
     allocator: str
@@ -56,18 +65,22 @@ class FlightSeries:
 
 
 def load_series(path: Path | str, strict: bool = False) -> FlightSeries:
-    """Collect a log's OCTO_CONTROL_STEP stream, profile events and link statistics.
+    """Collect a log's OCTO_CONTROL_STEP stream, its ground truth, profile events and link
+    statistics.
 
     An unfinished log is read up to its damage, or refused there when `strict`; a log whose
     records are not what octogcs writes is refused (LogError, one line saying why).
     """
     steps: list[dict[str, Any]] = []
+    truths: dict[int, dict[str, Any]] = {}
     events: list[dict[str, Any]] = []
     dropped: int | None = None
     try:
-        for record in iter_log(path, {_STEP, EVENT_TOPIC, LINK_TOPIC}, strict):
+        for record in iter_log(path, {_STEP, _TRUTH, EVENT_TOPIC, LINK_TOPIC}, strict):
             if record.topic == _STEP:
                 steps.append(record.data)
+            elif record.topic == _TRUTH:
+                truths[int(record.data["time_usec"])] = record.data
             elif record.topic == EVENT_TOPIC:
                 events.append(record.data)
             else:
@@ -79,17 +92,27 @@ def load_series(path: Path | str, strict: bool = False) -> FlightSeries:
     if not steps:
         raise LogError(f"{path}: no OCTO_CONTROL_STEP messages: not an octogcs flight log")
     try:
-        return _series(str(path), steps, events, dropped)
+        return _series(str(path), steps, truths, events, dropped)
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise LogError(
-            f"{path}: OCTO_CONTROL_STEP messages are not as octogcs writes them "
-            f"({type(exc).__name__}: {exc}): a foreign log?"
+            f"{path}: OCTO_CONTROL_STEP or OCTO_GROUND_TRUTH messages are not as octogcs "
+            f"writes them ({type(exc).__name__}: {exc}): a foreign log?"
         ) from exc
 
 
 def _series(
-    path: str, steps: list[dict[str, Any]], events: list[dict[str, Any]], dropped: int | None
+    path: str,
+    steps: list[dict[str, Any]],
+    truths: dict[int, dict[str, Any]],
+    events: list[dict[str, Any]],
+    dropped: int | None,
 ) -> FlightSeries:
+    """The steps in time order; with ground truth in the log, only the steps it covers (the FC
+    sends both at every step, so the rest are the few a lossy link lost)."""
+    if truths:
+        steps = [s for s in steps if s["time_usec"] in truths]
+        if not steps:
+            raise ValueError("no OCTO_GROUND_TRUTH at the times of the steps")
     steps.sort(key=lambda s: s["time_usec"])
     time_s = np.array([s["time_usec"] for s in steps], dtype=float) / 1e6
 
@@ -102,21 +125,35 @@ def _series(
     return FlightSeries(
         file=path,
         time_s=time_s,
-        att_rpy_rad=np.array([quat_to_euler(s["q"]) for s in steps]),
+        estimate=_track(steps, steps),
+        truth=_track([truths[s["time_usec"]] for s in steps], steps) if truths else None,
         att_sp_rpy_rad=np.array([quat_to_euler(s["q_sp"]) for s in steps]),
-        att_error_angle_deg=np.array([_angle_between_deg(s["q"], s["q_sp"]) for s in steps]),
-        pos_ned_m=rows("pos_ned"),
         pos_sp_ned_m=rows("pos_sp_ned"),
         motor_thrust_n=rows("motor_thrust"),
         motor_saturated=saturated,
         fallback=np.array([bool(s["flags"] & _FALLBACK) for s in steps]),
-        tilt_rad=rows("tilt"),
         alloc_time_us=rows("alloc_time"),
         profile_phase=np.array([s["profile_phase"] for s in steps], dtype=np.int64),
         allocator=allocator,
         scenario=_scenario_name(events),
         dropped_messages=dropped,
         events=events,
+    )
+
+
+def _track(states: list[dict[str, Any]], steps: list[dict[str, Any]]) -> Track:
+    """A track from messages with q, pos_ned and tilt (steps or truths), errors to the steps'
+    setpoints."""
+    return Track(
+        att_rpy_rad=np.array([quat_to_euler(s["q"]) for s in states]),
+        att_error_angle_deg=np.array(
+            [
+                _angle_between_deg(s["q"], step["q_sp"])
+                for s, step in zip(states, steps, strict=True)
+            ]
+        ),
+        pos_ned_m=np.array([s["pos_ned"] for s in states], dtype=float),
+        tilt_rad=np.array([s["tilt"] for s in states], dtype=float),
     )
 
 

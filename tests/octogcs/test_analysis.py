@@ -32,8 +32,11 @@ def _quat(roll, pitch, yaw):
     ]
 
 
-def _record(path, steps=1500, seed=0, allocator=M.OCTO_ALLOCATOR_MMX):
-    """A 6 s flight: 1 s before, 1 s ramp, 3 s hold, 1 s ramp down; noise on every state."""
+def _record(path, steps=1500, seed=0, allocator=M.OCTO_ALLOCATOR_MMX, truth_offset=None):
+    """A 6 s flight: 1 s before, 1 s ramp, 3 s hold, 1 s ramp down; noise on every state.
+
+    With `truth_offset` (pitch rad, x m, tilt rad), OCTO_GROUND_TRUTH is logged at every step
+    that far from the estimate, every tenth step's truth missing (a lossy link)."""
     rng = np.random.default_rng(seed)
     recorder = Recorder(path, metadata={"command": "test"})
     recorder.on_event(
@@ -77,6 +80,18 @@ def _record(path, steps=1500, seed=0, allocator=M.OCTO_ALLOCATOR_MMX):
             phase,
         )
         recorder.on_message(msg, 1_700_000_000_000_000_000 + int(t * 1e9))
+        if truth_offset is not None and k % 10:
+            d_pitch, d_x, d_tilt = truth_offset
+            truth = M.MAVLink_octo_ground_truth_message(
+                int(t * 1e6),
+                _quat(roll, pitch + d_pitch, 0.0),
+                [msg.pos_ned[0] + d_x, 0.0, -2.0],
+                [0.0] * 3,
+                [0.0] * 3,
+                [v + d_tilt for v in msg.tilt],
+                [3.0, 0.0, 0.0],
+            )
+            recorder.on_message(truth, 1_700_000_000_000_000_000 + int(t * 1e9))
     recorder.stop()
 
 
@@ -114,6 +129,24 @@ def test_analyser_matches_an_independent_computation(tmp_path):
     assert 1.0 < scores.balance_hold < 1.2
 
 
+def test_a_log_with_ground_truth_is_scored_on_the_truth(tmp_path):
+    plain, with_truth = tmp_path / "plain.mcap", tmp_path / "truth.mcap"
+    _record(plain)
+    _record(with_truth, truth_offset=(math.radians(1.0), 0.05, math.radians(2.0)))
+    estimate, truth = score_log(load_series(plain)), score_log(load_series(with_truth))
+    assert estimate.scored_on == "estimate" and estimate.est_att_rmse_deg is None
+    assert truth.scored_on == "truth"
+    # A constant offset between truth and estimate is the estimator's error, exactly.
+    assert truth.est_att_rmse_deg[1] == pytest.approx(1.0, abs=1e-3)
+    assert truth.est_pos_rmse_m[0] == pytest.approx(0.05, abs=1e-5)
+    assert truth.est_tilt_rmse_deg == pytest.approx([2.0] * 4, abs=1e-3)
+    assert truth.est_att_rmse_deg[0] < 1e-3
+    # The flown error is the truth's: the estimate's error plus the offset.
+    assert truth.att_rmse_deg[1] > estimate.att_rmse_deg[1] + 0.5
+    assert truth.pos_rmse_m[0] > 0.04 and estimate.pos_rmse_m[0] < 0.02
+    assert "estimate att RMSE" in render([estimate, truth], "table")
+
+
 def test_formats_put_logs_side_by_side(tmp_path):
     a, b = tmp_path / "a.mcap", tmp_path / "b.mcap"
     _record(a, seed=1, allocator=M.OCTO_ALLOCATOR_FD)
@@ -138,6 +171,8 @@ def test_formats_put_logs_side_by_side(tmp_path):
         "fallback_steps",
         "fallback_share",
         "dropped_messages",
+        "scored_on",
+        "est_att_rmse_deg",
     }
     assert all(keys <= set(entry) for entry in data)
 
