@@ -27,7 +27,7 @@ fuzz: $(STAMP)
 	OCTO_FUZZ=long $(BIN)/pytest tests/fuzz
 
 sim: $(STAMP)
-	$(BIN)/octo sim
+	$(BIN)/octo sim --world outdoor
 
 # The MAVLink dialect module, from octogcs/dialect/octo.xml (commit the result).
 dialect: $(STAMP)

@@ -1,13 +1,17 @@
-"""Local NED ↔ WGS-84 about a home point (flat earth: the flights here span metres)."""
+"""Local NED ↔ WGS-84 about a home point (flat earth: the flights here span metres), and
+altitude ↔ pressure by the ISA troposphere (what a barometer's altitude means)."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-__all__ = ["DEFAULT_HOME", "GeoOrigin", "origin_from_fix"]
+__all__ = ["DEFAULT_HOME", "GeoOrigin", "isa_altitude_m", "isa_pressure_hpa", "origin_from_fix"]
 
 _EARTH_RADIUS_M = 6_371_000.0
+_SEA_LEVEL_HPA = 1013.25
+_ISA_K = 2.25577e-5  # 1/m: lapse rate / sea-level temperature
+_ISA_EXPONENT = 5.25588  # g·M / (R·lapse rate)
 
 
 @dataclass(frozen=True)
@@ -48,3 +52,13 @@ def origin_from_fix(
     guess = GeoOrigin(lat_deg, lon_deg, alt_m + down_m)
     lat, lon, _ = guess.to_global(north_m, east_m, 0.0)
     return GeoOrigin(2.0 * lat_deg - lat, 2.0 * lon_deg - lon, alt_m + down_m)
+
+
+def isa_pressure_hpa(alt_m: float) -> float:
+    """ISA troposphere static pressure at an altitude AMSL."""
+    return _SEA_LEVEL_HPA * (1.0 - _ISA_K * alt_m) ** _ISA_EXPONENT
+
+
+def isa_altitude_m(pressure_hpa: float) -> float:
+    """The altitude AMSL of an ISA pressure (inverse of isa_pressure_hpa)."""
+    return (1.0 - (pressure_hpa / _SEA_LEVEL_HPA) ** (1.0 / _ISA_EXPONENT)) / _ISA_K

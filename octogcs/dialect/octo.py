@@ -9647,8 +9647,10 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
     """
     Simulator to FC, with every HIL_SENSOR id 0: the four hinged units
     (what their IMUs measure), the eight rotor thrusts (ESC telemetry
-    stand-in), and the local position and velocity at float precision
-    (HIL_STATE_QUATERNION quantises them to 1e-7 deg and 1 cm/s).
+    stand-in), the local position and velocity at float precision
+    (HIL_STATE_QUATERNION quantises them to 1e-7 deg and 1 cm/s), and
+    the wind. With HIL_STATE_QUATERNION it is the truth: the FC flies
+    on it only with EKF_TYPE truth.
     """
 
     id = MAVLINK_MSG_ID_OCTO_UNIT_STATE
@@ -9661,6 +9663,7 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
         "motor_thrust",
         "pos_ned",
         "vel_ned",
+        "wind_ned",
     ]
     ordered_fieldnames = [
         "time_usec",
@@ -9670,8 +9673,9 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
         "motor_thrust",
         "pos_ned",
         "vel_ned",
+        "wind_ned",
     ]
-    fieldtypes = ["uint64_t", "float", "float", "float", "float", "float", "float"]
+    fieldtypes = ["uint64_t", "float", "float", "float", "float", "float", "float", "float"]
     fielddisplays_by_name: Dict[str, str] = {}
     fieldenums_by_name: Dict[str, str] = {}
     fieldunits_by_name: Dict[str, str] = {
@@ -9682,13 +9686,14 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
         "motor_thrust": "N",
         "pos_ned": "m",
         "vel_ned": "m/s",
+        "wind_ned": "m/s",
     }
-    native_format = bytearray(b"<Qffffff")
-    orders = [0, 1, 2, 3, 4, 5, 6]
-    lengths = [1, 4, 4, 4, 8, 3, 3]
-    array_lengths = [0, 4, 4, 4, 8, 3, 3]
-    crc_extra = 164
-    unpacker = struct.Struct("<Q4f4f4f8f3f3f")
+    native_format = bytearray(b"<Qfffffff")
+    orders = [0, 1, 2, 3, 4, 5, 6, 7]
+    lengths = [1, 4, 4, 4, 8, 3, 3, 3]
+    array_lengths = [0, 4, 4, 4, 8, 3, 3, 3]
+    crc_extra = 144
+    unpacker = struct.Struct("<Q4f4f4f8f3f3f3f")
     instance_field = None
     instance_offset = -1
 
@@ -9701,6 +9706,7 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
         motor_thrust: Sequence[float],
         pos_ned: Sequence[float],
         vel_ned: Sequence[float],
+        wind_ned: Sequence[float],
     ):
         MAVLink_message.__init__(
             self, MAVLink_octo_unit_state_message.id, MAVLink_octo_unit_state_message.msgname
@@ -9715,6 +9721,7 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
         self.motor_thrust = motor_thrust
         self.pos_ned = pos_ned
         self.vel_ned = vel_ned
+        self.wind_ned = wind_ned
 
     def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
         return self._pack(
@@ -9748,6 +9755,9 @@ class MAVLink_octo_unit_state_message(MAVLink_message):
                 self.vel_ned[0],
                 self.vel_ned[1],
                 self.vel_ned[2],
+                self.wind_ned[0],
+                self.wind_ned[1],
+                self.wind_ned[2],
             ),
             force_mavlink1=force_mavlink1,
         )
@@ -35112,13 +35122,15 @@ class MAVLink(object):
         motor_thrust: Sequence[float],
         pos_ned: Sequence[float],
         vel_ned: Sequence[float],
+        wind_ned: Sequence[float],
     ) -> MAVLink_octo_unit_state_message:
         """
         Simulator to FC, with every HIL_SENSOR id 0: the four hinged units
         (what their IMUs measure), the eight rotor thrusts (ESC
-        telemetry stand-in), and the local position and velocity at
-        float precision (HIL_STATE_QUATERNION quantises them to 1e-7
-        deg and 1 cm/s).
+        telemetry stand-in), the local position and velocity at float
+        precision (HIL_STATE_QUATERNION quantises them to 1e-7 deg and
+        1 cm/s), and the wind. With HIL_STATE_QUATERNION it is the
+        truth: the FC flies on it only with EKF_TYPE truth.
 
         time_usec                 : Simulation time, equal to the HIL_SENSOR it goes with. [us] (type:uint64_t)
         tilt                      : Unit tilt alpha_i about its arm, relative to the body. [rad] (type:float)
@@ -35127,10 +35139,11 @@ class MAVLink(object):
         motor_thrust              : Rotor thrusts, unit-major. [N] (type:float)
         pos_ned                   : Position in the local NED frame of the home point. [m] (type:float)
         vel_ned                   : Velocity in NED. [m/s] (type:float)
+        wind_ned                  : Wind velocity at the vehicle, NED (truth, for scoring; the FC never flies on it). [m/s] (type:float)
 
         """
         return MAVLink_octo_unit_state_message(
-            time_usec, tilt, tilt_rate, unit_rate, motor_thrust, pos_ned, vel_ned
+            time_usec, tilt, tilt_rate, unit_rate, motor_thrust, pos_ned, vel_ned, wind_ned
         )
 
     def octo_unit_state_send(
@@ -35142,14 +35155,16 @@ class MAVLink(object):
         motor_thrust: Sequence[float],
         pos_ned: Sequence[float],
         vel_ned: Sequence[float],
+        wind_ned: Sequence[float],
         force_mavlink1: bool = False,
     ) -> None:
         """
         Simulator to FC, with every HIL_SENSOR id 0: the four hinged units
         (what their IMUs measure), the eight rotor thrusts (ESC
-        telemetry stand-in), and the local position and velocity at
-        float precision (HIL_STATE_QUATERNION quantises them to 1e-7
-        deg and 1 cm/s).
+        telemetry stand-in), the local position and velocity at float
+        precision (HIL_STATE_QUATERNION quantises them to 1e-7 deg and
+        1 cm/s), and the wind. With HIL_STATE_QUATERNION it is the
+        truth: the FC flies on it only with EKF_TYPE truth.
 
         time_usec                 : Simulation time, equal to the HIL_SENSOR it goes with. [us] (type:uint64_t)
         tilt                      : Unit tilt alpha_i about its arm, relative to the body. [rad] (type:float)
@@ -35158,11 +35173,12 @@ class MAVLink(object):
         motor_thrust              : Rotor thrusts, unit-major. [N] (type:float)
         pos_ned                   : Position in the local NED frame of the home point. [m] (type:float)
         vel_ned                   : Velocity in NED. [m/s] (type:float)
+        wind_ned                  : Wind velocity at the vehicle, NED (truth, for scoring; the FC never flies on it). [m/s] (type:float)
 
         """
         self.send(
             self.octo_unit_state_encode(
-                time_usec, tilt, tilt_rate, unit_rate, motor_thrust, pos_ned, vel_ned
+                time_usec, tilt, tilt_rate, unit_rate, motor_thrust, pos_ned, vel_ned, wind_ned
             ),
             force_mavlink1=force_mavlink1,
         )

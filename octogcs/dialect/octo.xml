@@ -39,7 +39,7 @@
   </enums>
   <messages>
     <message id="52500" name="OCTO_UNIT_STATE">
-      <description>Simulator to FC, with every HIL_SENSOR id 0: the four hinged units (what their IMUs measure), the eight rotor thrusts (ESC telemetry stand-in), and the local position and velocity at float precision (HIL_STATE_QUATERNION quantises them to 1e-7 deg and 1 cm/s).</description>
+      <description>Simulator to FC, with every HIL_SENSOR id 0: the four hinged units (what their IMUs measure), the eight rotor thrusts (ESC telemetry stand-in), the local position and velocity at float precision (HIL_STATE_QUATERNION quantises them to 1e-7 deg and 1 cm/s), and the wind. With HIL_STATE_QUATERNION it is the truth: the FC flies on it only with EKF_TYPE truth.</description>
       <field type="uint64_t" name="time_usec" units="us">Simulation time, equal to the HIL_SENSOR it goes with.</field>
       <field type="float[4]" name="tilt" units="rad">Unit tilt alpha_i about its arm, relative to the body.</field>
       <field type="float[4]" name="tilt_rate" units="rad/s">Unit tilt rate relative to the body.</field>
@@ -47,6 +47,7 @@
       <field type="float[8]" name="motor_thrust" units="N">Rotor thrusts, unit-major.</field>
       <field type="float[3]" name="pos_ned" units="m">Position in the local NED frame of the home point.</field>
       <field type="float[3]" name="vel_ned" units="m/s">Velocity in NED.</field>
+      <field type="float[3]" name="wind_ned" units="m/s">Wind velocity at the vehicle, NED (truth, for scoring; the FC never flies on it).</field>
     </message>
     <message id="52501" name="OCTO_CONTROL_STEP">
       <description>FC to ground station, once per control step: estimate, setpoint, wrench u_d, the allocation and the unit states, for live plots, logs and scoring.</description>

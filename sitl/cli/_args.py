@@ -18,6 +18,7 @@ from octogcs.link import load_signing_key
 from ..errors import SitlError
 from ..fc.params import default_allocator
 from ..link import Endpoint, check_exposure, parse_endpoint
+from ..physics.world import WORLD_NAMES, World, WorldFileError, load_world
 
 __all__ = [
     "CliError",
@@ -28,11 +29,13 @@ __all__ = [
     "add_seed",
     "add_speed",
     "add_vehicle",
+    "add_world",
     "address",
     "finite",
     "links",
     "ned",
     "non_negative",
+    "param_assignment",
     "positive",
     "positive_int",
     "signing_key",
@@ -128,6 +131,37 @@ def address(kind: str) -> Callable[[str], Endpoint]:
 def add_vehicle(parser: argparse.ArgumentParser) -> None:
     """`--vehicle FILE`: the vehicle TOML, the shipped one by default."""
     parser.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")
+
+
+def param_assignment(text: str) -> tuple[str, float]:
+    """A `--param NAME=VALUE` value: a parameter name and a finite number."""
+    name, sep, value = text.partition("=")
+    try:
+        number = finite(value)
+    except argparse.ArgumentTypeError:
+        number = None
+    if not sep or not name or number is None:
+        raise argparse.ArgumentTypeError(f"must be NAME=VALUE with a number, got {text!r}")
+    return name.strip().upper(), number
+
+
+def world(text: str) -> World:
+    """A `--world NAME|FILE` value, loaded as it is parsed (a bad file: one line)."""
+    try:
+        return load_world(text)
+    except WorldFileError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def add_world(parser: argparse.ArgumentParser, default: str = "ideal") -> None:
+    """`--world NAME|FILE`: sensors, wind and actuators the vehicle flies in."""
+    parser.add_argument(
+        "--world",
+        type=world,
+        default=default,
+        metavar="NAME|FILE",
+        help=f"world: one of {', '.join(WORLD_NAMES)}, or a world TOML (default {default})",
+    )
 
 
 def add_seed(parser: argparse.ArgumentParser, help: str = "seed (default 0)") -> None:

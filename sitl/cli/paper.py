@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..vehicle_file import load_vehicle
-from ._args import add_seed, add_vehicle
+from ._args import add_seed, add_vehicle, add_world
 
 __all__ = ["add_paper"]
 
@@ -31,12 +31,13 @@ def add_paper(sub: Any) -> None:
     )
     add_seed(parser)
     add_vehicle(parser)
+    add_world(parser)
     parser.set_defaults(handler=_cmd_paper)
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
     from ..runs.paper import run_paper
 
-    report = run_paper(load_vehicle(args.vehicle), Path(args.out), args.seed)
+    report = run_paper(load_vehicle(args.vehicle), Path(args.out), args.seed, world=args.world)
     print(f"octo paper: wrote {report}")
     return 0

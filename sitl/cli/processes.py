@@ -12,10 +12,11 @@ from typing import Any
 from firmware_model import ALLOCATORS
 
 from ..fc import FcConfig, FlightController
+from ..fc.estimation import EKF_TYPES
 from ..fc.params import ALLOCATOR_IDS, default_allocator
 from ..link import Endpoint, check_exposure
 from ..physics.process import PhysicsConfig, PhysicsServer
-from ..processes.launcher import SitlProcesses
+from ..processes.launcher import SitlProcesses, world_fc_args
 from ..vehicle_file import load_vehicle
 from ._args import (
     CliError,
@@ -25,9 +26,11 @@ from ._args import (
     add_seed,
     add_speed,
     add_vehicle,
+    add_world,
     links,
     ned,
     non_negative,
+    param_assignment,
     positive,
     positive_int,
     signing_key,
@@ -73,6 +76,7 @@ def _add_sim(sub: Any) -> None:
         help=f"physics TCP port (default {_DEFAULT_SIM_PORT}; 0 picks a free one)",
     )
     add_flight_options(parser, allocator=None)
+    add_world(parser)
     add_speed(parser)
     add_link_options(parser)
     parser.set_defaults(handler=_cmd_sim)
@@ -91,8 +95,9 @@ def _add_physics(sub: Any) -> None:
         metavar="tcpin:HOST:PORT",
         help=f"where to listen (default {_DEFAULT_SIM_LISTEN}; port 0 picks a free one)",
     )
-    add_seed(parser, help="rotor spread seed")
+    add_seed(parser, help="seed of the rotor spread, sensor noise and wind")
     add_vehicle(parser)
+    add_world(parser)
     add_speed(parser, default="max")
     parser.add_argument(
         "--airborne",
@@ -157,6 +162,20 @@ def _add_fc(sub: Any) -> None:
         choices=sorted(set(ALLOCATORS) & set(ALLOCATOR_IDS)),
         help=f"initial CA_METHOD (default: {default_allocator()}, the best one built)",
     )
+    parser.add_argument(
+        "--estimator",
+        choices=sorted(EKF_TYPES),
+        help="initial EKF_TYPE: ekf (the FC's own, on its sensors; the default) or truth "
+        "(the simulator's state, for the ideal world and debugging)",
+    )
+    parser.add_argument(
+        "--param",
+        type=param_assignment,
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="an initial parameter value, as a startup script's `param set` (repeatable)",
+    )
     add_vehicle(parser)
     parser.add_argument(
         "--duration", type=positive, metavar="S", help="exit after S seconds of wall time"
@@ -171,7 +190,9 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     key = signing_key(args)  # likewise
     vehicle_args = ["--vehicle", args.vehicle] if args.vehicle else []
     physics_args = [*vehicle_args, "--seed", str(args.seed), "--speed", args.speed]
-    fc_args = [*vehicle_args] + (["--allocator", args.allocator] if args.allocator else [])
+    physics_args += ["--world", args.world.source]
+    fc_args = [*vehicle_args, *world_fc_args(args.world)]
+    fc_args += ["--allocator", args.allocator] if args.allocator else []
     for endpoint in outputs:
         fc_args += ["--udp-out", f"{endpoint.host}:{endpoint.port}"]
     for endpoint in inputs:
@@ -246,6 +267,7 @@ def _cmd_physics(args: argparse.Namespace) -> int:
         sensor_hz=args.sensor_hz,
         reply_timeout_s=args.reply_timeout,
         runs=args.runs,
+        world=args.world,
     )
     PhysicsServer(config, sys.stderr).serve()
     return 0
@@ -259,6 +281,8 @@ def _cmd_fc(args: argparse.Namespace) -> int:
         outputs=outputs,
         inputs=inputs,
         allocator=args.allocator,
+        estimator=args.estimator,
+        params=tuple(args.param),
         signing_key=signing_key(args),
     )
     FlightController(config, sys.stderr).run(args.duration)

@@ -15,7 +15,15 @@ from ..runs.live import LiveView
 from ..runs.lockstep import run_mavlink
 from ..runs.scenarios import SCENARIOS, Scenario, get_scenario
 from ..vehicle_file import load_vehicle
-from ._args import CliError, add_flight_options, add_speed, finite, positive, speed_factor
+from ._args import (
+    CliError,
+    add_flight_options,
+    add_speed,
+    add_world,
+    finite,
+    positive,
+    speed_factor,
+)
 
 __all__ = ["add_scenario"]
 
@@ -34,6 +42,7 @@ def add_scenario(sub: Any) -> None:
         "name", choices=sorted(SCENARIOS), metavar="NAME", help=f"one of: {', '.join(SCENARIOS)}"
     )
     add_flight_options(parser)
+    add_world(parser)
     parser.add_argument(
         "--amplitude",
         type=finite,
@@ -86,9 +95,11 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
         raise CliError("--log records what the ground station sees: it needs --mavlink")
     if args.mavlink:
         log_file = None if args.log is None else Path(args.log)
-        result = run_mavlink(scenario, vehicle, args.allocator, args.seed, log_file=log_file)
+        result = run_mavlink(
+            scenario, vehicle, args.allocator, args.seed, log_file=log_file, world=args.world
+        )
     else:
-        result = inprocess.run(scenario, vehicle, args.allocator, args.seed)
+        result = inprocess.run(scenario, vehicle, args.allocator, args.seed, world=args.world)
     if args.json:
         print(json.dumps(result))
     else:
@@ -99,12 +110,12 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
 def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
     vehicle = load_vehicle(args.vehicle)
     print(
-        f"octo scenario: in-process {scenario.name} with {args.allocator} "
-        f"({scenario.description}); speed {args.speed}.",
+        f"octo scenario: in-process {scenario.name} with {args.allocator} in the "
+        f"{args.world.name} world ({scenario.description}); speed {args.speed}.",
         flush=True,
     )
     observer = LiveView(sys.stdout, speed_factor(args.speed))
-    result = inprocess.run(scenario, vehicle, args.allocator, args.seed, observer)
+    result = inprocess.run(scenario, vehicle, args.allocator, args.seed, observer, args.world)
     print(_summary(result))
     return 0
 
@@ -123,7 +134,8 @@ def _summary(result: dict[str, Any]) -> str:
         return f"  {label:<24}{shown}  {unit}"
 
     lines = [
-        f"{result['scenario']} / {result['allocator']} / seed {result['seed']}: {status}; "
+        f"{result['scenario']} / {result['allocator']} / seed {result['seed']} / world "
+        f"{result['world']}: {status}; "
         f"{result['sim_time_s']} s simulated in {result['wall_time_s']} s",
         row("position RMSE x y z", result["pos_rmse_m"], "m"),
         row("attitude RMSE r p y", result["att_rmse_deg"], "deg"),
@@ -136,5 +148,8 @@ def _summary(result: dict[str, Any]) -> str:
         row("motor saturated 1-8", result["motor_saturated_s"], f"s at {limit} kgf"),
         f"  {'allocator time':<24}mean {result['alloc_us']['mean']} us, "
         f"p99 {result['alloc_us']['p99']} us",
+        row("estimate att RMSE r p y", result["est_att_rmse_deg"], "deg (against the truth)"),
+        row("estimate pos RMSE x y z", result["est_pos_rmse_m"], "m"),
+        row("estimate tilt RMSE 1-4", result["est_tilt_rmse_deg"], "deg"),
     ]
     return "\n".join(lines)

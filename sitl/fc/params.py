@@ -231,6 +231,7 @@ class ParamStore:
         self.index = {spec.name: i for i, spec in enumerate(specs)}
         self.values = {spec.name: float(spec.default) for spec in specs}
         self.validate = validate
+        self.generation = 0  # counts accepted changes: a reader rebuilds what depends on them
 
     def __getitem__(self, name: str) -> float:
         return self.values[name]
@@ -247,12 +248,22 @@ class ParamStore:
             return f"unknown parameter {name}"
         if wire_type != spec.type:
             return f"{name} is {_type_name(spec.type)}, not {_type_name(wire_type)}"
-        value = decode_value(spec, wire_value)
+        return self.assign(name, decode_value(spec, wire_value))
+
+    def assign(self, name: str, value: float) -> str | None:
+        """Set a value (a startup `--param`, or a decoded PARAM_SET); None when accepted, else
+        why it was refused."""
+        spec = self.spec(name)
+        if spec is None:
+            return f"unknown parameter {name}"
+        if spec.type == INT32 and value != int(value):
+            return f"{name} is an integer, not {value:g}"
         if not math.isfinite(value) or not spec.min <= value <= spec.max:
             return f"{name}={value:g} outside [{spec.min:g}, {spec.max:g}] {spec.unit}".rstrip()
         reason = self.validate(spec, value)
         if reason is None:
             self.values[name] = value
+            self.generation += 1
         return reason
 
 

@@ -17,7 +17,8 @@ import numpy as np
 
 from firmware_model import ALLOCATORS, ROTOR_COUNT, Vehicle, VehicleEstimate
 
-from ..geo import origin_from_fix
+from ..errors import SitlError
+from ..geo import DEFAULT_HOME, origin_from_fix
 from ..link import (
     Codec,
     Endpoint,
@@ -30,12 +31,14 @@ from ..link import (
 )
 from ..processes.schedstat import SchedSample, sched_sample
 from .commander import Commander
+from .estimation import EKF_TYPES, FcEstimation
 from .gcs import GcsHandler
 from .params import ALLOCATOR_IDS, ALLOCATOR_NAMES, ParamSpec, ParamStore, param_table
 from .status import FcStatus
 from .telemetry import Telemetry
+from .truth import SimTruth
 
-__all__ = ["FcConfig", "FlightController"]
+__all__ = ["FcConfig", "FcConfigError", "FlightController"]
 
 M = mavlink
 _RECONNECT_S = 0.5
@@ -52,8 +55,15 @@ _SIM_MESSAGES = (
     M.MAVLINK_MSG_ID_HIL_SENSOR,
     M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION,
     M.MAVLINK_MSG_ID_OCTO_UNIT_STATE,
+    M.MAVLINK_MSG_ID_OCTO_UNIT_SENSOR,
     M.MAVLINK_MSG_ID_HIL_GPS,
 )
+
+
+class FcConfigError(SitlError):
+    """A startup value the FC refuses (an unknown parameter, or one out of range)."""
+
+    exit_code = 2
 
 
 @dataclass(frozen=True)
@@ -67,6 +77,8 @@ class FcConfig:
     system_id: int = 1
     component_id: int = M.MAV_COMP_ID_AUTOPILOT1
     allocator: str | None = None  # initial CA_METHOD (None: the default)
+    estimator: str | None = None  # initial EKF_TYPE name, "ekf" or "truth" (None: the default)
+    params: tuple[tuple[str, float], ...] = ()  # other initial parameter values
     signing_key: bytes | None = field(default=None, repr=False)  # never printed
 
 
@@ -107,7 +119,16 @@ class FlightController:
         self.params = ParamStore(param_table(config.vehicle), self._validate)
         if config.allocator is not None:
             self.params.values["CA_METHOD"] = float(ALLOCATOR_IDS[config.allocator])
+        initial = list(config.params)
+        if config.estimator is not None:
+            initial.append(("EKF_TYPE", float(EKF_TYPES[config.estimator])))
+        for name, value in initial:
+            reason = self.params.assign(name, value)
+            if reason is not None:
+                raise FcConfigError(f"--param {name}={value:g}: {reason}")
         self.commander = Commander(config.vehicle, self.params, self.reporter)
+        self.truth = SimTruth()
+        self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)
         self.status = FcStatus()
         self.telemetry = Telemetry(self.commander, self.status)
         self.gcs = GcsHandler(
@@ -123,9 +144,8 @@ class FlightController:
         self._replied_wall: float | None = None
         self._spin_s = 0.0
         self._silent = False
-        self._hsq: Any = None
-        self._units: Any = None
         self._actuator = b""
+        self._gps: Any = None  # the last HIL_GPS
         self.frames = 0
         self._run_frames = 0  # armed frames of this run
         self._sched_from: SchedSample | None = None
@@ -245,7 +265,9 @@ class FlightController:
             return
         codec = Codec(self.config.system_id, self.config.component_id, fast=_SIM_MESSAGES)
         self.sim = TcpStream(sock, codec)
-        self._hsq = self._units = None  # nothing of the previous run is this run's state
+        self.truth.reset()  # nothing of the previous run is this run's state
+        self.estimation.reset()
+        self._gps = None
         self._actuator = b""
         self._last_frame_wall = time.monotonic()
         self._last_frame_us = -1
@@ -288,32 +310,47 @@ class FlightController:
         for msg in msgs:
             msg_id = msg.get_msgId()
             if msg_id == M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION:
-                self._hsq = msg
+                self.truth.on_state(msg)
             elif msg_id == M.MAVLINK_MSG_ID_OCTO_UNIT_STATE:
-                self._units = msg
-                self.status.motor_thrust_n = np.array(msg.motor_thrust)
+                self.truth.on_units(msg)
+                self.status.motor_thrust_n = np.array(msg.motor_thrust)  # ESC telemetry
+            elif msg_id == M.MAVLINK_MSG_ID_OCTO_UNIT_SENSOR:
+                self.estimation.decoder.on_units(msg)
             elif msg_id == M.MAVLINK_MSG_ID_HIL_GPS:
-                self._on_gps(msg)
+                self.estimation.decoder.on_gps(msg)
+                self._gps = msg
             elif msg_id == M.MAVLINK_MSG_ID_HIL_SENSOR and msg.id == 0:
-                self._on_frame(msg.time_usec, wall)
+                self._on_frame(msg, wall)
             elif msg_id == M.MAVLINK_MSG_ID_UNKNOWN:
                 sim = self.sim
                 if sim is not None:
                     sim.codec.dropped += 1  # an id outside the dialect: noise on this link
 
-    def _on_gps(self, msg: Any) -> None:
-        if self.status.home is not None or self._units is None or msg.fix_type < 3:
+    def _find_home(self, est: VehicleEstimate) -> None:
+        """Home is where the vehicle is when its position is first known: at the first 3D fix
+        with truth, once the estimator is ready to fly with the EKF (its origin is the FC's)."""
+        gps = self._gps
+        if self.status.home is not None:
             return
-        north, east, down = (float(v) for v in self._units.pos_ned)
-        self.status.home = origin_from_fix(
-            msg.lat / 1e7, msg.lon / 1e7, msg.alt / 1000.0, north, east, down
-        )
+        north, east, down = (float(v) for v in est.pos_ned_m)
+        if self.estimation.active:
+            if not self.estimation.ready:
+                return
+            self.status.home = self.estimation.origin
+        else:
+            if gps is None or gps.fix_type < 3:
+                return
+            self.status.home = origin_from_fix(
+                gps.lat / 1e7, gps.lon / 1e7, gps.alt / 1000.0, north, east, down
+            )
         self.status.home_local_m = (north, east, down)
         self.commander.home_found()
         self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
 
-    def _on_frame(self, time_us: int, wall: float) -> None:
+    def _on_frame(self, sensor: Any, wall: float) -> None:
+        """One HIL_SENSOR closes a frame: estimate, control, reply, then telemetry."""
         assert self.sim is not None
+        time_us = sensor.time_usec
         self._last_frame_wall = wall
         # Lockstep at full speed: the next frame follows the reply within physics' step time.
         replied = self._replied_wall
@@ -330,19 +367,15 @@ class FlightController:
         if time_us < self._last_frame_us:
             self.commander.simulator_connected()
         self._last_frame_us = time_us
-        hsq, units = self._hsq, self._units
-        if hsq is None or units is None or not hsq.time_usec == units.time_usec == time_us:
+        if self.estimation.active:
+            est = self.estimation.update(sensor)
+        else:
+            est = self.truth.estimate(time_us)
+        if est is None:
             throttle = self.commander.snapshot.throttle  # no state for this frame: hold, reply
         else:
-            est = VehicleEstimate(
-                pos_ned_m=np.array(units.pos_ned),
-                vel_ned_mps=np.array(units.vel_ned),
-                q_wb=np.array(hsq.attitude_quaternion),
-                rates_body_rps=np.array([hsq.rollspeed, hsq.pitchspeed, hsq.yawspeed]),
-                unit_tilt_rad=np.array(units.tilt),
-                unit_rate_rps=np.array(units.unit_rate),
-            )
             throttle = self.commander.on_estimate(time_us / 1e6, est)
+            self._find_home(est)
         controls = throttle.tolist() + [0.0] * (_CONTROL_SLOTS - ROTOR_COUNT)
         mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
         self._actuator = self.sim.codec.encode(
@@ -362,6 +395,9 @@ class FlightController:
             step = self.telemetry.control_step()
             if step is not None:
                 self.broadcast(step)
+                truth = self.truth.message(time_us)
+                if truth is not None:  # for scoring and logs, beside the step it goes with
+                    self.broadcast(truth)
 
     def _report_cpu(self) -> None:
         """Frames of the current run, with CPU and run-queue time per frame (for the bench)."""

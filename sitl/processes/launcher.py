@@ -21,8 +21,15 @@ from typing import IO
 from octogcs.host import child_env
 
 from ..errors import SitlError
+from ..physics.world import World
 
-__all__ = ["SitlProcessError", "SitlProcesses", "free_udp_port", "octo_command"]
+__all__ = [
+    "SitlProcessError",
+    "SitlProcesses",
+    "free_udp_port",
+    "octo_command",
+    "world_fc_args",
+]
 
 _LISTENING = re.compile(r"listening on tcpin:([\d.]+):(\d+)")
 _FC_UP = re.compile(r"^octo fc: system \d+, streaming")
@@ -41,6 +48,15 @@ class SitlProcessError(SitlError, RuntimeError):
 def octo_command(*args: str) -> list[str]:
     """argv that runs `octo ARGS` with this interpreter."""
     return [sys.executable, "-m", "sitl", *args]
+
+
+def world_fc_args(world: World) -> list[str]:
+    """The `octo fc` flags a world asks for: its estimator, and the parameters an operator of
+    this vehicle would set for its sensors (an RTK receiver's GPS noise, say)."""
+    args = ["--estimator", world.estimator]
+    for name, value in sorted(world.fc_params.items()):
+        args += ["--param", f"{name}={value:g}"]
+    return args
 
 
 def free_udp_port() -> int:

@@ -1,4 +1,4 @@
-"""Physics + FC + allocator in one process, stepped as fast as the CPU allows (no sockets)."""
+"""Physics + sensors + FC + allocator in one process, stepped as fast as the CPU allows."""
 
 from __future__ import annotations
 
@@ -10,19 +10,30 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import FlightCore, Setpoint, Vehicle, VehicleEstimate
+from firmware_model import Estimator, FlightCore, Setpoint, Vehicle, VehicleEstimate
 
+from ..fc.estimation import estimator_params, ready_to_fly
 from ..physics import OctoPhysics, PhysicsTruth
+from ..physics.sensors import SensorModel
+from ..physics.world import IDEAL_WORLD, World, load_world
 from .metrics import FlightMetrics
 from .scenarios import Scenario
-from .step import StepSample
+from .step import StepSample, TruthSample
 
-__all__ = ["INITIAL_ATT_SIGMA_RAD", "INITIAL_POS_SIGMA_M", "ideal_estimate", "run"]
+__all__ = [
+    "ALIGN_TIMEOUT_S",
+    "INITIAL_ATT_SIGMA_RAD",
+    "INITIAL_POS_SIGMA_M",
+    "ideal_estimate",
+    "run",
+]
 
 INITIAL_POS_SIGMA_M = 0.02
 """1-sigma of the seeded initial position offset from the hover point (an assumption)."""
 INITIAL_ATT_SIGMA_RAD = math.radians(0.5)
 """1-sigma of the seeded initial attitude offset, per axis (an assumption)."""
+ALIGN_TIMEOUT_S = 30.0
+"""Longest the vehicle waits on its stand for the estimator to be ready to fly."""
 
 
 def ideal_estimate(truth: PhysicsTruth) -> VehicleEstimate:
@@ -43,20 +54,32 @@ def run(
     allocator: str,
     seed: int = 0,
     observer: Callable[[StepSample], None] | None = None,
+    world: World | None = None,
 ) -> dict[str, Any]:
-    """Fly `scenario` and return the scores of `octo scenario --json`; `observer` sees each
-    step as the FC would send it."""
+    """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
+    scenario --json`; `observer` sees each step as the FC would send it.
+
+    With the world's estimator the FC flies on its sensors only: the vehicle waits on its
+    stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
+    FC waits for home before arming; the flight's clock starts then."""
+    world = world or load_world(IDEAL_WORLD)
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     core = FlightCore(vehicle, allocator)
     if core.allocator.notice is not None:
         print(f"octo: warning: {core.allocator.notice}", file=sys.stderr)
-    physics = OctoPhysics(vehicle, seed)
+    physics = OctoPhysics(vehicle, seed, world)
     hold_pos = np.array(scenario.hold_pos_ned_m)
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
     control_dt = core.dt_s
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
-    metrics = FlightMetrics(scenario, vehicle)
+    sensors = SensorModel(world, vehicle, seed, control_dt)
+    estimator = None
+    if world.estimator != "truth":
+        estimator = Estimator(estimator_params(world), vehicle)
+        _align(physics, sensors, estimator, substeps)
+    start_s = physics.time_s
+    metrics = FlightMetrics(scenario, vehicle, world.name)
     profile = scenario.profile
     steps = round(scenario.duration_s * vehicle.rates.control_hz)
     wall_start = time.perf_counter()
@@ -65,14 +88,28 @@ def run(
         truth = physics.truth()
         R_d = profile.attitude(time_s) if profile is not None else np.eye(3)
         setpoint = Setpoint(hold_pos, R_d)
-        estimate = ideal_estimate(truth)
+        if estimator is None:
+            estimate = ideal_estimate(truth)
+        else:
+            estimate = estimator.update(sensors.measure(truth))
         output = core.step(time_s, estimate, setpoint)
         phase = profile.phase(time_s) if profile is not None else None
         sample = StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase)
         if observer is not None:
             observer(sample)
-        if not metrics.add(sample.time_s, sample):
+        if not metrics.add(truth.time_s - start_s, sample, TruthSample.of_truth(truth)):
             break
         physics.advance(output.motors.throttle, substeps)
     wall_time_s = time.perf_counter() - wall_start
     return metrics.report(allocator, seed, wall_time_s)
+
+
+def _align(
+    physics: OctoPhysics, sensors: SensorModel, estimator: Estimator, substeps: int
+) -> None:
+    """Feed the estimator the held vehicle's sensors until it is ready to fly."""
+    while not ready_to_fly(estimator.status):
+        if physics.time_s > ALIGN_TIMEOUT_S:
+            raise RuntimeError(f"the estimator was not ready to fly after {ALIGN_TIMEOUT_S:g} s")
+        estimator.update(sensors.measure(physics.truth()))
+        physics.hold(substeps)

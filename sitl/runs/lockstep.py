@@ -1,7 +1,8 @@
 """`octo scenario NAME --mavlink`: the scenario flown by the real physics and FC processes.
 
 It starts both processes on loopback and scores every OCTO_CONTROL_STEP, decoded as a
-StepSample, with the same FlightMetrics as the in-process run, so both print the same JSON.
+StepSample, against the OCTO_GROUND_TRUTH the FC forwards with it, with the same
+FlightMetrics as the in-process run, so both print the same JSON.
 Without a log, its own client commands the flight: it streams an offboard position target,
 queues the profile (MAV_CMD_USER_1, starting `start_s` after arming) and arms. With
 `log_file`, the headless ground station `octogcs profile` commands it and records the MCAP
@@ -22,11 +23,12 @@ from octogcs.host import child_env
 
 from ..fc.params import REAL32
 from ..link import MavClient, expect, is_control_step, mavlink
-from ..processes.launcher import SitlProcesses, free_udp_port
+from ..physics.world import IDEAL_WORLD, World, load_world
+from ..processes.launcher import SitlProcesses, free_udp_port, world_fc_args
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
 from .metrics import FlightMetrics, lost_control
 from .scenarios import Scenario
-from .step import StepSample
+from .step import StepSample, TruthSample
 
 __all__ = ["airborne_args", "run_mavlink"]
 
@@ -45,16 +47,19 @@ def run_mavlink(
     seed: int = 0,
     log_dir: Path | None = None,
     log_file: Path | None = None,
+    world: World | None = None,
 ) -> dict[str, Any]:
-    """Fly `scenario` through `octo physics` + `octo fc`; returns the `octo scenario` JSON.
+    """Fly `scenario` in `world` through `octo physics` + `octo fc`; returns the `octo
+    scenario` JSON.
 
     With `log_file`, `octogcs profile` flies it and records it there (pitch45/roll35 presets
-    or the scenario's own profile)."""
+    or the scenario's own profile). No world: the ideal one."""
+    world = world or load_world(IDEAL_WORLD)
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     client = MavClient()
     physics_args, fc_args = airborne_args(
-        vehicle, allocator, seed, scenario.hold_pos_ned_m, client.port
+        vehicle, allocator, world, seed, scenario.hold_pos_ned_m, client.port
     )
     gcs_port = free_udp_port()
     if log_file is not None:
@@ -70,7 +75,7 @@ def run_mavlink(
                     _octogcs_profile(scenario, vehicle, allocator, log_file, gcs_port),
                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=child_env(),
                 )  # fmt: skip
-            result = _fly(client, scenario, vehicle, allocator, seed, arm=log_file is None)
+            result = _fly(client, scenario, vehicle, allocator, world, seed, arm=log_file is None)
             if gcs is not None:
                 _wait_gcs(gcs)
             return result
@@ -84,22 +89,24 @@ def run_mavlink(
 def airborne_args(
     vehicle: Vehicle,
     allocator: str,
+    world: World,
     seed: int,
     hold_pos_ned_m: tuple[float, float, float],
     client_port: int,
 ) -> tuple[list[str], list[str]]:
-    """`octo physics` and `octo fc` arguments for a run that starts in trimmed hover at
-    `hold_pos_ned_m` (the in-process runs' seeded offsets), at full lockstep speed, streaming
-    to a client on `client_port`."""
+    """`octo physics` and `octo fc` arguments for a run in `world` that starts in trimmed
+    hover at `hold_pos_ned_m` (the in-process runs' seeded offsets), at full lockstep speed,
+    streaming to a client on `client_port`; the FC estimates as the world says."""
     x, y, z = hold_pos_ned_m
     physics_args = [
-        "--vehicle", vehicle.source, "--seed", str(seed), "--speed", "max", "--runs", "1",
+        "--vehicle", vehicle.source, "--world", world.source, "--seed", str(seed),
+        "--speed", "max", "--runs", "1",
         "--airborne", "--start", f"{x},{y},{z}",
         "--pos-sigma", str(INITIAL_POS_SIGMA_M),
         "--att-sigma", str(math.degrees(INITIAL_ATT_SIGMA_RAD)),
     ]  # fmt: skip
     fc_args = [
-        "--vehicle", vehicle.source, "--allocator", allocator,
+        "--vehicle", vehicle.source, "--allocator", allocator, *world_fc_args(world),
         "--udp-out", f"127.0.0.1:{client_port}",
     ]  # fmt: skip
     return physics_args, fc_args
@@ -170,6 +177,7 @@ def _fly(
     scenario: Scenario,
     vehicle: Vehicle,
     allocator: str,
+    world: World,
     seed: int,
     arm: bool,
 ) -> dict[str, Any]:
@@ -206,9 +214,13 @@ def _fly(
         if _lost(latest) or _step_index(latest, first, dt) >= steps - 1:
             break
     flown, arrivals = stream.flight(dt, steps)
-    metrics = FlightMetrics(scenario, vehicle)
+    truths = stream.truths()
+    metrics = FlightMetrics(scenario, vehicle, world.name)
     for index, msg in enumerate(flown):
-        if not metrics.add(index * dt, StepSample.from_message(msg)):
+        truth = truths.get(msg.time_usec)
+        if truth is None:
+            raise RuntimeError(f"no OCTO_GROUND_TRUTH for the control step at {msg.time_usec} us")
+        if not metrics.add(index * dt, StepSample.from_message(msg), truth):
             break
     return metrics.report(allocator, seed, arrivals[-1] - arrivals[0])
 
@@ -238,6 +250,15 @@ class _Datagrams:
     def steps(self, index: int) -> list[Any]:
         """Datagram `index`'s OCTO_CONTROL_STEPs."""
         return [msg for msg in self.messages(index) if is_control_step(msg)]
+
+    def truths(self) -> dict[int, TruthSample]:
+        """Every OCTO_GROUND_TRUTH received, by its time_usec (the step it goes with)."""
+        return {
+            msg.time_usec: TruthSample.from_message(msg)
+            for index in range(len(self.received))
+            for msg in self.messages(index)
+            if msg.get_msgId() == M.MAVLINK_MSG_ID_OCTO_GROUND_TRUTH
+        }
 
     def first_step(self) -> Any | None:
         """The first OCTO_CONTROL_STEP received (None while there is none)."""

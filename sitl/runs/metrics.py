@@ -11,7 +11,7 @@ from firmware_model import KGF_N, ROTOR_COUNT, UNIT_COUNT, AllocationFlags, Prof
 from firmware_model.rotation import Vec, quat_to_rot, rot_to_euler
 
 from .scenarios import Scenario
-from .step import StepSample
+from .step import StepSample, TruthSample
 
 __all__ = ["DIVERGED_ATT_DEG", "DIVERGED_POS_M", "FlightMetrics", "lost_control"]
 
@@ -32,12 +32,14 @@ def _wrap_deg(angle_deg: Vec) -> Vec:
 
 
 class FlightMetrics:
-    """Accumulates errors, thrusts, tilts, saturation and allocator timing over a flight."""
+    """Accumulates the true errors, the estimate's errors, thrusts, tilts, saturation and
+    allocator timing over a flight."""
 
-    def __init__(self, scenario: Scenario, vehicle: Vehicle) -> None:
-        """`vehicle` as flown (the scenario's motor cap applied)."""
+    def __init__(self, scenario: Scenario, vehicle: Vehicle, world: str) -> None:
+        """`vehicle` as flown (the scenario's motor cap applied), in the world named `world`."""
         self.scenario = scenario
         self.vehicle = vehicle
+        self.world = world
         self.motor_limit_n = vehicle.motor_limit_n
         self.dt_s = 1.0 / vehicle.rates.control_hz
         self.score_from_s = scenario.score_from_s
@@ -45,6 +47,9 @@ class FlightMetrics:
         self.pos_sq = np.zeros(3)
         self.att_sq = np.zeros(3)
         self.att_max = np.zeros(3)
+        self.est_att_sq = np.zeros(3)
+        self.est_pos_sq = np.zeros(3)
+        self.est_tilt_sq = np.zeros(UNIT_COUNT)
         self.samples = 0
         self.max_unit_thrust_n = np.zeros(UNIT_COUNT)
         self.max_motor_thrust_n = np.zeros(ROTOR_COUNT)
@@ -59,20 +64,22 @@ class FlightMetrics:
         self.end_reason = "completed"
         self.last_time_s = 0.0
 
-    def add(self, time_s: float, sample: StepSample) -> bool:
+    def add(self, time_s: float, sample: StepSample, truth: TruthSample) -> bool:
         """Record one control step, `time_s` into the flight (a FC's clock starts at its boot,
-        not at the flight); returns False once the vehicle is lost and the run must end."""
+        not at the flight): the true state's errors to the FC's setpoint, and the FC's
+        estimate's errors to the truth; returns False once the vehicle is lost."""
         self.last_time_s = time_s
         self.alloc_us.append(sample.alloc_time_us)
         if sample.flags & AllocationFlags.FALLBACK:
             self.fallback_steps += 1
-        if not sample.finite:
+        if not (sample.finite and np.all(np.isfinite(truth.pos_ned_m))):
             self._diverge(time_s)
             self.end_reason = "non-finite state"
             return False
-        R, R_sp = quat_to_rot(sample.q_wb), sample.R_sp_wb
-        pos_err = sample.pos_ned_m - sample.pos_sp_ned_m
-        att_err_deg = _wrap_deg(np.degrees(rot_to_euler(R) - rot_to_euler(R_sp)))
+        R, R_sp = quat_to_rot(truth.q_wb), sample.R_sp_wb
+        euler = rot_to_euler(R)
+        pos_err = truth.pos_ned_m - sample.pos_sp_ned_m
+        att_err_deg = _wrap_deg(np.degrees(euler - rot_to_euler(R_sp)))
         cos_angle = (np.trace(R_sp.T @ R) - 1.0) / 2.0
         att_err_total_deg = math.degrees(math.acos(max(-1.0, min(1.0, cos_angle))))
         pos_err_norm = float(np.linalg.norm(pos_err))
@@ -83,10 +90,14 @@ class FlightMetrics:
             self.pos_sq += pos_err**2
             self.att_sq += att_err_deg**2
             self.att_max = np.maximum(self.att_max, np.abs(att_err_deg))
+            est_euler = rot_to_euler(quat_to_rot(sample.q_wb))
+            self.est_att_sq += _wrap_deg(np.degrees(est_euler - euler)) ** 2
+            self.est_pos_sq += (sample.pos_ned_m - truth.pos_ned_m) ** 2
+            self.est_tilt_sq += np.degrees(sample.tilt_rad - truth.tilt_rad) ** 2
             unit_thrust_n = sample.unit_thrust_n
             self.max_unit_thrust_n = np.maximum(self.max_unit_thrust_n, unit_thrust_n)
             self.max_motor_thrust_n = np.maximum(self.max_motor_thrust_n, sample.motor_thrust_n)
-            self.max_tilt_rad = np.maximum(self.max_tilt_rad, np.abs(sample.tilt_rad))
+            self.max_tilt_rad = np.maximum(self.max_tilt_rad, np.abs(truth.tilt_rad))
             self.motor_saturated_s += self.dt_s * sample.motor_saturated
             for motor in np.flatnonzero(sample.motor_saturated):
                 if self.motor_first_saturated_at_s[motor] is None:
@@ -106,6 +117,7 @@ class FlightMetrics:
         vehicle = self.vehicle
         return {
             "scenario": self.scenario.name,
+            "world": self.world,
             "allocator": allocator,
             "seed": seed,
             "sim_time_s": round(self.last_time_s + self.dt_s, 4),
@@ -134,6 +146,9 @@ class FlightMetrics:
             "pos_rmse_m": _list(np.sqrt(self.pos_sq / n), 5),
             "att_rmse_deg": _list(np.sqrt(self.att_sq / n), 4),
             "att_max_err_deg": _list(self.att_max, 4),
+            "est_att_rmse_deg": _list(np.sqrt(self.est_att_sq / n), 4),
+            "est_pos_rmse_m": _list(np.sqrt(self.est_pos_sq / n), 5),
+            "est_tilt_rmse_deg": _list(np.sqrt(self.est_tilt_sq / n), 4),
             "max_unit_thrust_kgf": _list(self.max_unit_thrust_n / KGF_N, 4),
             "hold_unit_thrust_kgf": None if hold is None else _list(hold / KGF_N, 4),
             "max_motor_thrust_kgf": _list(self.max_motor_thrust_n / KGF_N, 4),

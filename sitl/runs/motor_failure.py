@@ -32,6 +32,7 @@ from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
 from ..processes.launcher import SitlProcesses
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M, ideal_estimate
+from ..physics.world import IDEAL_WORLD, load_world
 from .lockstep import airborne_args
 from .metrics import DIVERGED_ATT_DEG, DIVERGED_POS_M
 from .step import StepSample
@@ -169,7 +170,10 @@ def fly_processes(
     lockstep frame), so the window starts at the first control step the FC flags UNIT_OUT.
     """
     client = MavClient()
-    physics_args, fc_args = airborne_args(vehicle, allocator, seed, HOLD_POS_NED_M, client.port)
+    ideal = load_world(IDEAL_WORLD)  # the motor-out study is of control, not of estimation
+    physics_args, fc_args = airborne_args(
+        vehicle, allocator, ideal, seed, HOLD_POS_NED_M, client.port
+    )
     try:
         with SitlProcesses(physics_args, fc_args, log_dir=log_dir):
             _prepare(client, vehicle)

@@ -20,6 +20,7 @@ from octogcs.analysis.plots import plot_log
 from octogcs.analysis.series import LogError
 
 from ..bench.alloc import PAPER_MS, bench_alloc, record
+from ..physics.world import IDEAL_WORLD, World, load_world
 from .lockstep import run_mavlink
 from .motor_failure import (
     FAIL_AT_S,
@@ -69,9 +70,15 @@ class PaperRun:
 
 
 def run_paper(
-    vehicle: Vehicle, out_dir: Path, seed: int = 0, say: Callable[[str], None] = print
+    vehicle: Vehicle,
+    out_dir: Path,
+    seed: int = 0,
+    world: World | None = None,
+    say: Callable[[str], None] = print,
 ) -> Path:
-    """Fly, record, analyse and write `out_dir/report.md`; returns its path."""
+    """Fly in `world` (None: the ideal one), record, analyse and write `out_dir/report.md`;
+    returns its path."""
+    world = world or load_world(IDEAL_WORLD)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "figures").mkdir(exist_ok=True)
     started = time.perf_counter()
@@ -81,7 +88,9 @@ def run_paper(
         for allocator in PAPER_ALLOCATORS:
             log = out_dir / f"{scenario_name}-{allocator}.mcap"
             say(f"octo paper: {scenario_name} with {allocator} → {log}")
-            run_mavlink(scenario, vehicle, allocator, seed, log_dir=out_dir, log_file=log)
+            run_mavlink(
+                scenario, vehicle, allocator, seed, log_dir=out_dir, log_file=log, world=world
+            )
             try:
                 series = load_series(log)
             except LogError as exc:
@@ -94,7 +103,7 @@ def run_paper(
     say("octo paper: one motor out, every allocator")
     motor_out = _motor_out_runs(vehicle, seed, out_dir)
     report = out_dir / "report.md"
-    text = _report(runs, timing, time.perf_counter() - started, seed)
+    text = _report(runs, timing, time.perf_counter() - started, seed, world)
     report.write_text(text + _motor_out_section(vehicle, motor_out))
     return report
 
@@ -268,12 +277,15 @@ def _claims(runs: list[PaperRun]) -> list[tuple[str, bool, str]]:
     return claims
 
 
-def _report(runs: list[PaperRun], timing: dict[str, Any], elapsed_s: float, seed: int) -> str:
+def _report(
+    runs: list[PaperRun], timing: dict[str, Any], elapsed_s: float, seed: int, world: World
+) -> str:
     lines = [
         "# The paper's results in this simulator",
         "",
-        f"Li et al., Drones 2025, §6, reproduced by `octo paper` (seed {seed}, "
-        f"{elapsed_s / 60:.1f} min). Every flight ran through `octo physics` + `octo fc` in "
+        f"Li et al., Drones 2025, §6, reproduced by `octo paper` (seed {seed}, world "
+        f"`{world.name}`, {elapsed_s / 60:.1f} min). Every flight ran through `octo physics` + "
+        "`octo fc` in "
         "lockstep, flown and recorded by `octogcs profile`, scored by `octogcs analyze` over "
         "the profile (ramp up, hold, ramp down). Figures: `figures/`.",
         "",
@@ -322,8 +334,13 @@ def _report(runs: list[PaperRun], timing: dict[str, Any], elapsed_s: float, seed
     lines += [
         "",
         "The paper's numbers are from a real flight (wind, sensor noise, a real estimator); "
-        "ours from the simulator with an ideal estimator, so only the comparison between the "
-        "two allocators is meaningful, not the absolute values.",
+        + (
+            "ours from the simulator with an ideal estimator, so only the comparison between "
+            "the two allocators is meaningful, not the absolute values."
+            if world.estimator == "truth"
+            else f"ours from the simulator's `{world.name}` world, scored on the true state, "
+            "with the FC flying on its own estimator."
+        ),
         "",
         "## Every flight",
         "",

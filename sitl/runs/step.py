@@ -22,7 +22,7 @@ from ..fc.params import ALLOCATOR_NAMES
 from ..link import mavlink
 from ..physics import PhysicsTruth
 
-__all__ = ["StepSample"]
+__all__ = ["StepSample", "TruthSample"]
 
 
 @dataclass(frozen=True)
@@ -115,4 +115,29 @@ class StepSample:
             ),
             allocator=ALLOCATOR_NAMES.get(msg.allocator, str(msg.allocator)),  # unknown: its id
             profile_phase=None if phase == mavlink.OCTO_PROFILE_NONE else ProfilePhase(phase),
+        )
+
+
+@dataclass(frozen=True)
+class TruthSample:
+    """The simulator's true state at one control step, scored beside the FC's StepSample."""
+
+    time_s: float
+    q_wb: Vec  # [w, x, y, z], body FRD → NED
+    pos_ned_m: Vec
+    tilt_rad: Vec
+
+    @classmethod
+    def of_truth(cls, truth: PhysicsTruth) -> TruthSample:
+        """From the in-process physics."""
+        return cls(truth.time_s, truth.q_wb, truth.pos_ned_m, truth.tilt_rad)
+
+    @classmethod
+    def from_message(cls, msg: Any) -> TruthSample:
+        """Decode one OCTO_GROUND_TRUTH."""
+        return cls(
+            time_s=msg.time_usec * 1e-6,
+            q_wb=np.array(msg.q),
+            pos_ned_m=np.array(msg.pos_ned),
+            tilt_rad=np.array(msg.tilt),
         )
