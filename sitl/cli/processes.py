@@ -12,8 +12,7 @@ from typing import Any
 from firmware_model import ALLOCATORS
 
 from ..fc import FcConfig, FlightController
-from ..fc.estimation import EKF_TYPES
-from ..fc.params import ALLOCATOR_IDS, default_allocator
+from ..fc.params import ALLOCATOR_IDS, EKF_TYPES, default_allocator
 from ..link import Endpoint, check_exposure
 from ..physics.process import PhysicsConfig, PhysicsServer
 from ..processes.launcher import SitlProcesses, world_fc_args

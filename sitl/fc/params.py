@@ -15,13 +15,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, KGF_N, ROTOR_COUNT, Vehicle
+from firmware_model import ALLOCATORS, KGF_N, ROTOR_COUNT, EstimatorParams, Vehicle
+from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
 
 from ..link import mavlink
 
 __all__ = [
     "ALLOCATOR_IDS",
     "ALLOCATOR_NAMES",
+    "EKF_TYPES",
+    "GPS_REQUIRED_S",
     "ParamSpec",
     "ParamStore",
     "decode_value",
@@ -49,6 +52,11 @@ _PREFERENCE = (
     mavlink.OCTO_ALLOCATOR_NS,
     mavlink.OCTO_ALLOCATOR_FD,
 )  # DESIGN.md: MN by default, else the best one built
+EKF_TYPES: dict[str, int] = {"ekf": 1, "truth": 10}
+"""EKF_TYPE values: the FC's own estimator, or the simulator's truth (10, as ArduPilot's
+AHRS_EKF_TYPE for SITL)."""
+GPS_REQUIRED_S = 10.0
+"""EKF2_REQ_GPS_H's default: unbroken GPS aiding before home and arming (PX4's default)."""
 _AXES_XYZ = ("X", "Y", "Z")
 _AXES_RPY = ("R", "P", "Y")
 
@@ -200,7 +208,45 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             "s",
             "simulator silence timeout (wall time); then failsafe: disarm and wait",
         ),
+        *_estimator_specs(),
         *_gain_specs(vehicle),
+    ]
+
+
+def _estimator_specs() -> list[ParamSpec]:
+    """EKF_TYPE, the EKF2 readiness time, and every EKF2-style parameter of the estimator."""
+    defaults = EstimatorParams()
+    return [
+        ParamSpec(
+            "EKF_TYPE",
+            INT32,
+            EKF_TYPES["ekf"],
+            min(EKF_TYPES.values()),
+            max(EKF_TYPES.values()),
+            "",
+            "state estimate: " + ", ".join(f"{v} {n}" for n, v in EKF_TYPES.items()),
+        ),
+        ParamSpec(
+            "EKF2_REQ_GPS_H",
+            REAL32,
+            GPS_REQUIRED_S,
+            0.1,
+            100.0,
+            "s",
+            "GPS must have been fused this long, unbroken, before home is set and arming allowed",
+        ),
+        *(
+            ParamSpec(
+                name,
+                REAL32,
+                float(getattr(defaults, spec.field)),
+                spec.min_value,
+                spec.max_value,
+                "",
+                spec.description,
+            )
+            for name, spec in ESTIMATOR_PARAMETERS.items()
+        ),
     ]
 
 

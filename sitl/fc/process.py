@@ -31,9 +31,16 @@ from ..link import (
 )
 from ..processes.schedstat import SchedSample, sched_sample
 from .commander import Commander
-from .estimation import EKF_TYPES, FcEstimation
+from .estimation import FcEstimation
 from .gcs import GcsHandler
-from .params import ALLOCATOR_IDS, ALLOCATOR_NAMES, ParamSpec, ParamStore, param_table
+from .params import (
+    ALLOCATOR_IDS,
+    ALLOCATOR_NAMES,
+    EKF_TYPES,
+    ParamSpec,
+    ParamStore,
+    param_table,
+)
 from .status import FcStatus
 from .telemetry import Telemetry
 from .truth import SimTruth
@@ -158,6 +165,8 @@ class FlightController:
             name = ALLOCATOR_NAMES[int(value)]
             if name not in ALLOCATORS:
                 return f"allocator {name} is not built into this FC yet"
+        if spec.name == "EKF_TYPE" and value not in EKF_TYPES.values():
+            return "EKF_TYPE must be " + " or ".join(f"{v} ({n})" for n, v in EKF_TYPES.items())
         if spec.name == "CTRL_RATE_HZ" and self.config.vehicle.rates.control_hz % value:
             return f"CTRL_RATE_HZ must divide {self.config.vehicle.rates.control_hz:g} Hz"
         return None

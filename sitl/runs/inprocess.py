@@ -12,7 +12,8 @@ import numpy as np
 
 from firmware_model import Estimator, FlightCore, Setpoint, Vehicle, VehicleEstimate
 
-from ..fc.estimation import estimator_params, ready_to_fly
+from ..fc.estimation import Readiness, estimator_params
+from ..fc.params import GPS_REQUIRED_S
 from ..physics import OctoPhysics, PhysicsTruth
 from ..physics.sensors import SensorModel
 from ..physics.world import IDEAL_WORLD, World, load_world
@@ -76,8 +77,9 @@ def run(
     sensors = SensorModel(world, vehicle, seed, control_dt)
     estimator = None
     if world.estimator != "truth":
-        estimator = Estimator(estimator_params(world), vehicle)
-        _align(physics, sensors, estimator, substeps)
+        estimator = Estimator(estimator_params(world.fc_params), vehicle)
+        required_s = world.fc_params.get("EKF2_REQ_GPS_H", GPS_REQUIRED_S)
+        _align(physics, sensors, estimator, Readiness(required_s), substeps)
     start_s = physics.time_s
     metrics = FlightMetrics(scenario, vehicle, world.name)
     profile = scenario.profile
@@ -105,10 +107,15 @@ def run(
 
 
 def _align(
-    physics: OctoPhysics, sensors: SensorModel, estimator: Estimator, substeps: int
+    physics: OctoPhysics,
+    sensors: SensorModel,
+    estimator: Estimator,
+    readiness: Readiness,
+    substeps: int,
 ) -> None:
-    """Feed the estimator the held vehicle's sensors until it is ready to fly."""
-    while not ready_to_fly(estimator.status):
+    """Feed the estimator the held vehicle's sensors until it is ready to fly, as the FC
+    process sets home (and so allows arming) only then."""
+    while not readiness.update(physics.time_s, estimator.status):
         if physics.time_s > ALIGN_TIMEOUT_S:
             raise RuntimeError(f"the estimator was not ready to fly after {ALIGN_TIMEOUT_S:g} s")
         estimator.update(sensors.measure(physics.truth()))
