@@ -15,7 +15,15 @@ from ..runs import inprocess
 from ..runs.scenarios import get_scenario
 from ..runs.step import StepSample
 
-__all__ = ["PAPER_MS", "TARGETS", "RecordedCall", "bench_alloc", "format_alloc_table", "record"]
+__all__ = [
+    "PAPER_MS",
+    "TARGETS",
+    "RecordedCall",
+    "bench_alloc",
+    "format_alloc_table",
+    "record",
+    "recorded_call",
+]
 
 PAPER_MS = {"fd": 0.1, "ns": 5.22, "mm": 9.43, "mn": 0.12}
 """Table 1 of the paper (MATLAB, i7 desktop); FD is given as "< 0.1 ms"."""
@@ -35,14 +43,19 @@ class RecordedCall:
     inp: AllocationInput
 
 
+def recorded_call(sample: StepSample, unit_limit_n: float) -> RecordedCall:
+    """The allocator call a control step made."""
+    inp = AllocationInput(sample.time_s, sample.tilt_rad, sample.thrust_sp_n, unit_limit_n)
+    return RecordedCall(sample.u_d, inp)
+
+
 def record(vehicle: Vehicle, scenario_name: str = "pitch45", seed: int = 0) -> list[RecordedCall]:
     """Every allocator call of one in-process flight of the scenario, in order."""
     calls: list[RecordedCall] = []
     unit_limit_n = vehicle.unit_limit_n
 
     def keep(sample: StepSample) -> None:
-        inp = AllocationInput(sample.time_s, sample.tilt_rad, sample.thrust_sp_n, unit_limit_n)
-        calls.append(RecordedCall(sample.u_d, inp))
+        calls.append(recorded_call(sample, unit_limit_n))
 
     inprocess.run(get_scenario(scenario_name), vehicle, _RECORD_ALLOCATOR, seed, keep)
     return calls

@@ -1,4 +1,5 @@
-"""`octo bench sitl|alloc|recorder`: the simulator's, the allocators' and the recorder's speed."""
+"""`octo bench sitl|alloc|estimator|recorder`: the simulator's, the allocators', the
+estimator's and the recorder's speed."""
 
 from __future__ import annotations
 
@@ -9,10 +10,11 @@ from typing import Any
 from firmware_model import ALLOCATORS
 
 from ..bench.alloc import bench_alloc, format_alloc_table, record
+from ..bench.estimator import bench_estimator, format_estimator, record_flight
 from ..bench.lockstep import DEFAULT_ROUNDS, bench_sitl, format_bench
 from ..bench.recorder import bench_live, bench_recorder
 from ..vehicle_file import load_vehicle
-from ._args import add_vehicle, positive, positive_int
+from ._args import add_vehicle, add_world, positive, positive_int
 
 __all__ = ["add_bench"]
 
@@ -23,6 +25,7 @@ def add_bench(sub: Any) -> None:
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCH")
     _add_sitl(bench_sub)
     _add_alloc(bench_sub)
+    _add_estimator(bench_sub)
     _add_recorder(bench_sub)
 
 
@@ -67,6 +70,29 @@ def _add_alloc(bench_sub: Any) -> None:
     parser.set_defaults(handler=_cmd_alloc)
 
 
+def _add_estimator(bench_sub: Any) -> None:
+    parser = bench_sub.add_parser(
+        "estimator",
+        help="the FC's estimator per control step against FD allocator calls, in one run",
+        description=(
+            "Record the sensor frames and allocator calls of one pitch45 flight in a world "
+            "with sensors, then time the estimator on every frame and FD on every call, "
+            "interleaved; the estimator may cost at most five FD calls per control step."
+        ),
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--rounds",
+        type=positive_int,
+        default=3,
+        metavar="N",
+        help="interleaved timing rounds (default 3)",
+    )
+    add_world(parser, default="outdoor")
+    add_vehicle(parser)
+    parser.set_defaults(handler=_cmd_estimator)
+
+
 def _add_recorder(bench_sub: Any) -> None:
     parser = bench_sub.add_parser(
         "recorder",
@@ -104,6 +130,14 @@ def _cmd_alloc(args: argparse.Namespace) -> int:
     vehicle = load_vehicle(args.vehicle)
     result = bench_alloc(vehicle, record(vehicle), args.rounds)
     print(json.dumps(result) if args.json else format_alloc_table(result))
+    return 0
+
+
+def _cmd_estimator(args: argparse.Namespace) -> int:
+    vehicle = load_vehicle(args.vehicle)
+    frames, calls = record_flight(vehicle, args.world)
+    result = bench_estimator(vehicle, args.world, frames, calls, args.rounds)
+    print(json.dumps(result) if args.json else format_estimator(result))
     return 0
 
 

@@ -6,8 +6,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from firmware_model import Estimator, EstimatorParams, EstimatorStatus, Vehicle, VehicleEstimate
 from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
+
+from firmware_model import Estimator, EstimatorParams, EstimatorStatus, Vehicle, VehicleEstimate
 
 from ..geo import GeoOrigin
 from .params import EKF_TYPES, ParamStore

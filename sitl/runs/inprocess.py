@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from firmware_model import Estimator, FlightCore, Setpoint, Vehicle, VehicleEstimate
+from firmware_model.sensing import SensorFrame
 
 from ..fc.estimation import Readiness, estimator_params
 from ..fc.params import GPS_REQUIRED_S
@@ -56,9 +57,11 @@ def run(
     seed: int = 0,
     observer: Callable[[StepSample], None] | None = None,
     world: World | None = None,
+    sensed: Callable[[SensorFrame], None] | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
-    scenario --json`; `observer` sees each step as the FC would send it.
+    scenario --json`; `observer` sees each step as the FC would send it, `sensed` each
+    sensor frame the estimator flies on (none with the world's truth estimator).
 
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
@@ -93,7 +96,10 @@ def run(
         if estimator is None:
             estimate = ideal_estimate(truth)
         else:
-            estimate = estimator.update(sensors.measure(truth))
+            frame = sensors.measure(truth)
+            if sensed is not None:
+                sensed(frame)
+            estimate = estimator.update(frame)
         output = core.step(time_s, estimate, setpoint)
         phase = profile.phase(time_s) if profile is not None else None
         sample = StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase)

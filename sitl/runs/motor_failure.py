@@ -30,9 +30,9 @@ from firmware_model.rotation import quat_to_rot
 
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
+from ..physics.world import IDEAL_WORLD, load_world
 from ..processes.launcher import SitlProcesses
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M, ideal_estimate
-from ..physics.world import IDEAL_WORLD, load_world
 from .lockstep import airborne_args
 from .metrics import DIVERGED_ATT_DEG, DIVERGED_POS_M
 from .step import StepSample
