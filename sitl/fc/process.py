@@ -152,7 +152,6 @@ class FlightController:
         self._spin_s = 0.0
         self._silent = False
         self._actuator = b""
-        self._gps: Any = None  # the last HIL_GPS
         self.frames = 0
         self._run_frames = 0  # armed frames of this run
         self._sched_from: SchedSample | None = None
@@ -276,7 +275,7 @@ class FlightController:
         self.sim = TcpStream(sock, codec)
         self.truth.reset()  # nothing of the previous run is this run's state
         self.estimation.reset()
-        self._gps = None
+        self.status.gps = self.status.estimator = None
         self._actuator = b""
         self._last_frame_wall = time.monotonic()
         self._last_frame_us = -1
@@ -327,7 +326,7 @@ class FlightController:
                 self.estimation.decoder.on_units(msg)
             elif msg_id == M.MAVLINK_MSG_ID_HIL_GPS:
                 self.estimation.decoder.on_gps(msg)
-                self._gps = msg
+                self.status.gps = msg
             elif msg_id == M.MAVLINK_MSG_ID_HIL_SENSOR and msg.id == 0:
                 self._on_frame(msg, wall)
             elif msg_id == M.MAVLINK_MSG_ID_UNKNOWN:
@@ -338,7 +337,7 @@ class FlightController:
     def _find_home(self, est: VehicleEstimate) -> None:
         """Home is where the vehicle is when its position is first known: at the first 3D fix
         with truth, once the estimator is ready to fly with the EKF (its origin is the FC's)."""
-        gps = self._gps
+        gps = self.status.gps
         if self.status.home is not None:
             return
         north, east, down = (float(v) for v in est.pos_ned_m)
@@ -378,8 +377,10 @@ class FlightController:
         self._last_frame_us = time_us
         if self.estimation.active:
             est = self.estimation.update(sensor)
+            self.status.estimator = self.estimation.status
         else:
             est = self.truth.estimate(time_us)
+            self.status.estimator = None
         if est is None:
             throttle = self.commander.snapshot.throttle  # no state for this frame: hold, reply
         else:

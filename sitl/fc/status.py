@@ -1,12 +1,14 @@
-"""Link facts the FC process keeps for telemetry: simulator freshness, home, message counts."""
+"""Link facts the FC process keeps for telemetry: simulator freshness, home, the raw GPS fix,
+the estimator's health, message counts."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from firmware_model import ROTOR_COUNT
+from firmware_model import ROTOR_COUNT, EstimatorStatus
 
 from ..geo import GeoOrigin
 
@@ -24,3 +26,5 @@ class FcStatus:
     rejected: int = 0  # of those, well-framed GCS messages dropped for their content
     received: int = 0  # messages decoded on the GCS links
     motor_thrust_n: np.ndarray = field(default_factory=lambda: np.zeros(ROTOR_COUNT))  # measured
+    gps: Any = None  # the last HIL_GPS: the receiver's raw fix
+    estimator: EstimatorStatus | None = None  # None: not flying on the FC's own estimator

@@ -58,6 +58,7 @@ _DEFAULT_HZ = {
     M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: 10.0,
     M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 10.0,
     M.MAVLINK_MSG_ID_GPS_RAW_INT: 5.0,
+    M.MAVLINK_MSG_ID_ESTIMATOR_STATUS: 1.0,
     M.MAVLINK_MSG_ID_HOME_POSITION: 0.5,
     M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: 10.0,
     M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: 0.0,
@@ -107,6 +108,7 @@ class Telemetry:
             M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: self.position_target,
             M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: self.global_position,
             M.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw,
+            M.MAVLINK_MSG_ID_ESTIMATOR_STATUS: self.estimator_status,
             M.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
             M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
             M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
@@ -308,22 +310,54 @@ class Telemetry:
         )
 
     def gps_raw(self) -> Any | None:
-        """GPS_RAW_INT from the simulated fix."""
-        where = self._global()
-        if where is None:
+        """GPS_RAW_INT: the receiver's last fix as the simulator sent it (HIL_GPS)."""
+        gps = self.status.gps
+        if gps is None:
             return None
-        lat, lon, alt = where
         return M.MAVLink_gps_raw_int_message(
             usec(self.cmd.snapshot.time_s),
-            M.GPS_FIX_TYPE_3D_FIX,
-            clamped(lat * 1e7, INT32),
-            clamped(lon * 1e7, INT32),
-            clamped(alt * 1000.0, INT32),
-            100,
-            100,
-            65535,
-            65535,
-            12,
+            gps.fix_type,
+            gps.lat,
+            gps.lon,
+            gps.alt,
+            gps.eph,
+            gps.epv,
+            gps.vel,
+            gps.cog,
+            gps.satellites_visible,
+        )
+
+    def estimator_status(self) -> Any | None:
+        """ESTIMATOR_STATUS as PX4's EKF2 sends it: what the estimate is good for, and the
+        innovation test ratios (above 1: the measurement was gated)."""
+        est = self.status.estimator
+        if est is None:
+            return None
+        flags = 0
+        if est.aligned:
+            flags |= M.ESTIMATOR_ATTITUDE | M.ESTIMATOR_VELOCITY_HORIZ | M.ESTIMATOR_VELOCITY_VERT
+            flags |= M.ESTIMATOR_POS_VERT_ABS
+            if est.gps_fusion_age_s < math.inf:
+                flags |= M.ESTIMATOR_POS_HORIZ_REL | M.ESTIMATOR_POS_HORIZ_ABS
+        if est.dead_reckoning:
+            flags |= M.ESTIMATOR_PRED_POS_HORIZ_REL | M.ESTIMATOR_PRED_POS_HORIZ_ABS
+        if est.gps_pos_test_ratio > 1.0:
+            flags |= M.ESTIMATOR_GPS_GLITCH
+
+        def ratio(value: float) -> float:
+            return value if math.isfinite(value) else 0.0
+
+        return M.MAVLink_estimator_status_message(
+            usec(self.cmd.snapshot.time_s),
+            flags,
+            ratio(est.gps_vel_test_ratio),
+            ratio(est.gps_pos_test_ratio),
+            ratio(est.baro_test_ratio),
+            ratio(est.mag_test_ratio),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
         )
 
     def home_position(self) -> Any | None:

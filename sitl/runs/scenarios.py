@@ -43,6 +43,12 @@ SCENARIOS: dict[str, Scenario] = {
             score_from_s=2.0,
         ),
         Scenario(
+            name="hover60",
+            description="hold 2 m for 60 s (the first 2 s settle the seeded initial offset)",
+            duration_s=60.0,
+            score_from_s=2.0,
+        ),
+        Scenario(
             name="pitch45",
             description=(
                 "paper §6.1: hover 1 s, pitch 0→45° in 5 s, hold 12 s, back in 5 s, settle 3 s; "
