@@ -119,9 +119,6 @@ class FlightController:
             signing_key=config.signing_key,
             unsigned_ok=_UNSIGNED_OK,
         )
-        self.links = [UdpLink(local_bind_for(out), out, self.codec) for out in config.outputs] + [
-            UdpLink(inp, None, self.codec) for inp in config.inputs
-        ]
         self.reporter = _Reporter(log)
         self.params = ParamStore(param_table(config.vehicle), self._validate)
         if config.allocator is not None:
@@ -133,6 +130,9 @@ class FlightController:
             reason = self.params.assign(name, value)
             if reason is not None:
                 raise FcConfigError(f"--param {name}={value:g}: {reason}")
+        self.links = [UdpLink(local_bind_for(out), out, self.codec) for out in config.outputs] + [
+            UdpLink(inp, None, self.codec) for inp in config.inputs
+        ]
         self.commander = Commander(config.vehicle, self.params, self.reporter)
         self.truth = SimTruth()
         self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)

@@ -16,6 +16,10 @@ from sitl import cli
         (["physics", "--start", "1,2,nan"], "--start: must be three numbers N,E,D", "physics"),
         (["fc", "--udp-in", "nohost"], "--udp-in: endpoint 'udpin:nohost' must look", "fc"),
         (["bench", "recorder", "--live", "0"], "--live: must be a number > 0", "bench recorder"),
+        (["scenario", "hover", "--world", "mars"], "--world: ", "scenario"),
+        (["fc", "--param", "EKF2_GPS_P_NOISE"], "--param: must be NAME=VALUE", "fc"),
+        (["fc", "--param", "EKF_TYPE=x"], "--param: must be NAME=VALUE with a number", "fc"),
+        (["fc", "--estimator", "kalman"], "--estimator: invalid choice: 'kalman'", "fc"),
     ],
 )
 def test_refused_values_are_one_line_pointing_at_help(
@@ -27,3 +31,20 @@ def test_refused_values_are_one_line_pointing_at_help(
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("octo: error: ") and words in err
     assert err.endswith(f" (see octo {command} --help)\n")
+
+
+@pytest.mark.parametrize(
+    ("param", "words"),
+    [
+        ("NO_SUCH_PARAM=1", "--param NO_SUCH_PARAM=1: unknown parameter NO_SUCH_PARAM"),
+        ("EKF2_GPS_P_NOISE=0", "--param EKF2_GPS_P_NOISE=0: EKF2_GPS_P_NOISE=0 outside"),
+        ("EKF_TYPE=2", "--param EKF_TYPE=2: EKF_TYPE must be 1 (ekf) or 10 (truth)"),
+        ("EKF_TYPE=1.5", "--param EKF_TYPE=1.5: EKF_TYPE is an integer, not 1.5"),
+    ],
+)
+def test_a_refused_startup_parameter_is_one_line(
+    param: str, words: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert cli.main(["fc", "--param", param, "--duration", "0.1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("octo: error: ") and words in err
