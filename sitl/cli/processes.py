@@ -15,7 +15,8 @@ from ..fc import FcConfig, FlightController
 from ..fc.params import ALLOCATOR_IDS, EKF_TYPES, default_allocator
 from ..link import Endpoint, check_exposure
 from ..physics.process import PhysicsConfig, PhysicsServer
-from ..processes.launcher import SitlProcesses, world_fc_args
+from ..physics.world import World
+from ..processes.launcher import SitlProcesses
 from ..vehicle_file import load_vehicle
 from ._args import (
     CliError,
@@ -189,9 +190,7 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     key = signing_key(args)  # likewise
     vehicle_args = ["--vehicle", args.vehicle] if args.vehicle else []
     physics_args = [*vehicle_args, "--seed", str(args.seed), "--speed", args.speed]
-    physics_args += ["--world", args.world.source]
-    fc_args = [*vehicle_args, *world_fc_args(args.world)]
-    fc_args += ["--allocator", args.allocator] if args.allocator else []
+    fc_args = [*vehicle_args] + (["--allocator", args.allocator] if args.allocator else [])
     for endpoint in outputs:
         fc_args += ["--udp-out", f"{endpoint.host}:{endpoint.port}"]
     for endpoint in inputs:
@@ -201,8 +200,8 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     if args.allow_remote:
         fc_args.append("--allow-remote")
     if not args.headless:
-        return _sim_with_tui(physics_args, fc_args, args.sim_port, outputs, key)
-    processes = SitlProcesses(physics_args, fc_args, sim_port=args.sim_port)
+        return _sim_with_tui(physics_args, fc_args, args.sim_port, outputs, key, args.world)
+    processes = SitlProcesses(physics_args, fc_args, sim_port=args.sim_port, world=args.world)
     with processes:
         streams = ", ".join(f"udp {e.host}:{e.port}" for e in outputs) or "none"
         listens = "".join(f"; listening on udp {e.host}:{e.port}" for e in inputs)
@@ -225,6 +224,7 @@ def _sim_with_tui(
     sim_port: int,
     outputs: tuple[Endpoint, ...],
     key: bytes | None,
+    world: World,
 ) -> int:
     """The processes with their stderr in logs/sitl.log, and the TUI on the FC's first stream.
 
@@ -238,7 +238,9 @@ def _sim_with_tui(
     tui_url = f"udpin:{outputs[0].host}:{outputs[0].port}"
     session = GcsSession(tui_url, GCS_SYSTEM_ID, GCS_COMPONENT_ID, key).start()
     try:
-        processes = SitlProcesses(physics_args, fc_args, log_dir=Path("logs"), sim_port=sim_port)
+        processes = SitlProcesses(
+            physics_args, fc_args, log_dir=Path("logs"), sim_port=sim_port, world=world
+        )
         with processes:
             return run_session(session, on_hang_up=processes.stop)
     finally:

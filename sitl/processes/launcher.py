@@ -21,7 +21,7 @@ from typing import IO
 from octogcs.host import child_env
 
 from ..errors import SitlError
-from ..physics.world import World
+from ..physics.world import IDEAL_WORLD, World, load_world
 
 __all__ = [
     "SitlProcessError",
@@ -69,15 +69,24 @@ def free_udp_port() -> int:
 
 @dataclass
 class SitlProcesses:
-    """A physics process and an FC process in their own process groups; a context manager."""
+    """A physics process and an FC process in their own process groups; a context manager.
+
+    Both are told the world (None: the ideal one): the physics simulates it, the FC estimates
+    as it asks (`world_fc_args`, before `fc_args`, which may override them)."""
 
     physics_args: Sequence[str]
     fc_args: Sequence[str]
     log_dir: Path | None = None  # None: inherit stderr
     sim_port: int = 0
+    world: World | None = None
     procs: dict[str, subprocess.Popen[bytes]] = field(default_factory=dict)
     _logs: list[IO[bytes]] = field(default_factory=list)
     _errors: dict[str, str] = field(default_factory=dict)  # each child's `octo: error:` line
+
+    def __post_init__(self) -> None:
+        world = self.world or load_world(IDEAL_WORLD)
+        self.physics_args = [*self.physics_args, "--world", world.source]
+        self.fc_args = [*world_fc_args(world), *self.fc_args]
 
     def __enter__(self) -> SitlProcesses:
         try:

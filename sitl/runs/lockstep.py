@@ -24,7 +24,7 @@ from octogcs.host import child_env
 from ..fc.params import REAL32
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics.world import IDEAL_WORLD, World, load_world
-from ..processes.launcher import SitlProcesses, free_udp_port, world_fc_args
+from ..processes.launcher import SitlProcesses, free_udp_port
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
 from .metrics import FlightMetrics, lost_control
 from .scenarios import Scenario
@@ -59,14 +59,14 @@ def run_mavlink(
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     client = MavClient()
     physics_args, fc_args = airborne_args(
-        vehicle, allocator, world, seed, scenario.hold_pos_ned_m, client.port
+        vehicle, allocator, seed, scenario.hold_pos_ned_m, client.port
     )
     gcs_port = free_udp_port()
     if log_file is not None:
         fc_args += ["--udp-out", f"127.0.0.1:{gcs_port}"]
     gcs: subprocess.Popen[bytes] | None = None
     try:
-        with SitlProcesses(physics_args, fc_args, log_dir=log_dir):
+        with SitlProcesses(physics_args, fc_args, log_dir=log_dir, world=world):
             if log_file is None:
                 _prepare(client, scenario, vehicle)
             else:
@@ -89,24 +89,22 @@ def run_mavlink(
 def airborne_args(
     vehicle: Vehicle,
     allocator: str,
-    world: World,
     seed: int,
     hold_pos_ned_m: tuple[float, float, float],
     client_port: int,
 ) -> tuple[list[str], list[str]]:
-    """`octo physics` and `octo fc` arguments for a run in `world` that starts in trimmed
-    hover at `hold_pos_ned_m` (the in-process runs' seeded offsets), at full lockstep speed,
-    streaming to a client on `client_port`; the FC estimates as the world says."""
+    """`octo physics` and `octo fc` arguments for a run that starts in trimmed hover at
+    `hold_pos_ned_m` (the in-process runs' seeded offsets), at full lockstep speed, streaming
+    to a client on `client_port`."""
     x, y, z = hold_pos_ned_m
     physics_args = [
-        "--vehicle", vehicle.source, "--world", world.source, "--seed", str(seed),
-        "--speed", "max", "--runs", "1",
+        "--vehicle", vehicle.source, "--seed", str(seed), "--speed", "max", "--runs", "1",
         "--airborne", "--start", f"{x},{y},{z}",
         "--pos-sigma", str(INITIAL_POS_SIGMA_M),
         "--att-sigma", str(math.degrees(INITIAL_ATT_SIGMA_RAD)),
     ]  # fmt: skip
     fc_args = [
-        "--vehicle", vehicle.source, "--allocator", allocator, *world_fc_args(world),
+        "--vehicle", vehicle.source, "--allocator", allocator,
         "--udp-out", f"127.0.0.1:{client_port}",
     ]  # fmt: skip
     return physics_args, fc_args

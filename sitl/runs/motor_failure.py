@@ -30,7 +30,6 @@ from firmware_model.rotation import quat_to_rot
 
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
-from ..physics.world import IDEAL_WORLD, load_world
 from ..processes.launcher import SitlProcesses
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M, ideal_estimate
 from .lockstep import airborne_args
@@ -170,12 +169,9 @@ def fly_processes(
     lockstep frame), so the window starts at the first control step the FC flags UNIT_OUT.
     """
     client = MavClient()
-    ideal = load_world(IDEAL_WORLD)  # the motor-out study is of control, not of estimation
-    physics_args, fc_args = airborne_args(
-        vehicle, allocator, ideal, seed, HOLD_POS_NED_M, client.port
-    )
+    physics_args, fc_args = airborne_args(vehicle, allocator, seed, HOLD_POS_NED_M, client.port)
     try:
-        with SitlProcesses(physics_args, fc_args, log_dir=log_dir):
+        with SitlProcesses(physics_args, fc_args, log_dir=log_dir):  # the ideal world
             _prepare(client, vehicle)
             return _fly(client, vehicle, allocator, motor)
     finally:
