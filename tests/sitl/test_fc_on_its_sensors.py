@@ -1,0 +1,46 @@
+"""The FC flies on what it measures: no truth reaches it, yet it arms, takes off and hovers."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from sitl.link import MavClient, mavlink
+from sitl.physics.world import load_world
+from sitl.processes.launcher import SitlProcesses
+
+M = mavlink
+pytestmark = pytest.mark.timeout(120)
+_FINAL = re.compile(r"true position at the end ([-\d.]+), ([-\d.]+), ([-\d.]+) m")
+
+
+def test_with_every_truth_message_withheld_it_arms_takes_off_and_hovers(tmp_path):
+    client = MavClient()
+    processes = SitlProcesses(
+        ["--no-truth", "--runs", "1"],
+        ["--udp-out", f"127.0.0.1:{client.port}"],
+        log_dir=tmp_path,
+        world=load_world("calm"),
+    )
+    seen: set[str] = set()
+    try:
+        with processes:
+            client.wait(lambda m: m.get_type() == "HOME_POSITION", 60, "home")
+            assert client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == 0
+            assert client.command(M.MAV_CMD_NAV_TAKEOFF, *[0] * 6, 2.0).result == 0
+            client.wait(lambda m: "Takeoff complete" in getattr(m, "text", ""), 40, "takeoff")
+            for msg in client.messages(3.0):
+                seen.add(msg.get_type())
+                if msg.get_type() == "ESTIMATOR_STATUS":
+                    status = msg
+                if msg.get_type() == "LOCAL_POSITION_NED":
+                    position = msg
+    finally:
+        client.close()
+    assert "OCTO_GROUND_TRUTH" not in seen  # the FC had no truth to forward
+    assert status.flags & M.ESTIMATOR_ATTITUDE and status.flags & M.ESTIMATOR_POS_HORIZ_ABS
+    assert position.z == pytest.approx(-2.0, abs=0.2)
+    log = (tmp_path / "sitl.log").read_text()
+    north, east, down = (float(v) for v in _FINAL.search(log).groups())
+    assert abs(north) < 0.5 and abs(east) < 0.5 and down == pytest.approx(-2.0, abs=0.3)
