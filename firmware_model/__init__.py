@@ -20,6 +20,7 @@ from .effectiveness import (
     unit_thrust_and_tilt,
 )
 from .errors import FirmwareModelError
+from .estimator import Estimator, EstimatorParams, EstimatorStatus
 from .flight_core import FlightCore, FlightOutput
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
@@ -38,6 +39,9 @@ __all__ = [
     "AllocationInput",
     "Allocator",
     "Effectiveness",
+    "Estimator",
+    "EstimatorParams",
+    "EstimatorStatus",
     "FirmwareModelError",
     "FlightCore",
     "FlightOutput",
