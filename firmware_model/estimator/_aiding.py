@@ -1,4 +1,8 @@
-"""Measurement models and gates: baro height, magnetic heading, delayed GPS position/velocity."""
+"""Measurement models and gates: baro height, magnetic heading, delayed GPS position/velocity.
+
+Each innovation z − h(nominal) is formed when its sample arrives and fused at the next EKF step
+(≤ EKF2_PREDICT_US later): the error state barely moves in between, the nominal state may.
+"""
 
 from __future__ import annotations
 
@@ -7,52 +11,54 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..rotation import Vec
 from ._delay_buffer import DelayBuffer
 from ._eskf import ACCEL_BIAS, ANGLE, POS, STATE_COUNT, VEL, ErrorStateFilter
 from .params import EstimatorParams
 
-__all__ = ["GpsOutcome", "fuse_baro", "fuse_gps", "fuse_heading", "magnetic_heading_error"]
+__all__ = [
+    "GpsInnovation",
+    "GpsOutcome",
+    "ScalarInnovation",
+    "baro_innovation",
+    "fuse_gps",
+    "fuse_scalar",
+    "gps_innovation",
+    "heading_error",
+    "heading_innovation",
+]
 
-
-def _row(entries: dict[int, float]) -> np.ndarray:
-    h = np.zeros(STATE_COUNT)
-    for index, value in entries.items():
-        h[index] = value
-    return h
-
-
-_BARO_ROW = _row({POS + 2: -1.0})  # h = −p_z
-_HEADING_ROW = _row({ANGLE + 2: -1.0})  # the field's heading turns against a yaw error δθ_z
 _MIN_HORIZONTAL_FRAC = 0.1
 """Smallest horizontal share of the field for a heading: near a magnetic pole it has none."""
 
 
-def _wrap(angle_rad: float) -> float:
-    return math.remainder(angle_rad, math.tau)
+@dataclass(frozen=True)
+class ScalarInnovation:
+    """A measurement of one error state, h = coeff·e_index, with its noise and gate."""
+
+    index: int
+    coeff: float
+    innovation: float
+    noise_var: float
+    gate_sd: float
 
 
-def _gate_and_fuse(
-    ekf: ErrorStateFilter, h: np.ndarray, innovation: float, noise_var: float, gate_sd: float
-) -> float:
-    """Fuse one scalar if its test ratio y² / (gate² S) is at most 1; return the ratio.
-
-    `innovation` is z − h(nominal); the gate sees it net of this batch's pending δx.
-    """
-    net = innovation - float(h @ ekf.dx)
-    ratio = net * net / (gate_sd * gate_sd * ekf.innovation_variance(h, noise_var))
+def fuse_scalar(ekf: ErrorStateFilter, m: ScalarInnovation) -> float:
+    """Fuse it if its test ratio y² / (gate² S) is at most 1 (y net of this step's δx so far)."""
+    net = m.innovation - m.coeff * float(ekf.dx[m.index])
+    variance = m.coeff * m.coeff * float(ekf.P[m.index, m.index]) + m.noise_var
+    ratio = net * net / (m.gate_sd * m.gate_sd * variance)
     if ratio <= 1.0:
-        ekf.fuse(h, innovation, noise_var)
+        ekf.fuse_state(m.index, m.coeff, m.innovation, m.noise_var)
     return ratio
 
 
-def fuse_baro(ekf: ErrorStateFilter, height_m: float, params: EstimatorParams) -> float:
-    """Gate and fuse a baro height; returns its test ratio (fused when ≤ 1)."""
-    return _gate_and_fuse(
-        ekf, _BARO_ROW, height_m + ekf.pos[2], params.baro_noise_m**2, params.baro_gate_sd
-    )
+def baro_innovation(ekf: ErrorStateFilter, height_m: float, p: EstimatorParams) -> ScalarInnovation:
+    """Baro height h = −p_z."""
+    return ScalarInnovation(POS + 2, -1.0, height_m + ekf.pos[2], p.baro_noise_m**2, p.baro_gate_sd)
 
 
-def magnetic_heading_error(
+def heading_error(
     ekf: ErrorStateFilter, field: list[float], declination_rad: float
 ) -> tuple[float, float] | None:
     """Heading of the measured field in the estimated world frame minus the declination, and
@@ -63,21 +69,34 @@ def magnetic_heading_error(
     horizontal = math.hypot(mx, my)
     if horizontal < _MIN_HORIZONTAL_FRAC * math.sqrt(field[0] ** 2 + field[1] ** 2 + field[2] ** 2):
         return None
-    return _wrap(math.atan2(my, mx) - declination_rad), horizontal
+    return math.remainder(math.atan2(my, mx) - declination_rad, math.tau), horizontal
 
 
-def fuse_heading(ekf: ErrorStateFilter, field: list[float], params: EstimatorParams) -> float:
-    """Gate and fuse the magnetic heading (yaw only: the tilt comes from gravity and GPS).
+def heading_innovation(
+    ekf: ErrorStateFilter, field: list[float], p: EstimatorParams
+) -> ScalarInnovation | None:
+    """Magnetic heading: the field's heading turns against a world yaw error, h = −δθ_z.
 
-    The field noise maps to heading noise through the horizontal strength: σ_ψ = σ_m / |m_h|.
-    Returns the test ratio (NaN when the field gives no heading).
+    Yaw only: tilt comes from gravity and GPS, so a disturbed field cannot tilt the estimate.
+    The field noise maps to heading noise through the horizontal strength, σ_ψ = σ_m / |m_h|.
     """
-    error = magnetic_heading_error(ekf, field, math.radians(params.mag_declination_deg))
+    error = heading_error(ekf, field, math.radians(p.mag_declination_deg))
     if error is None:
-        return math.nan
+        return None
     innovation, horizontal = error
-    noise_var = (params.mag_noise_gauss / horizontal) ** 2
-    return _gate_and_fuse(ekf, _HEADING_ROW, innovation, noise_var, params.mag_gate_sd)
+    noise_var = (p.mag_noise_gauss / horizontal) ** 2
+    return ScalarInnovation(ANGLE + 2, -1.0, innovation, noise_var, p.mag_gate_sd)
+
+
+@dataclass(frozen=True)
+class GpsInnovation:
+    """A fix against the buffered state of its own time, and its rows H (6×15)."""
+
+    time_s: float
+    pos: list[float]
+    vel: list[float]
+    innovation: Vec  # [p, v] of the fix minus the buffered nominal, NED
+    H: Vec
 
 
 @dataclass(frozen=True)
@@ -90,11 +109,17 @@ class GpsOutcome:
     vel_fused: bool
 
 
-def _gps_rows(ekf: ErrorStateFilter, delay_s: float) -> np.ndarray:
-    """H of [p, v] at t − d in terms of the present error: H(I − A d), first order in d.
-
-    δp(t − d) = δp − d δv;  δv(t − d) = δv + d [R f]× δθ + d R δb_a.
-    """
+def gps_innovation(
+    ekf: ErrorStateFilter,
+    buffer: DelayBuffer,
+    time_s: float,
+    pos: list[float],
+    vel: list[float],
+    delay_s: float,
+) -> GpsInnovation:
+    """z − [p, v](t − d) from the buffer; H(I − A d) maps the present error to t − d (first
+    order): δp(t − d) = δp − d δv, δv(t − d) = δv + d [R f]× δθ + d R δb_a."""
+    past = buffer.at(time_s - delay_s)
     H = np.zeros((6, STATE_COUNT))
     fx, fy, fz = ekf.force_world
     r = ekf.R
@@ -104,33 +129,28 @@ def _gps_rows(ekf: ErrorStateFilter, delay_s: float) -> np.ndarray:
         H[i, VEL + i] = -d
         H[3 + i, VEL + i] = 1.0
         H[3 + i, ACCEL_BIAS : ACCEL_BIAS + 3] = (d * r[3 * i], d * r[3 * i + 1], d * r[3 * i + 2])
-    H[3:6, ANGLE : ANGLE + 3] = d * np.array([[0.0, -fz, fy], [fz, 0.0, -fx], [-fy, fx, 0.0]])
-    return H
-
-
-def fuse_gps(
-    ekf: ErrorStateFilter,
-    buffer: DelayBuffer,
-    time_s: float,
-    pos: list[float],
-    vel: list[float],
-    params: EstimatorParams,
-) -> GpsOutcome:
-    """Compare a fix with the buffered state of its time; gate position and velocity apart
-    (each passes when all its axes do) and fuse the passing ones, axis by axis."""
-    delay_s = params.gps_delay_s
-    past = buffer.at(time_s - delay_s)
-    H = _gps_rows(ekf, delay_s)
+    H[3:6, ANGLE : ANGLE + 3] = (
+        (0.0, -d * fz, d * fy),
+        (d * fz, 0.0, -d * fx),
+        (-d * fy, d * fx, 0.0),
+    )
     innovation = np.array(pos + vel) - np.array(past)
-    net = innovation - H @ ekf.dx
-    noise_var = np.array([params.gps_pos_noise_m**2] * 3 + [params.gps_vel_noise_mps**2] * 3)
+    return GpsInnovation(time_s, pos, vel, innovation, H)
+
+
+def fuse_gps(ekf: ErrorStateFilter, m: GpsInnovation, p: EstimatorParams) -> GpsOutcome:
+    """Gate position and velocity apart (each passes when all its axes do), then fuse the
+    passing ones axis by axis."""
+    H = m.H
+    net = m.innovation - H @ ekf.dx
+    noise_var = np.array([p.gps_pos_noise_m**2] * 3 + [p.gps_vel_noise_mps**2] * 3)
     variance = np.einsum("ij,jk,ik->i", H, ekf.P, H) + noise_var
-    gates = np.array([params.gps_pos_gate_sd] * 3 + [params.gps_vel_gate_sd] * 3)
+    gates = np.array([p.gps_pos_gate_sd] * 3 + [p.gps_vel_gate_sd] * 3)
     ratios = (net * net / (gates * gates * variance)).tolist()
     pos_ratio, vel_ratio = max(ratios[:3]), max(ratios[3:])
     pos_fused, vel_fused = pos_ratio <= 1.0, vel_ratio <= 1.0
-    raw = innovation.tolist()
+    raw, noise = m.innovation.tolist(), noise_var.tolist()
     for i in range(6):
         if pos_fused if i < 3 else vel_fused:
-            ekf.fuse(H[i], raw[i], float(noise_var[i]))
+            ekf.fuse(H[i], raw[i], noise[i])
     return GpsOutcome(pos_ratio, vel_ratio, pos_fused, vel_fused)

@@ -101,15 +101,16 @@ class ErrorStateFilter:
         self.accel_bias: list[float] = [0.0, 0.0, 0.0]
         self.R: Rotation = rotation_of(q)
         self.force_world: Floats3 = (0.0, 0.0, -self.gravity_mps2)
+        self._force_sum = [0.0, 0.0, 0.0]
+        self._pending_dt_s = 0.0
         self.dx[:] = 0.0
 
-    def predict(self, gyro: Floats3, accel: Floats3, dt_s: float) -> None:
-        """Integrate the nominal state over one IMU sample and propagate P = F P Fᵀ + Q."""
+    def predict_nominal(self, gyro: Floats3, accel: Floats3, dt_s: float) -> None:
+        """Integrate the nominal state over one IMU sample (every control step, plain floats)."""
         bgx, bgy, bgz = self.gyro_bias
         bax, bay, baz = self.accel_bias
         fx, fy, fz = accel[0] - bax, accel[1] - bay, accel[2] - baz
-        R = self.R
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = R
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self.R
         awx = r00 * fx + r01 * fy + r02 * fz
         awy = r10 * fx + r11 * fy + r12 * fz
         awz = r20 * fx + r21 * fy + r22 * fz
@@ -123,13 +124,45 @@ class ErrorStateFilter:
         v[0] += ax * dt_s
         v[1] += ay * dt_s
         v[2] += az * dt_s
-        self.q = quat_multiply(
-            self.q, quat_exp((gyro[0] - bgx) * dt_s, (gyro[1] - bgy) * dt_s, (gyro[2] - bgz) * dt_s)
-        )
+        # q ⊗ Exp(ω Δt), written out: this runs every control step.
+        rx, ry, rz = (gyro[0] - bgx) * dt_s, (gyro[1] - bgy) * dt_s, (gyro[2] - bgz) * dt_s
+        angle = math.sqrt(rx * rx + ry * ry + rz * rz)
+        if angle < 1e-12:
+            dw, k = 1.0, 0.5
+        else:
+            dw, k = math.cos(0.5 * angle), math.sin(0.5 * angle) / angle
+        dx, dy, dz = rx * k, ry * k, rz * k
+        w, x, y, z = self.q
+        qw = w * dw - x * dx - y * dy - z * dz
+        qx = w * dx + x * dw + y * dz - z * dy
+        qy = w * dy - x * dz + y * dw + z * dx
+        qz = w * dz + x * dy - y * dx + z * dw
+        n = 1.0 / math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+        self.q = q = (qw * n, qx * n, qy * n, qz * n)
+        self.R = rotation_of(q)
+        s = self._force_sum
+        s[0] += awx * dt_s
+        s[1] += awy * dt_s
+        s[2] += awz * dt_s
+        self._pending_dt_s += dt_s
+
+    def predict_covariance(self) -> None:
+        """P = F P Fᵀ + Q over the steps since the last call, with their mean specific force.
+
+        Run at the EKF rate, not every step (as EKF2, EKF2_PREDICT_US): first order in Δt.
+        """
+        dt_s = self._pending_dt_s
+        if dt_s <= 0.0:
+            return
+        s = self._force_sum
+        fx, fy, fz = s[0] / dt_s, s[1] / dt_s, s[2] / dt_s
+        self._force_sum = [0.0, 0.0, 0.0]
+        self._pending_dt_s = 0.0
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = self.R
         # Error dynamics (global δθ): δv̇ = −[R f]× δθ − R δb_a, δθ̇ = −R δb_g, δṗ = δv.
         m = -dt_s
         self._F.flat[self._F_blocks] = (
-            0.0, -m * awz, m * awy, m * awz, 0.0, -m * awx, -m * awy, m * awx, 0.0,
+            0.0, -m * fz, m * fy, m * fz, 0.0, -m * fx, -m * fy, m * fx, 0.0,
             m * r00, m * r01, m * r02, m * r10, m * r11, m * r12, m * r20, m * r21, m * r22,
             m * r00, m * r01, m * r02, m * r10, m * r11, m * r12, m * r20, m * r21, m * r22,
         )  # fmt: skip
@@ -141,18 +174,20 @@ class ErrorStateFilter:
         P = F @ self.P @ F.T
         P.flat[self._diagonal] += self._noise
         self.P = P
-        self.R = rotation_of(self.q)
-
-    def innovation_variance(self, h: Vec, noise_var: float) -> float:
-        """S = h P hᵀ + R of one scalar measurement row h."""
-        return float(h @ self.P @ h) + noise_var
 
     def fuse(self, h: Vec, innovation: float, noise_var: float) -> None:
         """Sequential scalar update: δx += K(y − h δx), P −= K S Kᵀ (symmetrised in `inject`)."""
         pht = self.P @ h
         gain = pht / (float(h @ pht) + noise_var)
         self.dx += gain * (innovation - float(h @ self.dx))
-        self.P -= np.outer(gain, pht)
+        self.P -= np.multiply.outer(gain, pht)
+
+    def fuse_state(self, index: int, coeff: float, innovation: float, noise_var: float) -> None:
+        """`fuse` for a row with one non-zero, h = coeff·e_index: one column of P, no product."""
+        column = self.P[:, index] * coeff
+        gain = column * (1.0 / (coeff * coeff * float(self.P[index, index]) + noise_var))
+        self.dx += gain * (innovation - coeff * float(self.dx[index]))
+        self.P -= np.multiply.outer(gain, column)
 
     def inject(self) -> None:
         """Move δx into the nominal state and zero it; symmetrise P after the updates."""

@@ -12,7 +12,16 @@ from ..rotation import Vec, euler_to_rot, rot_to_quat
 from ..sensing import SensorFrame
 from ..state import VehicleEstimate
 from ..vehicle import Vehicle
-from ._aiding import fuse_baro, fuse_gps, fuse_heading, magnetic_heading_error
+from ._aiding import (
+    GpsInnovation,
+    ScalarInnovation,
+    baro_innovation,
+    fuse_gps,
+    fuse_scalar,
+    gps_innovation,
+    heading_error,
+    heading_innovation,
+)
 from ._checks import baro_ok, gps_ok, imu_ok, mag_ok
 from ._delay_buffer import DelayBuffer
 from ._eskf import ANGLE, POS, VEL, ErrorStateFilter
@@ -60,7 +69,13 @@ class Estimator:
         self.params = params
         self._nominal_dt_s = 1.0 / vehicle.rates.control_hz
         self._ekf = ErrorStateFilter(params, vehicle.body.gravity_mps2)
-        self._buffer = DelayBuffer(params.gps_delay_s + 2.0 * self._nominal_dt_s)
+        # EKF steps every n-th control step, n nearest EKF2_PREDICT_US (at least 1).
+        self._ekf_every = max(
+            1, math.floor(params.predict_period_us * 1e-6 / self._nominal_dt_s + 0.5)
+        )
+        self._buffer = DelayBuffer(
+            params.gps_delay_s + 2.0 * self._nominal_dt_s, self._nominal_dt_s
+        )
         arm_axis = Effectiveness.from_geometry(vehicle.geometry).arm_axis
         self._tilt = UnitTiltFilter(arm_axis, params.tilt_tau_s)
         self.reset()
@@ -77,6 +92,10 @@ class Estimator:
         self._last_gps_fusion_s = -math.inf
         self._gps_gated_since_s: float | None = None
         self._buffer.clear()
+        self._steps_to_ekf = self._ekf_every
+        self._baro: ScalarInnovation | None = None
+        self._heading: ScalarInnovation | None = None
+        self._gps: GpsInnovation | None = None
         self._tilt.reset()
         self._ekf.set_nominal((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
         self._ekf.P[:] = 0.0
@@ -130,9 +149,15 @@ class Estimator:
             if not self._tilt_aligned:
                 self._start(_level_quat(accel), None)
             elif dt_s > 0.0:
-                ekf.predict((gyro[0], gyro[1], gyro[2]), (accel[0], accel[1], accel[2]), dt_s)
+                ekf.predict_nominal(
+                    (gyro[0], gyro[1], gyro[2]), (accel[0], accel[1], accel[2]), dt_s
+                )
             self._buffer.push(frame.time_s, ekf.pos, ekf.vel)
-            self._aid(frame)
+            self._receive(frame)
+            self._steps_to_ekf -= 1
+            if self._steps_to_ekf <= 0:
+                self._steps_to_ekf = self._ekf_every
+                self._ekf_step()
             bias = ekf.gyro_bias
             self._rates = [gyro[0] - bias[0], gyro[1] - bias[1], gyro[2] - bias[2]]
         units = frame.units
@@ -141,13 +166,21 @@ class Estimator:
         )
         if not good:
             self._tally.unit_rejected += 1
+        out = np.array(
+            ekf.pos
+            + ekf.vel
+            + list(ekf.q)
+            + self._rates
+            + self._tilt.tilt_rad
+            + self._tilt.rate_rps
+        )
         return VehicleEstimate(
-            pos_ned_m=np.array(ekf.pos),
-            vel_ned_mps=np.array(ekf.vel),
-            q_wb=np.array(ekf.q),
-            rates_body_rps=np.array(self._rates),
-            unit_tilt_rad=np.array(self._tilt.tilt_rad),
-            unit_rate_rps=np.array(self._tilt.rate_rps),
+            pos_ned_m=out[0:3],
+            vel_ned_mps=out[3:6],
+            q_wb=out[6:10],
+            rates_body_rps=out[10:13],
+            unit_tilt_rad=out[13:17],
+            unit_rate_rps=out[17:21],
         )
 
     def _step(self, time_s: float) -> float:
@@ -173,15 +206,12 @@ class Estimator:
         ekf.P = np.diag(np.square(std))
         self._tilt_aligned = True
 
-    def _aid(self, frame: SensorFrame) -> None:
-        """Fuse this frame's baro, magnetometer and GPS samples, then inject the correction."""
+    def _receive(self, frame: SensorFrame) -> None:
+        """Check this frame's baro, magnetometer and GPS samples and form their innovations."""
         ekf, tally, p = self._ekf, self._tally, self.params
-        fused = False
         if frame.baro is not None:
             if baro_ok(frame.baro.height_m):
-                tally.baro_ratio = fuse_baro(ekf, frame.baro.height_m, p)
-                tally.baro_gated += tally.baro_ratio > 1.0
-                fused = True
+                self._baro = baro_innovation(ekf, frame.baro.height_m, p)
             else:
                 tally.baro_rejected += 1
         if frame.mag is not None:
@@ -191,47 +221,59 @@ class Estimator:
             elif not self._yaw_aligned:
                 self._align_yaw(field)
             else:
-                ratio = fuse_heading(ekf, field, p)
-                tally.mag_ratio = ratio
-                tally.mag_gated += ratio > 1.0
-                fused = True
-        reset_to: tuple[list[float], list[float]] | None = None
+                self._heading = heading_innovation(ekf, field, p)
         if frame.gps is not None and frame.gps.fix_type >= 3:
             pos, vel = frame.gps.pos_ned_m.tolist(), frame.gps.vel_ned_mps.tolist()
             if not gps_ok(pos, vel):
                 tally.gps_rejected += 1
             elif not self._gps_started:
-                reset_to = (pos, vel)
                 self._gps_started = True
+                self._reset_to_gps(frame.time_s, pos, vel)
             else:
-                reset_to = self._fuse_gps(frame.time_s, pos, vel)
-                fused = True
+                self._gps = gps_innovation(ekf, self._buffer, frame.time_s, pos, vel, p.gps_delay_s)
+
+    def _ekf_step(self) -> None:
+        """Propagate the covariance, fuse what arrived since the last EKF step, inject."""
+        ekf, tally = self._ekf, self._tally
+        ekf.predict_covariance()
+        fused = False
+        if self._baro is not None:
+            tally.baro_ratio = fuse_scalar(ekf, self._baro)
+            tally.baro_gated += tally.baro_ratio > 1.0
+            self._baro, fused = None, True
+        if self._heading is not None:
+            tally.mag_ratio = fuse_scalar(ekf, self._heading)
+            tally.mag_gated += tally.mag_ratio > 1.0
+            self._heading, fused = None, True
+        reset = False
+        if self._gps is not None:
+            reset = self._fuse_gps(self._gps)
+            fused = True
         if fused:
             self._buffer.shift(ekf.dx[POS : VEL + 3].tolist())
             ekf.inject()
-        if reset_to is not None:
-            self._reset_to_gps(frame.time_s, *reset_to)
+        if reset and self._gps is not None:
+            self._reset_to_gps(self._gps.time_s, self._gps.pos, self._gps.vel)
+        self._gps = None
 
-    def _fuse_gps(
-        self, time_s: float, pos: list[float], vel: list[float]
-    ) -> tuple[list[float], list[float]] | None:
-        """Fuse a fix; the fix to reset to if position stayed gated beyond EKF2_GPS_RST_T."""
+    def _fuse_gps(self, m: GpsInnovation) -> bool:
+        """Fuse a fix; True if position has stayed gated beyond EKF2_GPS_RST_T (reset to it)."""
         tally = self._tally
-        outcome = fuse_gps(self._ekf, self._buffer, time_s, pos, vel, self.params)
+        outcome = fuse_gps(self._ekf, m, self.params)
         tally.gps_pos_ratio, tally.gps_vel_ratio = outcome.pos_test_ratio, outcome.vel_test_ratio
         tally.gps_vel_gated += not outcome.vel_fused
         if outcome.pos_fused or outcome.vel_fused:
-            self._last_gps_fusion_s = time_s
+            self._last_gps_fusion_s = m.time_s
         if outcome.pos_fused:
             self._gps_gated_since_s = None
-            return None
+            return False
         tally.gps_pos_gated += 1
         if self._gps_gated_since_s is None:
-            self._gps_gated_since_s = time_s
-        elif time_s - self._gps_gated_since_s > self.params.gps_reset_timeout_s:
+            self._gps_gated_since_s = m.time_s
+        elif m.time_s - self._gps_gated_since_s > self.params.gps_reset_timeout_s:
             tally.gps_resets += 1
-            return pos, vel
-        return None
+            return True
+        return False
 
     def _reset_to_gps(self, time_s: float, pos: list[float], vel: list[float]) -> None:
         """Move position and velocity onto a fix (as EKF2 does), carried forward by the delay."""
@@ -250,7 +292,7 @@ class Estimator:
     def _align_yaw(self, field: list[float]) -> None:
         """Turn the heading onto the magnetometer's, keeping roll and pitch (a yaw reset)."""
         ekf = self._ekf
-        error = magnetic_heading_error(ekf, field, math.radians(self.params.mag_declination_deg))
+        error = heading_error(ekf, field, math.radians(self.params.mag_declination_deg))
         if error is None:
             return
         ekf.rotate_world(0.0, 0.0, -error[0])

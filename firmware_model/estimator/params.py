@@ -32,6 +32,7 @@ class EstimatorParams:
     mag_noise_gauss: float = 0.05  # EKF2_MAG_NOISE
     mag_declination_deg: float = _DEFAULT_DECLINATION_DEG  # EKF2_MAG_DECL
     gps_delay_ms: float = 110.0  # EKF2_GPS_DELAY
+    predict_period_us: float = 10000.0  # EKF2_PREDICT_US
     gps_pos_gate_sd: float = 5.0  # EKF2_GPS_P_GATE
     gps_vel_gate_sd: float = 5.0  # EKF2_GPS_V_GATE
     baro_gate_sd: float = 5.0  # EKF2_BARO_GATE
@@ -107,6 +108,12 @@ ESTIMATOR_PARAMETERS: dict[str, ParamSpec] = {
     ),
     "EKF2_GPS_DELAY": ParamSpec(
         "gps_delay_ms", 0.0, 300.0, "GPS measurement delay relative to IMU measurements (ms)"
+    ),
+    "EKF2_PREDICT_US": ParamSpec(
+        "predict_period_us",
+        1000.0,
+        20000.0,
+        "EKF prediction period (us): covariance prediction and fusion at about this period",
     ),
     "EKF2_GPS_P_GATE": ParamSpec(
         "gps_pos_gate_sd", 1.0, 10.0, "Gate size for GPS position fusion (SD)"
