@@ -32,12 +32,15 @@ _MIN_HORIZONTAL_FRAC = 0.1
 """Smallest horizontal share of the field for a heading: near a magnetic pole it has none."""
 
 
+_BARO_ROW = np.zeros(STATE_COUNT)
+_BARO_ROW[POS + 2] = -1.0  # h = −p_z
+
+
 @dataclass(frozen=True)
 class ScalarInnovation:
-    """A measurement of one error state, h = coeff·e_index, with its noise and gate."""
+    """One scalar measurement: y = z − h(nominal), its row H of δx, noise variance and gate."""
 
-    index: int
-    coeff: float
+    h: Vec
     innovation: float
     noise_var: float
     gate_sd: float
@@ -45,47 +48,53 @@ class ScalarInnovation:
 
 def fuse_scalar(ekf: ErrorStateFilter, m: ScalarInnovation) -> float:
     """Fuse it if its test ratio y² / (gate² S) is at most 1 (y net of this step's δx so far)."""
-    net = m.innovation - m.coeff * float(ekf.dx[m.index])
-    variance = m.coeff * m.coeff * float(ekf.P[m.index, m.index]) + m.noise_var
+    net = m.innovation - float(m.h @ ekf.dx)
+    pht = ekf.P @ m.h
+    variance = float(m.h @ pht) + m.noise_var
     ratio = net * net / (m.gate_sd * m.gate_sd * variance)
     if ratio <= 1.0:
-        ekf.fuse_state(m.index, m.coeff, m.innovation, m.noise_var)
+        ekf.fuse(m.h, pht, variance, m.innovation)
     return ratio
 
 
 def baro_innovation(ekf: ErrorStateFilter, height_m: float, p: EstimatorParams) -> ScalarInnovation:
     """Baro height h = −p_z."""
-    return ScalarInnovation(POS + 2, -1.0, height_m + ekf.pos[2], p.baro_noise_m**2, p.baro_gate_sd)
+    return ScalarInnovation(_BARO_ROW, height_m + ekf.pos[2], p.baro_noise_m**2, p.baro_gate_sd)
 
 
 def heading_error(
     ekf: ErrorStateFilter, field: list[float], declination_rad: float
-) -> tuple[float, float] | None:
+) -> tuple[float, tuple[float, float, float]] | None:
     """Heading of the measured field in the estimated world frame minus the declination, and
-    the field's horizontal strength; None where the field is too steep to give a heading."""
+    that field m_w (NED); None where the field is too steep to give a heading."""
     r = ekf.R
     mx = r[0] * field[0] + r[1] * field[1] + r[2] * field[2]
     my = r[3] * field[0] + r[4] * field[1] + r[5] * field[2]
-    horizontal = math.hypot(mx, my)
-    if horizontal < _MIN_HORIZONTAL_FRAC * math.sqrt(field[0] ** 2 + field[1] ** 2 + field[2] ** 2):
+    mz = r[6] * field[0] + r[7] * field[1] + r[8] * field[2]
+    if math.hypot(mx, my) < _MIN_HORIZONTAL_FRAC * math.sqrt(mx * mx + my * my + mz * mz):
         return None
-    return math.remainder(math.atan2(my, mx) - declination_rad, math.tau), horizontal
+    return math.remainder(math.atan2(my, mx) - declination_rad, math.tau), (mx, my, mz)
 
 
 def heading_innovation(
     ekf: ErrorStateFilter, field: list[float], p: EstimatorParams
 ) -> ScalarInnovation | None:
-    """Magnetic heading: the field's heading turns against a world yaw error, h = −δθ_z.
+    """Magnetic heading φ of m_w = Exp(−δθ) m_e: h = [m_x m_z, m_y m_z, −m_h²] / m_h² on δθ.
 
-    Yaw only: tilt comes from gravity and GPS, so a disturbed field cannot tilt the estimate.
-    The field noise maps to heading noise through the horizontal strength, σ_ψ = σ_m / |m_h|.
+    The field's heading turns against a world yaw error; through the inclination a tilt error
+    turns it too, which the row says (so the tilt's uncertainty is in S), but with tilt far
+    better known from gravity and GPS the gain on tilt stays small. The field noise maps to
+    heading noise through the horizontal strength, σ_φ = σ_m / m_h.
     """
     error = heading_error(ekf, field, math.radians(p.mag_declination_deg))
     if error is None:
         return None
-    innovation, horizontal = error
-    noise_var = (p.mag_noise_gauss / horizontal) ** 2
-    return ScalarInnovation(ANGLE + 2, -1.0, innovation, noise_var, p.mag_gate_sd)
+    innovation, (mx, my, mz) = error
+    horizontal2 = mx * mx + my * my
+    h = np.zeros(STATE_COUNT)
+    h[ANGLE : ANGLE + 3] = (mx * mz / horizontal2, my * mz / horizontal2, -1.0)
+    noise_var = p.mag_noise_gauss**2 / horizontal2
+    return ScalarInnovation(h, innovation, noise_var, p.mag_gate_sd)
 
 
 @dataclass(frozen=True)
@@ -152,5 +161,7 @@ def fuse_gps(ekf: ErrorStateFilter, m: GpsInnovation, p: EstimatorParams) -> Gps
     raw, noise = m.innovation.tolist(), noise_var.tolist()
     for i in range(6):
         if pos_fused if i < 3 else vel_fused:
-            ekf.fuse(H[i], raw[i], noise[i])
+            h = H[i]
+            pht = ekf.P @ h
+            ekf.fuse(h, pht, float(h @ pht) + noise[i], raw[i])
     return GpsOutcome(pos_ratio, vel_ratio, pos_fused, vel_fused)

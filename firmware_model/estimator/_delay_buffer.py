@@ -7,8 +7,8 @@ from collections import deque
 
 __all__ = ["DelayBuffer"]
 
-_Offset = tuple[float, float, float, float, float, float]
-_Entry = tuple[float, float, float, float, float, float, float, _Offset]
+_Six = tuple[float, float, float, float, float, float]
+_Entry = tuple[float, _Six, _Six]  # time, [p, v], the running correction offset then
 
 
 class DelayBuffer:
@@ -23,7 +23,7 @@ class DelayBuffer:
         self.span_s = span_s
         # Room for the span at half the nominal step: frames may come faster than nominal.
         self._entries: deque[_Entry] = deque(maxlen=2 * math.ceil(span_s / step_s) + 2)
-        self._offset: _Offset = (0.0,) * 6
+        self._offset: _Six = (0.0,) * 6
 
     def clear(self) -> None:
         """Forget the past (after a restart)."""
@@ -32,7 +32,9 @@ class DelayBuffer:
 
     def push(self, time_s: float, pos: list[float], vel: list[float]) -> None:
         """Store the present nominal p, v."""
-        self._entries.append((time_s, pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], self._offset))
+        self._entries.append(
+            (time_s, (pos[0], pos[1], pos[2], vel[0], vel[1], vel[2]), self._offset)
+        )
 
     def shift(self, correction: list[float]) -> None:
         """Record a correction [δp, δv] applied to the present state."""
@@ -60,7 +62,7 @@ class DelayBuffer:
         w = min(max((time_s - older[0]) / gap, 0.0), 1.0) if gap > 0.0 else 0.0
         now = self._offset
         return [
-            (1.0 - w) * (older[i + 1] + now[i] - older[7][i])
-            + w * (newer[i + 1] + now[i] - newer[7][i])
+            (1.0 - w) * (older[1][i] + now[i] - older[2][i])
+            + w * (newer[1][i] + now[i] - newer[2][i])
             for i in range(6)
         ]

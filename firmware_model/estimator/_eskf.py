@@ -175,19 +175,12 @@ class ErrorStateFilter:
         P.flat[self._diagonal] += self._noise
         self.P = P
 
-    def fuse(self, h: Vec, innovation: float, noise_var: float) -> None:
-        """Sequential scalar update: δx += K(y − h δx), P −= K S Kᵀ (symmetrised in `inject`)."""
-        pht = self.P @ h
-        gain = pht / (float(h @ pht) + noise_var)
+    def fuse(self, h: Vec, pht: Vec, variance: float, innovation: float) -> None:
+        """Sequential scalar update given P hᵀ and S: δx += K(y − h δx), P −= K S Kᵀ
+        (symmetrised in `inject`), K = P hᵀ / S."""
+        gain = pht * (1.0 / variance)
         self.dx += gain * (innovation - float(h @ self.dx))
         self.P -= np.multiply.outer(gain, pht)
-
-    def fuse_state(self, index: int, coeff: float, innovation: float, noise_var: float) -> None:
-        """`fuse` for a row with one non-zero, h = coeff·e_index: one column of P, no product."""
-        column = self.P[:, index] * coeff
-        gain = column * (1.0 / (coeff * coeff * float(self.P[index, index]) + noise_var))
-        self.dx += gain * (innovation - coeff * float(self.dx[index]))
-        self.P -= np.multiply.outer(gain, column)
 
     def inject(self) -> None:
         """Move δx into the nominal state and zero it; symmetrise P after the updates."""

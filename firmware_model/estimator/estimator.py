@@ -110,6 +110,16 @@ class Estimator:
         return self._tilt_aligned and self._yaw_aligned
 
     @property
+    def gyro_bias_rps(self) -> Vec:
+        """The estimated gyro bias b̂_g (body FRD)."""
+        return np.array(self._ekf.gyro_bias)
+
+    @property
+    def accel_bias_mps2(self) -> Vec:
+        """The estimated accelerometer bias b̂_a (body FRD)."""
+        return np.array(self._ekf.accel_bias)
+
+    @property
     def status(self) -> EstimatorStatus:
         """A snapshot of the estimator's health."""
         t = self._tally
