@@ -35,9 +35,10 @@ def _fly(
     return estimator, [estimator.update(frame) for frame in frames], truth
 
 
-def _attitude_error_deg(estimates: list[VehicleEstimate], truth: Truth) -> np.ndarray:
+def _attitude_error_deg(estimates: list[VehicleEstimate], R_wb: np.ndarray) -> np.ndarray:
+    """The rotation angle between each estimate's attitude and R_wb (n×3×3)."""
     R_est = np.array([quat_to_rot(e.q_wb) for e in estimates])
-    cos = (np.einsum("nji,nji->n", truth.R_wb, R_est) - 1.0) / 2.0
+    cos = (np.einsum("nji,nji->n", R_wb, R_est) - 1.0) / 2.0
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
@@ -63,7 +64,7 @@ def test_aligns_roll_pitch_and_yaw_from_the_first_accel_and_mag_samples() -> Non
     estimator, estimates, truth = _fly(Scenario(duration_s=0.1))
     assert estimator.status.aligned
     # One accelerometer sample of a swaying hover: the sway's 0.3 m/s² reads as up to 2° tilt.
-    assert _attitude_error_deg(estimates, truth)[0] < 3.0
+    assert _attitude_error_deg(estimates, truth.R_wb)[0] < 3.0
 
 
 def test_converges_from_a_30deg_attitude_error_within_20s() -> None:
@@ -73,7 +74,7 @@ def test_converges_from_a_30deg_attitude_error_within_20s() -> None:
         _axis_angle_quat([1.0, 1.0, 1.0], math.radians(30.0)), rot_to_quat(truth.R_wb[0])
     )
     _, estimates, truth = _fly(scenario, start_q_wb=wrong)
-    error = _attitude_error_deg(estimates, truth)
+    error = _attitude_error_deg(estimates, truth.R_wb)
     assert error[0] == pytest.approx(30.0, abs=0.5)
     assert error[_steps(20.0, 25.0)].max() < 1.0
 
@@ -131,6 +132,7 @@ FAULTS = {
 
 def test_rejects_and_counts_nan_inf_and_absurd_samples_and_stays_accurate() -> None:
     estimator, estimates, truth = _fly(Scenario(duration_s=20.0, corrupt=FAULTS))
+    _, clean, _ = _fly(Scenario(duration_s=20.0))
     status = estimator.status
     assert status.imu_rejected_count == 5
     assert status.mag_rejected_count == 1
@@ -138,8 +140,15 @@ def test_rejects_and_counts_nan_inf_and_absurd_samples_and_stays_accurate() -> N
     assert status.gps_rejected_count == 1
     assert status.unit_rejected_count == 1
     assert all(e.finite for e in estimates)
-    assert _attitude_error_deg(estimates, truth)[_steps(10.0, 20.0)].max() < 1.0
-    assert _position_error_m(estimates, truth)[_steps(10.0, 20.0)].max() < 0.1
+    # Predicting on the last good IMU sample barely moves the estimate (before the GPS fault:
+    # one fix fewer moves it by up to 0.25° here, as any missed fix would)...
+    drift = _attitude_error_deg(estimates, np.array([quat_to_rot(e.q_wb) for e in clean]))
+    assert drift[_steps(10.0, 12.19)].max() < 0.05
+    # ...and the faults leave it as accurate as the clean flight.
+    after = _steps(10.0, 20.0)
+    error, clean_error = (_attitude_error_deg(e, truth.R_wb)[after] for e in (estimates, clean))
+    assert np.sqrt(np.mean(error**2)) < np.sqrt(np.mean(clean_error**2)) + 0.05
+    assert _position_error_m(estimates, truth)[after].max() < 0.1
 
 
 def test_innovation_gate_rejects_an_outlier_gps_fix() -> None:
@@ -149,6 +158,17 @@ def test_innovation_gate_rejects_an_outlier_gps_fix() -> None:
     assert status.gps_pos_gated_count == 1
     assert status.gps_reset_count == 0
     assert _position_error_m(estimates, truth)[_steps(19.0, 22.0)].max() < 0.1
+
+
+def test_delayed_gps_is_compared_with_the_state_of_its_own_time() -> None:
+    def position_rmse(delay_ms: float) -> float:
+        params = EstimatorParams().with_values(RTK | {"EKF2_GPS_DELAY": delay_ms})
+        _, estimates, truth = _fly(Scenario(duration_s=20.0), params)
+        return float(np.sqrt(np.mean(_position_error_m(estimates, truth)[_steps(5.0, 20.0)] ** 2)))
+
+    compensated = position_rmse(110.0)
+    assert compensated < 0.03  # the fixes' own noise: 2 cm per axis
+    assert compensated < 0.7 * position_rmse(0.0)  # fused as if current: up to v·d = 5 cm late
 
 
 def test_tilt_filter_beats_its_biased_noisy_late_sensor() -> None:
@@ -166,5 +186,5 @@ def test_tilt_filter_beats_its_biased_noisy_late_sensor() -> None:
 
 def test_steady_attitude_rmse_with_realistic_imu_and_rtk_gps_is_below_half_a_degree() -> None:
     _, estimates, truth = _fly(Scenario(duration_s=30.0, gyro_bias_rps=(0.002, -0.003, 0.001)))
-    error = _attitude_error_deg(estimates, truth)[_steps(10.0, 30.0)]
+    error = _attitude_error_deg(estimates, truth.R_wb)[_steps(10.0, 30.0)]
     assert math.sqrt(np.mean(error**2)) < 0.5
