@@ -184,7 +184,25 @@ def test_tilt_filter_beats_its_biased_noisy_late_sensor() -> None:
     assert math.degrees(filtered_rmse) < 0.55
 
 
-def test_steady_attitude_rmse_with_realistic_imu_and_rtk_gps_is_below_half_a_degree() -> None:
-    _, estimates, truth = _fly(Scenario(duration_s=30.0, gyro_bias_rps=(0.002, -0.003, 0.001)))
+def test_tilt_filter_removes_its_sensors_one_step_lag() -> None:
+    exact_but_late = Scenario(
+        duration_s=10.0, tilt_noise_rad=0.0, tilt_bias_rad=(0.0,) * 4, unit_rate_noise_rps=0.0
+    )
+    _, estimates, truth = _fly(exact_but_late)
+    window = _steps(6.0, 10.0)  # once the gyro bias, in ω̂, is learnt
+    estimate = np.array([e.unit_tilt_rad for e in estimates])[window]
+    filtered_rmse = np.sqrt(np.mean((estimate - truth.unit_tilt_rad[window]) ** 2))
+    lag_rmse = np.sqrt(
+        np.mean((truth.unit_tilt_meas_rad[window] - truth.unit_tilt_rad[window]) ** 2)
+    )
+    assert filtered_rmse < 0.1 * lag_rmse
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_steady_attitude_rmse_with_realistic_imu_and_rtk_gps_is_below_half_a_degree(
+    seed: int,
+) -> None:
+    scenario = Scenario(duration_s=30.0, seed=seed, gyro_bias_rps=(0.002, -0.003, 0.001))
+    _, estimates, truth = _fly(scenario)
     error = _attitude_error_deg(estimates, truth.R_wb)[_steps(10.0, 30.0)]
     assert math.sqrt(np.mean(error**2)) < 0.5
