@@ -122,13 +122,15 @@ class Estimator:
     @property
     def status(self) -> EstimatorStatus:
         """A snapshot of the estimator's health."""
-        t = self._tally
+        t, P = self._tally, self._ekf.P
         age = math.inf if self._time_s is None else self._time_s - self._last_gps_fusion_s
         return EstimatorStatus(
             aligned=self.aligned,
             gps_fusion_age_s=age,
             dead_reckoning=self._gps_started and age > self.params.dead_reckoning_timeout_s,
             gps_reset_count=t.gps_resets,
+            pos_horiz_accuracy_m=math.sqrt(float(P[POS, POS] + P[POS + 1, POS + 1])),
+            pos_vert_accuracy_m=math.sqrt(float(P[POS + 2, POS + 2])),
             imu_rejected_count=t.imu_rejected,
             unit_rejected_count=t.unit_rejected,
             mag_rejected_count=t.mag_rejected,
@@ -232,7 +234,9 @@ class Estimator:
                 self._align_yaw(field)
             else:
                 self._heading = heading_innovation(ekf, field, p)
-        if frame.gps is not None and frame.gps.fix_type >= 3:
+        # As EKF2, no GPS aiding before the heading is known: with a wrong heading the fixes'
+        # horizontal motion would be read as tilt and accelerometer bias.
+        if frame.gps is not None and frame.gps.fix_type >= 3 and self._yaw_aligned:
             pos, vel = frame.gps.pos_ned_m.tolist(), frame.gps.vel_ned_mps.tolist()
             if not gps_ok(pos, vel):
                 tally.gps_rejected += 1

@@ -19,6 +19,8 @@ class EstimatorStatus:
     gps_fusion_age_s: float  # since the last GPS fusion or reset; inf before the first
     dead_reckoning: bool  # GPS aided once, but not within EKF2_DRK_T
     gps_reset_count: int  # position and velocity reset to GPS after EKF2_GPS_RST_T gated
+    pos_horiz_accuracy_m: float  # √(P_xx + P_yy), as EKF2's eph
+    pos_vert_accuracy_m: float  # √P_zz, as EKF2's epv
     imu_rejected_count: int
     unit_rejected_count: int
     mag_rejected_count: int

@@ -189,6 +189,8 @@ def _corrupt(frame: SensorFrame, fault: str) -> SensorFrame:
         return replace(frame, imu=ImuSample(np.array([0.0, 0.0, -200.0]), imu.gyro_body_rps))
     if fault == "gyro_absurd":
         return replace(frame, imu=ImuSample(imu.accel_body_mps2, np.array([50.0, 0.0, 0.0])))
+    if fault == "mag_missing":
+        return replace(frame, mag=None)
     if fault == "mag_nan":
         return replace(frame, mag=MagSample(nan3))
     if fault == "baro_inf":

@@ -67,6 +67,18 @@ def test_aligns_roll_pitch_and_yaw_from_the_first_accel_and_mag_samples() -> Non
     assert _attitude_error_deg(estimates, truth.R_wb)[0] < 3.0
 
 
+def test_aligns_yaw_when_the_first_magnetometer_sample_comes() -> None:
+    no_mag = {k: "mag_missing" for k in range(0, 250, 5)}
+    frames, truth = generate(Scenario(duration_s=1.5, corrupt=no_mag))
+    estimator = Estimator(EstimatorParams().with_values(RTK), _vehicle())
+    estimates = []
+    for k, frame in enumerate(frames):
+        estimates.append(estimator.update(frame))
+        assert estimator.status.aligned == (k >= 250)
+    # The heading from one sample, tilt-compensated by a tilt that is itself one accel sample.
+    assert _attitude_error_deg(estimates, truth.R_wb)[250:260].max() < 3.0
+
+
 def test_converges_from_a_30deg_attitude_error_within_20s() -> None:
     scenario = Scenario(duration_s=25.0)
     _, truth = generate(scenario)
@@ -87,7 +99,14 @@ def test_learns_a_gyro_bias_of_0_01_rps_per_axis() -> None:
 
 def test_flies_through_a_5s_gps_outage_and_recovers() -> None:
     scenario = Scenario(duration_s=32.0, gps_outage_s=(20.0, 25.0))
-    estimator, estimates, truth = _fly(scenario)
+    frames, truth = generate(scenario)
+    estimator = Estimator(EstimatorParams().with_values(RTK), _vehicle())
+    estimates, accuracy_m = [], []
+    for frame in frames:
+        estimates.append(estimator.update(frame))
+        accuracy_m.append(estimator.status.pos_horiz_accuracy_m)
+    before, lost, back = (accuracy_m[round(t * RATE_HZ)] for t in (19.9, 24.9, 31.9))
+    assert lost > 5.0 * before and back < 2.0 * before  # the covariance grows, then shrinks
     error = _position_error_m(estimates, truth)
     assert error[_steps(15.0, 20.0)].max() < 0.1
     assert error[_steps(20.0, 25.0)].max() < 1.0  # inertial dead reckoning
