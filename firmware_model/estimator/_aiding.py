@@ -21,6 +21,7 @@ __all__ = [
     "GpsOutcome",
     "ScalarInnovation",
     "baro_innovation",
+    "fake_position_innovations",
     "fuse_gps",
     "fuse_scalar",
     "gps_innovation",
@@ -34,6 +35,10 @@ _MIN_HORIZONTAL_FRAC = 0.1
 
 _BARO_ROW = np.zeros(STATE_COUNT)
 _BARO_ROW[POS + 2] = -1.0  # h = −p_z
+_NORTH_ROW = np.zeros(STATE_COUNT)
+_NORTH_ROW[POS] = 1.0
+_EAST_ROW = np.zeros(STATE_COUNT)
+_EAST_ROW[POS + 1] = 1.0
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,18 @@ def fuse_scalar(ekf: ErrorStateFilter, m: ScalarInnovation) -> float:
 def baro_innovation(ekf: ErrorStateFilter, height_m: float, p: EstimatorParams) -> ScalarInnovation:
     """Baro height h = −p_z."""
     return ScalarInnovation(_BARO_ROW, height_m + ekf.pos[2], p.baro_noise_m**2, p.baro_gate_sd)
+
+
+def fake_position_innovations(
+    ekf: ErrorStateFilter, held_ned_m: tuple[float, float], p: EstimatorParams
+) -> tuple[ScalarInnovation, ScalarInnovation]:
+    """Without aiding, EKF2's fake position: the horizontal position held at `held_ned_m`,
+    with EKF2_NOAID_NOISE. It keeps velocity, hence tilt, from wandering; gate as GPS."""
+    noise_var = p.no_aid_noise_m**2
+    return (
+        ScalarInnovation(_NORTH_ROW, held_ned_m[0] - ekf.pos[0], noise_var, p.gps_pos_gate_sd),
+        ScalarInnovation(_EAST_ROW, held_ned_m[1] - ekf.pos[1], noise_var, p.gps_pos_gate_sd),
+    )
 
 
 def heading_error(

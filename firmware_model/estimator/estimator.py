@@ -16,6 +16,7 @@ from ._aiding import (
     GpsInnovation,
     ScalarInnovation,
     baro_innovation,
+    fake_position_innovations,
     fuse_gps,
     fuse_scalar,
     gps_innovation,
@@ -91,6 +92,7 @@ class Estimator:
         self._tilt_aligned = self._yaw_aligned = self._gps_started = False
         self._last_gps_fusion_s = -math.inf
         self._gps_gated_since_s: float | None = None
+        self._held_pos: tuple[float, float] | None = None  # fake position, while unaided
         self._buffer.clear()
         self._steps_to_ekf = self._ekf_every
         self._baro: ScalarInnovation | None = None
@@ -259,6 +261,7 @@ class Estimator:
             tally.mag_ratio = fuse_scalar(ekf, self._heading)
             tally.mag_gated += tally.mag_ratio > 1.0
             self._heading, fused = None, True
+        fused = self._fuse_fake_position() or fused
         reset = False
         if self._gps is not None:
             reset = self._fuse_gps(self._gps)
@@ -269,6 +272,23 @@ class Estimator:
         if reset and self._gps is not None:
             self._reset_to_gps(self._gps.time_s, self._gps.pos, self._gps.vel)
         self._gps = None
+
+    def _fuse_fake_position(self) -> bool:
+        """Hold the horizontal position while nothing aids it (before the first fix, or GPS
+        lost beyond EKF2_NOAID_TOUT), as EKF2; True if fused."""
+        unaided = not self._gps_started or (
+            self._time_s is not None
+            and self._time_s - self._last_gps_fusion_s > self.params.no_aid_timeout_us * 1e-6
+        )
+        if not unaided:
+            self._held_pos = None
+            return False
+        ekf = self._ekf
+        if self._held_pos is None:
+            self._held_pos = (ekf.pos[0], ekf.pos[1])
+        for m in fake_position_innovations(ekf, self._held_pos, self.params):
+            fuse_scalar(ekf, m)
+        return True
 
     def _fuse_gps(self, m: GpsInnovation) -> bool:
         """Fuse a fix; True if position has stayed gated beyond EKF2_GPS_RST_T (reset to it)."""

@@ -42,6 +42,8 @@ class EstimatorParams:
     accel_bias_init_mps2: float = 0.2  # EKF2_ABIAS_INIT
     gps_reset_timeout_s: float = 1.0  # EKF2_GPS_RST_T (ours)
     dead_reckoning_timeout_s: float = 0.5  # EKF2_DRK_T (ours)
+    no_aid_timeout_us: float = 5.0e6  # EKF2_NOAID_TOUT
+    no_aid_noise_m: float = 10.0  # EKF2_NOAID_NOISE
     tilt_tau_s: float = 0.2  # EKF2_TILT_TAU (ours)
 
     def __post_init__(self) -> None:
@@ -143,6 +145,15 @@ ESTIMATOR_PARAMETERS: dict[str, ParamSpec] = {
         0.1,
         10.0,
         "Time without GPS fusion after which the estimate is reported dead reckoning (s)",
+    ),
+    "EKF2_NOAID_TOUT": ParamSpec(
+        "no_aid_timeout_us",
+        5.0e5,
+        1.0e7,
+        "Time without GPS fusion after which a fixed position is fused to hold the tilt (us)",
+    ),
+    "EKF2_NOAID_NOISE": ParamSpec(
+        "no_aid_noise_m", 0.5, 50.0, "Noise of the fixed position fused without aiding (m)"
     ),
     "EKF2_TILT_TAU": ParamSpec(
         "tilt_tau_s", 0.01, 5.0, "Time constant pulling each unit's tilt toward its sensor (s)"

@@ -114,6 +114,15 @@ def test_flies_through_a_5s_gps_outage_and_recovers() -> None:
     assert estimator.status.gps_reset_count == 0
 
 
+def test_holds_tilt_without_any_gps_by_fusing_a_fixed_position() -> None:
+    no_gps = Scenario(duration_s=40.0, gyro_bias_rps=(0.005, -0.005, 0.002), gps_outage_s=(0, 40))
+    estimator, estimates, truth = _fly(no_gps)
+    # Unobserved, a 0.005 rad/s gyro bias would tilt the estimate by 0.3° a second.
+    assert _attitude_error_deg(estimates, truth.R_wb)[_steps(30.0, 40.0)].max() < 1.0
+    assert _position_error_m(estimates, truth)[_steps(30.0, 40.0)].max() < 2.0
+    np.testing.assert_allclose(estimator.gyro_bias_rps, no_gps.gyro_bias_rps, rtol=0.2)
+
+
 def test_reports_dead_reckoning_during_a_gps_outage() -> None:
     estimator, _, _ = _fly(Scenario(duration_s=12.0, gps_outage_s=(8.0, 13.0)))
     status = estimator.status
