@@ -105,7 +105,7 @@ class ErrorStateFilter:
         self._pending_dt_s = 0.0
         self.dx[:] = 0.0
 
-    def predict_nominal(self, gyro: Floats3, accel: Floats3, dt_s: float) -> None:
+    def predict_nominal(self, gyro: list[float], accel: list[float], dt_s: float) -> None:
         """Integrate the nominal state over one IMU sample (every control step, plain floats)."""
         bgx, bgy, bgz = self.gyro_bias
         bax, bay, baz = self.accel_bias

@@ -163,11 +163,10 @@ class Estimator:
             if not self._tilt_aligned:
                 self._start(_level_quat(accel), None)
             elif dt_s > 0.0:
-                ekf.predict_nominal(
-                    (gyro[0], gyro[1], gyro[2]), (accel[0], accel[1], accel[2]), dt_s
-                )
+                ekf.predict_nominal(gyro, accel, dt_s)
             self._buffer.push(frame.time_s, ekf.pos, ekf.vel)
-            self._receive(frame)
+            if frame.baro is not None or frame.mag is not None or frame.gps is not None:
+                self._receive(frame)
             self._steps_to_ekf -= 1
             if self._steps_to_ekf <= 0:
                 self._steps_to_ekf = self._ekf_every
