@@ -13,7 +13,7 @@ import numpy as np
 from ..rotation import Vec
 from .params import EstimatorParams
 
-__all__ = ["STATE_COUNT", "ErrorStateFilter", "quat_multiply", "rotation_of"]
+__all__ = ["ACCEL_BIAS", "ANGLE", "GYRO_BIAS", "POS", "STATE_COUNT", "VEL", "ErrorStateFilter"]
 
 STATE_COUNT = 15
 POS, VEL, ANGLE, GYRO_BIAS, ACCEL_BIAS = 0, 3, 6, 9, 12  # first index of each error block

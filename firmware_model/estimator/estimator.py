@@ -67,7 +67,7 @@ class Estimator:
     """
 
     def __init__(self, params: EstimatorParams, vehicle: Vehicle) -> None:
-        self.params = params
+        self._params = params  # read once: new parameters take a new Estimator
         self._nominal_dt_s = 1.0 / vehicle.rates.control_hz
         self._ekf = ErrorStateFilter(params, vehicle.body.gravity_mps2)
         # EKF steps every n-th control step, n nearest EKF2_PREDICT_US (at least 1).
@@ -107,6 +107,11 @@ class Estimator:
             self._yaw_aligned = True
 
     @property
+    def params(self) -> EstimatorParams:
+        """The parameters this estimator was built with."""
+        return self._params
+
+    @property
     def aligned(self) -> bool:
         """Roll, pitch and yaw are initialised."""
         return self._tilt_aligned and self._yaw_aligned
@@ -129,7 +134,7 @@ class Estimator:
         return EstimatorStatus(
             aligned=self.aligned,
             gps_fusion_age_s=age,
-            dead_reckoning=self._gps_started and age > self.params.dead_reckoning_timeout_s,
+            dead_reckoning=self._gps_started and age > self._params.dead_reckoning_timeout_s,
             gps_reset_count=t.gps_resets,
             pos_horiz_accuracy_m=math.sqrt(float(P[POS, POS] + P[POS + 1, POS + 1])),
             pos_vert_accuracy_m=math.sqrt(float(P[POS + 2, POS + 2])),
@@ -205,7 +210,7 @@ class Estimator:
 
     def _start(self, q: tuple[float, float, float, float], attitude_std_rad: float | None) -> None:
         """Initial nominal state at attitude q, at rest at home, and its covariance."""
-        p = self.params
+        p = self._params
         angle_std = p.angle_init_rad if attitude_std_rad is None else attitude_std_rad
         ekf = self._ekf
         ekf.set_nominal((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), q)
@@ -221,7 +226,7 @@ class Estimator:
 
     def _receive(self, frame: SensorFrame) -> None:
         """Check this frame's baro, magnetometer and GPS samples and form their innovations."""
-        ekf, tally, p = self._ekf, self._tally, self.params
+        ekf, tally, p = self._ekf, self._tally, self._params
         if frame.baro is not None:
             if baro_ok(frame.baro.height_m):
                 self._baro = baro_innovation(ekf, frame.baro.height_m, p)
@@ -277,7 +282,7 @@ class Estimator:
         lost beyond EKF2_NOAID_TOUT), as EKF2; True if fused."""
         unaided = not self._gps_started or (
             self._time_s is not None
-            and self._time_s - self._last_gps_fusion_s > self.params.no_aid_timeout_us * 1e-6
+            and self._time_s - self._last_gps_fusion_s > self._params.no_aid_timeout_us * 1e-6
         )
         if not unaided:
             self._held_pos = None
@@ -285,14 +290,14 @@ class Estimator:
         ekf = self._ekf
         if self._held_pos is None:
             self._held_pos = (ekf.pos[0], ekf.pos[1])
-        for m in fake_position_innovations(ekf, self._held_pos, self.params):
+        for m in fake_position_innovations(ekf, self._held_pos, self._params):
             fuse_scalar(ekf, m)
         return True
 
     def _fuse_gps(self, m: GpsInnovation) -> bool:
         """Fuse a fix; True if position has stayed gated beyond EKF2_GPS_RST_T (reset to it)."""
         tally = self._tally
-        outcome = fuse_gps(self._ekf, m, self.params)
+        outcome = fuse_gps(self._ekf, m, self._params)
         tally.gps_pos_ratio, tally.gps_vel_ratio = outcome.pos_test_ratio, outcome.vel_test_ratio
         tally.gps_vel_gated += not outcome.vel_fused
         if outcome.pos_fused or outcome.vel_fused:
@@ -303,14 +308,14 @@ class Estimator:
         tally.gps_pos_gated += 1
         if self._gps_gated_since_s is None:
             self._gps_gated_since_s = m.time_s
-        elif m.time_s - self._gps_gated_since_s > self.params.gps_reset_timeout_s:
+        elif m.time_s - self._gps_gated_since_s > self._params.gps_reset_timeout_s:
             tally.gps_resets += 1
             return True
         return False
 
     def _reset_to_gps(self, time_s: float, pos: list[float], vel: list[float]) -> None:
         """Move position and velocity onto a fix (as EKF2 does), carried forward by the delay."""
-        ekf, p = self._ekf, self.params
+        ekf, p = self._ekf, self._params
         past = self._buffer.at(time_s - p.gps_delay_s)
         shift = [z - x for z, x in zip(pos + vel, past, strict=True)]
         for i in range(3):
@@ -325,13 +330,13 @@ class Estimator:
     def _align_yaw(self, field: list[float]) -> None:
         """Turn the heading onto the magnetometer's, keeping roll and pitch (a yaw reset)."""
         ekf = self._ekf
-        error = heading_error(ekf, field, math.radians(self.params.mag_declination_deg))
+        error = heading_error(ekf, field, math.radians(self._params.mag_declination_deg))
         if error is None:
             return
         ekf.rotate_world(0.0, 0.0, -error[0])
         ekf.P[ANGLE + 2, :] = 0.0
         ekf.P[:, ANGLE + 2] = 0.0
-        ekf.P[ANGLE + 2, ANGLE + 2] = self.params.angle_init_rad**2
+        ekf.P[ANGLE + 2, ANGLE + 2] = self._params.angle_init_rad**2
         self._yaw_aligned = True
 
 
