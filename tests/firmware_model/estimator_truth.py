@@ -7,7 +7,7 @@ exact before the seeded noise and biases are added. Independent of `sitl`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -19,7 +19,8 @@ from firmware_model.sensing import (
     SensorFrame,
     UnitSample,
 )
-from tests.firmware_model.hand_geometry import arm_axis
+
+from .hand_geometry import arm_axis
 
 GRAVITY_MPS2 = 9.80665
 EARTH_FIELD_NED_GAUSS = np.array([0.216, 0.015, 0.428])
@@ -177,8 +178,6 @@ def generate(s: Scenario) -> tuple[list[SensorFrame], Truth]:
 
 def _corrupt(frame: SensorFrame, fault: str) -> SensorFrame:
     """One named fault in one frame."""
-    from dataclasses import replace
-
     nan3 = np.full(3, np.nan)
     imu = frame.imu
     if fault == "accel_nan":

@@ -12,7 +12,8 @@ import pytest
 from firmware_model import Estimator, EstimatorParams, Vehicle, VehicleEstimate
 from firmware_model.rotation import quat_to_rot, rot_to_quat
 from firmware_model.vehicle import default_vehicle_path, parse_vehicle
-from tests.firmware_model.estimator_truth import Scenario, Truth, generate
+
+from .estimator_truth import Scenario, Truth, generate
 
 RTK = {"EKF2_GPS_P_NOISE": 0.02, "EKF2_GPS_V_NOISE": 0.05}
 """What the FC sets for an RTK-grade GNSS (the `outdoor` world's 1–2 cm)."""
