@@ -12,7 +12,17 @@ from ..rotation import Vec, euler_to_rot, rot_to_quat
 from ..sensing import SensorFrame
 from ..state import VehicleEstimate
 from ..vehicle import Vehicle
-from ._aiding import fuse_baro, fuse_gps, fuse_heading, magnetic_heading_error
+from ._aiding import (
+    GpsInnovation,
+    ScalarInnovation,
+    baro_innovation,
+    fake_position_innovations,
+    fuse_gps,
+    fuse_scalar,
+    gps_innovation,
+    heading_error,
+    heading_innovation,
+)
 from ._checks import baro_ok, gps_ok, imu_ok, mag_ok
 from ._delay_buffer import DelayBuffer
 from ._eskf import ANGLE, POS, VEL, ErrorStateFilter
@@ -57,10 +67,16 @@ class Estimator:
     """
 
     def __init__(self, params: EstimatorParams, vehicle: Vehicle) -> None:
-        self.params = params
+        self._params = params  # read once: new parameters take a new Estimator
         self._nominal_dt_s = 1.0 / vehicle.rates.control_hz
         self._ekf = ErrorStateFilter(params, vehicle.body.gravity_mps2)
-        self._buffer = DelayBuffer(params.gps_delay_s + 2.0 * self._nominal_dt_s)
+        # EKF steps every n-th control step, n nearest EKF2_PREDICT_US (at least 1).
+        self._ekf_every = max(
+            1, math.floor(params.predict_period_us * 1e-6 / self._nominal_dt_s + 0.5)
+        )
+        self._buffer = DelayBuffer(
+            params.gps_delay_s + 2.0 * self._nominal_dt_s, self._nominal_dt_s
+        )
         arm_axis = Effectiveness.from_geometry(vehicle.geometry).arm_axis
         self._tilt = UnitTiltFilter(arm_axis, params.tilt_tau_s)
         self.reset()
@@ -76,7 +92,12 @@ class Estimator:
         self._tilt_aligned = self._yaw_aligned = self._gps_started = False
         self._last_gps_fusion_s = -math.inf
         self._gps_gated_since_s: float | None = None
+        self._held_pos: tuple[float, float] | None = None  # fake position, while unaided
         self._buffer.clear()
+        self._steps_to_ekf = self._ekf_every
+        self._baro: ScalarInnovation | None = None
+        self._heading: ScalarInnovation | None = None
+        self._gps: GpsInnovation | None = None
         self._tilt.reset()
         self._ekf.set_nominal((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
         self._ekf.P[:] = 0.0
@@ -86,20 +107,37 @@ class Estimator:
             self._yaw_aligned = True
 
     @property
+    def params(self) -> EstimatorParams:
+        """The parameters this estimator was built with."""
+        return self._params
+
+    @property
     def aligned(self) -> bool:
         """Roll, pitch and yaw are initialised."""
         return self._tilt_aligned and self._yaw_aligned
 
     @property
+    def gyro_bias_rps(self) -> Vec:
+        """The estimated gyro bias b̂_g (body FRD)."""
+        return np.array(self._ekf.gyro_bias)
+
+    @property
+    def accel_bias_mps2(self) -> Vec:
+        """The estimated accelerometer bias b̂_a (body FRD)."""
+        return np.array(self._ekf.accel_bias)
+
+    @property
     def status(self) -> EstimatorStatus:
         """A snapshot of the estimator's health."""
-        t = self._tally
+        t, P = self._tally, self._ekf.P
         age = math.inf if self._time_s is None else self._time_s - self._last_gps_fusion_s
         return EstimatorStatus(
             aligned=self.aligned,
             gps_fusion_age_s=age,
-            dead_reckoning=self._gps_started and age > self.params.dead_reckoning_timeout_s,
+            dead_reckoning=self._gps_started and age > self._params.dead_reckoning_timeout_s,
             gps_reset_count=t.gps_resets,
+            pos_horiz_accuracy_m=math.sqrt(float(P[POS, POS] + P[POS + 1, POS + 1])),
+            pos_vert_accuracy_m=math.sqrt(float(P[POS + 2, POS + 2])),
             imu_rejected_count=t.imu_rejected,
             unit_rejected_count=t.unit_rejected,
             mag_rejected_count=t.mag_rejected,
@@ -130,9 +168,14 @@ class Estimator:
             if not self._tilt_aligned:
                 self._start(_level_quat(accel), None)
             elif dt_s > 0.0:
-                ekf.predict((gyro[0], gyro[1], gyro[2]), (accel[0], accel[1], accel[2]), dt_s)
+                ekf.predict_nominal(gyro, accel, dt_s)
             self._buffer.push(frame.time_s, ekf.pos, ekf.vel)
-            self._aid(frame)
+            if frame.baro is not None or frame.mag is not None or frame.gps is not None:
+                self._receive(frame)
+            self._steps_to_ekf -= 1
+            if self._steps_to_ekf <= 0:
+                self._steps_to_ekf = self._ekf_every
+                self._ekf_step()
             bias = ekf.gyro_bias
             self._rates = [gyro[0] - bias[0], gyro[1] - bias[1], gyro[2] - bias[2]]
         units = frame.units
@@ -141,13 +184,21 @@ class Estimator:
         )
         if not good:
             self._tally.unit_rejected += 1
+        out = np.array(
+            ekf.pos
+            + ekf.vel
+            + list(ekf.q)
+            + self._rates
+            + self._tilt.tilt_rad
+            + self._tilt.rate_rps
+        )
         return VehicleEstimate(
-            pos_ned_m=np.array(ekf.pos),
-            vel_ned_mps=np.array(ekf.vel),
-            q_wb=np.array(ekf.q),
-            rates_body_rps=np.array(self._rates),
-            unit_tilt_rad=np.array(self._tilt.tilt_rad),
-            unit_rate_rps=np.array(self._tilt.rate_rps),
+            pos_ned_m=out[0:3],
+            vel_ned_mps=out[3:6],
+            q_wb=out[6:10],
+            rates_body_rps=out[10:13],
+            unit_tilt_rad=out[13:17],
+            unit_rate_rps=out[17:21],
         )
 
     def _step(self, time_s: float) -> float:
@@ -159,7 +210,7 @@ class Estimator:
 
     def _start(self, q: tuple[float, float, float, float], attitude_std_rad: float | None) -> None:
         """Initial nominal state at attitude q, at rest at home, and its covariance."""
-        p = self.params
+        p = self._params
         angle_std = p.angle_init_rad if attitude_std_rad is None else attitude_std_rad
         ekf = self._ekf
         ekf.set_nominal((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), q)
@@ -173,15 +224,12 @@ class Estimator:
         ekf.P = np.diag(np.square(std))
         self._tilt_aligned = True
 
-    def _aid(self, frame: SensorFrame) -> None:
-        """Fuse this frame's baro, magnetometer and GPS samples, then inject the correction."""
-        ekf, tally, p = self._ekf, self._tally, self.params
-        fused = False
+    def _receive(self, frame: SensorFrame) -> None:
+        """Check this frame's baro, magnetometer and GPS samples and form their innovations."""
+        ekf, tally, p = self._ekf, self._tally, self._params
         if frame.baro is not None:
             if baro_ok(frame.baro.height_m):
-                tally.baro_ratio = fuse_baro(ekf, frame.baro.height_m, p)
-                tally.baro_gated += tally.baro_ratio > 1.0
-                fused = True
+                self._baro = baro_innovation(ekf, frame.baro.height_m, p)
             else:
                 tally.baro_rejected += 1
         if frame.mag is not None:
@@ -191,51 +239,83 @@ class Estimator:
             elif not self._yaw_aligned:
                 self._align_yaw(field)
             else:
-                ratio = fuse_heading(ekf, field, p)
-                tally.mag_ratio = ratio
-                tally.mag_gated += ratio > 1.0
-                fused = True
-        reset_to: tuple[list[float], list[float]] | None = None
-        if frame.gps is not None and frame.gps.fix_type >= 3:
+                self._heading = heading_innovation(ekf, field, p)
+        # As EKF2, no GPS aiding before the heading is known: with a wrong heading the fixes'
+        # horizontal motion would be read as tilt and accelerometer bias.
+        if frame.gps is not None and frame.gps.fix_type >= 3 and self._yaw_aligned:
             pos, vel = frame.gps.pos_ned_m.tolist(), frame.gps.vel_ned_mps.tolist()
             if not gps_ok(pos, vel):
                 tally.gps_rejected += 1
             elif not self._gps_started:
-                reset_to = (pos, vel)
                 self._gps_started = True
+                self._reset_to_gps(frame.time_s, pos, vel)
             else:
-                reset_to = self._fuse_gps(frame.time_s, pos, vel)
-                fused = True
+                self._gps = gps_innovation(ekf, self._buffer, frame.time_s, pos, vel, p.gps_delay_s)
+
+    def _ekf_step(self) -> None:
+        """Propagate the covariance, fuse what arrived since the last EKF step, inject."""
+        ekf, tally = self._ekf, self._tally
+        ekf.predict_covariance()
+        fused = False
+        if self._baro is not None:
+            tally.baro_ratio = fuse_scalar(ekf, self._baro)
+            tally.baro_gated += tally.baro_ratio > 1.0
+            self._baro, fused = None, True
+        if self._heading is not None:
+            tally.mag_ratio = fuse_scalar(ekf, self._heading)
+            tally.mag_gated += tally.mag_ratio > 1.0
+            self._heading, fused = None, True
+        fused = self._fuse_fake_position() or fused
+        reset = False
+        if self._gps is not None:
+            reset = self._fuse_gps(self._gps)
+            fused = True
         if fused:
             self._buffer.shift(ekf.dx[POS : VEL + 3].tolist())
             ekf.inject()
-        if reset_to is not None:
-            self._reset_to_gps(frame.time_s, *reset_to)
+        if reset and self._gps is not None:
+            self._reset_to_gps(self._gps.time_s, self._gps.pos, self._gps.vel)
+        self._gps = None
 
-    def _fuse_gps(
-        self, time_s: float, pos: list[float], vel: list[float]
-    ) -> tuple[list[float], list[float]] | None:
-        """Fuse a fix; the fix to reset to if position stayed gated beyond EKF2_GPS_RST_T."""
+    def _fuse_fake_position(self) -> bool:
+        """Hold the horizontal position while nothing aids it (before the first fix, or GPS
+        lost beyond EKF2_NOAID_TOUT), as EKF2; True if fused."""
+        unaided = not self._gps_started or (
+            self._time_s is not None
+            and self._time_s - self._last_gps_fusion_s > self._params.no_aid_timeout_us * 1e-6
+        )
+        if not unaided:
+            self._held_pos = None
+            return False
+        ekf = self._ekf
+        if self._held_pos is None:
+            self._held_pos = (ekf.pos[0], ekf.pos[1])
+        for m in fake_position_innovations(ekf, self._held_pos, self._params):
+            fuse_scalar(ekf, m)
+        return True
+
+    def _fuse_gps(self, m: GpsInnovation) -> bool:
+        """Fuse a fix; True if position has stayed gated beyond EKF2_GPS_RST_T (reset to it)."""
         tally = self._tally
-        outcome = fuse_gps(self._ekf, self._buffer, time_s, pos, vel, self.params)
+        outcome = fuse_gps(self._ekf, m, self._params)
         tally.gps_pos_ratio, tally.gps_vel_ratio = outcome.pos_test_ratio, outcome.vel_test_ratio
         tally.gps_vel_gated += not outcome.vel_fused
         if outcome.pos_fused or outcome.vel_fused:
-            self._last_gps_fusion_s = time_s
+            self._last_gps_fusion_s = m.time_s
         if outcome.pos_fused:
             self._gps_gated_since_s = None
-            return None
+            return False
         tally.gps_pos_gated += 1
         if self._gps_gated_since_s is None:
-            self._gps_gated_since_s = time_s
-        elif time_s - self._gps_gated_since_s > self.params.gps_reset_timeout_s:
+            self._gps_gated_since_s = m.time_s
+        elif m.time_s - self._gps_gated_since_s > self._params.gps_reset_timeout_s:
             tally.gps_resets += 1
-            return pos, vel
-        return None
+            return True
+        return False
 
     def _reset_to_gps(self, time_s: float, pos: list[float], vel: list[float]) -> None:
         """Move position and velocity onto a fix (as EKF2 does), carried forward by the delay."""
-        ekf, p = self._ekf, self.params
+        ekf, p = self._ekf, self._params
         past = self._buffer.at(time_s - p.gps_delay_s)
         shift = [z - x for z, x in zip(pos + vel, past, strict=True)]
         for i in range(3):
@@ -250,13 +330,13 @@ class Estimator:
     def _align_yaw(self, field: list[float]) -> None:
         """Turn the heading onto the magnetometer's, keeping roll and pitch (a yaw reset)."""
         ekf = self._ekf
-        error = magnetic_heading_error(ekf, field, math.radians(self.params.mag_declination_deg))
+        error = heading_error(ekf, field, math.radians(self._params.mag_declination_deg))
         if error is None:
             return
         ekf.rotate_world(0.0, 0.0, -error[0])
         ekf.P[ANGLE + 2, :] = 0.0
         ekf.P[:, ANGLE + 2] = 0.0
-        ekf.P[ANGLE + 2, ANGLE + 2] = self.params.angle_init_rad**2
+        ekf.P[ANGLE + 2, ANGLE + 2] = self._params.angle_init_rad**2
         self._yaw_aligned = True
 
 

@@ -32,6 +32,7 @@ class EstimatorParams:
     mag_noise_gauss: float = 0.05  # EKF2_MAG_NOISE
     mag_declination_deg: float = _DEFAULT_DECLINATION_DEG  # EKF2_MAG_DECL
     gps_delay_ms: float = 110.0  # EKF2_GPS_DELAY
+    predict_period_us: float = 10000.0  # EKF2_PREDICT_US
     gps_pos_gate_sd: float = 5.0  # EKF2_GPS_P_GATE
     gps_vel_gate_sd: float = 5.0  # EKF2_GPS_V_GATE
     baro_gate_sd: float = 5.0  # EKF2_BARO_GATE
@@ -41,6 +42,8 @@ class EstimatorParams:
     accel_bias_init_mps2: float = 0.2  # EKF2_ABIAS_INIT
     gps_reset_timeout_s: float = 1.0  # EKF2_GPS_RST_T (ours)
     dead_reckoning_timeout_s: float = 0.5  # EKF2_DRK_T (ours)
+    no_aid_timeout_us: float = 5.0e6  # EKF2_NOAID_TOUT
+    no_aid_noise_m: float = 10.0  # EKF2_NOAID_NOISE
     tilt_tau_s: float = 0.2  # EKF2_TILT_TAU (ours)
 
     def __post_init__(self) -> None:
@@ -108,6 +111,12 @@ ESTIMATOR_PARAMETERS: dict[str, ParamSpec] = {
     "EKF2_GPS_DELAY": ParamSpec(
         "gps_delay_ms", 0.0, 300.0, "GPS measurement delay relative to IMU measurements (ms)"
     ),
+    "EKF2_PREDICT_US": ParamSpec(
+        "predict_period_us",
+        1000.0,
+        20000.0,
+        "EKF prediction period (us): covariance prediction and fusion at about this period",
+    ),
     "EKF2_GPS_P_GATE": ParamSpec(
         "gps_pos_gate_sd", 1.0, 10.0, "Gate size for GPS position fusion (SD)"
     ),
@@ -136,6 +145,15 @@ ESTIMATOR_PARAMETERS: dict[str, ParamSpec] = {
         0.1,
         10.0,
         "Time without GPS fusion after which the estimate is reported dead reckoning (s)",
+    ),
+    "EKF2_NOAID_TOUT": ParamSpec(
+        "no_aid_timeout_us",
+        5.0e5,
+        1.0e7,
+        "Time without GPS fusion after which a fixed position is fused to hold the tilt (us)",
+    ),
+    "EKF2_NOAID_NOISE": ParamSpec(
+        "no_aid_noise_m", 0.5, 50.0, "Noise of the fixed position fused without aiding (m)"
     ),
     "EKF2_TILT_TAU": ParamSpec(
         "tilt_tau_s", 0.01, 5.0, "Time constant pulling each unit's tilt toward its sensor (s)"
