@@ -344,20 +344,20 @@ class Telemetry:
         if est.gps_pos_test_ratio > 1.0:
             flags |= M.ESTIMATOR_GPS_GLITCH
 
-        def ratio(value: float) -> float:
+        def known(value: float) -> float:  # NaN (not yet tested) goes out as 0
             return value if math.isfinite(value) else 0.0
 
         return M.MAVLink_estimator_status_message(
             usec(self.cmd.snapshot.time_s),
             flags,
-            ratio(est.gps_vel_test_ratio),
-            ratio(est.gps_pos_test_ratio),
-            ratio(est.baro_test_ratio),
-            ratio(est.mag_test_ratio),
+            known(est.gps_vel_test_ratio),
+            known(est.gps_pos_test_ratio),
+            known(est.baro_test_ratio),
+            known(est.mag_test_ratio),
             0.0,
             0.0,
-            0.0,
-            0.0,
+            known(est.pos_horiz_accuracy_m),
+            known(est.pos_vert_accuracy_m),
         )
 
     def home_position(self) -> Any | None:
