@@ -13,6 +13,9 @@ import numpy as np
 from firmware_model import ROTOR_COUNT, UNIT_COUNT, Effectiveness, Vehicle
 from firmware_model.rotation import Vec
 
+from .wind import WindField
+from .world import World, ideal_world
+
 __all__ = ["STATE_SIZE", "OctoPhysics", "PhysicsTruth"]
 
 # State layout: p(3) v(3) q(4) ω(3) α(units) α̇(units) Ω(rotors); offsets as plain ints for
@@ -47,6 +50,8 @@ class PhysicsTruth:
     unit_rate_rps: Vec  # each unit's inertial rate about its arm: a_i·ω + α̇_i
     motor_thrust_n: Vec  # eight rotor thrusts
     unit_thrust_n: Vec  # T_i = t_i1 + t_i2
+    specific_force_body_mps2: Vec  # R^T(a − g e_z), what an ideal accelerometer reads
+    wind_ned_mps: Vec  # the wind held over the last frame (mean + turbulence + gusts)
 
     @property
     def finite(self) -> bool:
@@ -55,17 +60,32 @@ class PhysicsTruth:
 
 
 class OctoPhysics:
-    """6-DoF body + four 1-DoF hinged units + eight first-order rotors; fixed-step RK4."""
+    """6-DoF body + four 1-DoF hinged units + eight first-order rotors; fixed-step RK4.
 
-    def __init__(self, vehicle: Vehicle, seed: int = 0) -> None:
+    The world adds wind and drag, asymmetric motor lag, a thrust spread and thrust-map error
+    and hinge Coulomb friction; its new draws come from their own streams, so the `ideal`
+    world flies bit for bit as before worlds."""
+
+    def __init__(self, vehicle: Vehicle, seed: int = 0, world: World | None = None) -> None:
+        world = world if world is not None else ideal_world()
         body, rotor, unit = vehicle.body, vehicle.rotor, vehicle.unit
+        act, aero = world.actuators, world.aero
         eff = Effectiveness.from_geometry(vehicle.geometry)
         rng = np.random.default_rng(seed)
-        spread = 1.0 + rotor.spread_frac * rng.standard_normal((2, ROTOR_COUNT))
+        spread_frac = act.spread_frac if act.spread_frac is not None else rotor.spread_frac
+        spread = 1.0 + spread_frac * rng.standard_normal((2, ROTOR_COUNT))
+        self.world = world
         self.dt_s = 1.0 / vehicle.rates.physics_hz
         self.mass_kg = body.mass_kg
         self.gravity_mps2 = body.gravity_mps2
-        self.k_thrust = rotor.thrust_coefficient_n_s2 * spread[0]
+        self.thrust_map_error_frac = 0.0  # true k_T = the file's × (1 + this)
+        if act.thrust_map_error_max_frac > 0.0:
+            limit = act.thrust_map_error_max_frac
+            self.thrust_map_error_frac = float(
+                np.random.default_rng([seed, 10]).uniform(-limit, limit)
+            )
+        true_k_thrust = rotor.thrust_coefficient_n_s2 * (1.0 + self.thrust_map_error_frac)
+        self.k_thrust = true_k_thrust * spread[0]
         self.max_speed_rps = rotor.max_speed_rps
         self.arm = eff.arm_axis
         self.hinge_inertia = unit.hinge_inertia_kgm2
@@ -91,9 +111,27 @@ class OctoPhysics:
         self._J_body_inv = [tuple(row) for row in np.linalg.inv(J_body).tolist()]
         self._inv_mass = 1.0 / body.mass_kg
         self._inv_hinge_inertia = 1.0 / self.hinge_inertia
-        self._inv_tau = 1.0 / rotor.time_constant_s
+        tau_up = act.time_constant_up_s or rotor.time_constant_s
+        tau_down = act.time_constant_down_s or rotor.time_constant_s
+        self._inv_tau_up, self._inv_tau_down = 1.0 / tau_up, 1.0 / tau_down
         self._max_speed = rotor.max_speed_rps
         self._hinge_friction = unit.hinge_friction_nms
+        self._coulomb_nm = act.hinge_coulomb_friction_nm
+        self._inv_coulomb_smoothing = 1.0 / act.hinge_coulomb_smoothing_rps
+        # Drag: per unit its hinge position r_i (where the model puts both rotors) and s_i.
+        self._rotor_drag = aero.rotor_drag_n_per_radps_mps
+        self._body_drag = 0.5 * aero.air_density_kgpm3 * aero.body_drag_area_m2
+        self._aero = self._rotor_drag > 0.0 or self._body_drag > 0.0
+        self._drag_wrench = (0.0,) * 6
+        self._drag_geometry = [
+            (tuple(r), lateral)
+            for r, lateral in zip(eff.joint_pos_m.tolist(), self._lateral, strict=True)
+        ]
+        wind = WindField(world.wind, seed)
+        self._wind_field = wind if wind.active else None
+        self._wind = [0.0, 0.0, 0.0]
+        self._force_body = (0.0, 0.0, 0.0)  # Σ body forces of the last derivative evaluation
+        self._supported = False  # resting on something: the accelerometer reads the reaction
         self._lever_m = vehicle.geometry.lever_half_length_m
         self.initial_perturbation = rng.standard_normal(6)
         self.time_s = 0.0
@@ -113,6 +151,8 @@ class OctoPhysics:
         self.state[_Q] = q / np.linalg.norm(q)
         hover_thrust_n = self.mass_kg * self.gravity_mps2 / ROTOR_COUNT
         self.state[_OM] = np.sqrt(hover_thrust_n / self.k_thrust)
+        self._supported = False
+        self._derivative(self.state.tolist(), self.hover_throttle().tolist())  # sets the force
 
     def hover_throttle(self) -> Vec:
         """The throttles that hold the trimmed hover of `reset_hover`."""
@@ -120,8 +160,9 @@ class OctoPhysics:
         return throttle
 
     def spin_down(self) -> None:
-        """Stop the rotors (a vehicle sitting disarmed)."""
+        """Stop the rotors (a vehicle sitting disarmed, held up by whatever it sits on)."""
         self.state[_OM] = 0.0
+        self._supported = True
 
     def rest_on_ground(self, ground_z_m: float = 0.0) -> bool:
         """Contact with flat ground (see `_ground_contact`); True while in contact."""
@@ -129,6 +170,7 @@ class OctoPhysics:
         touching = _ground_contact(x, ground_z_m)
         if touching:
             self.state = np.array(x)
+        self._supported = touching
         return touching
 
     def fail_rotor(self, rotor: int, failed: bool = True) -> None:
@@ -155,17 +197,23 @@ class OctoPhysics:
             for rotor in self.failed_rotors:
                 u[rotor] = 0.0
         x = self.state.tolist()
+        if self._wind_field is not None:  # held over the frame
+            self._wind = self._wind_field.sample(self.time_s, -x[2], steps * self.dt_s)
+        touching = False
         for _ in range(steps):
             x = self._rk4(x, u)
             if ground_z_m is not None:
-                _ground_contact(x, ground_z_m)
+                touching = _ground_contact(x, ground_z_m)
             self.time_s += self.dt_s
+        self._supported = touching
         self.state = np.array(x)
 
     def _rk4(self, x: list[float], u: list[float]) -> list[float]:
         """One classical Runge–Kutta step of `dt_s`, the quaternion renormalised."""
         dt = self.dt_s
         half = 0.5 * dt
+        if self._aero:  # drag changes over seconds: held over the step, evaluated once
+            self._drag_wrench = self._drag(x)
         k1 = self._derivative(x, u)
         k2 = self._derivative([a + half * b for a, b in zip(x, k1, strict=True)], u)
         k3 = self._derivative([a + half * b for a, b in zip(x, k2, strict=True)], u)
@@ -181,10 +229,42 @@ class OctoPhysics:
             new[6:10] = [w / norm, qx / norm, qy / norm, qz / norm]
         return new
 
+    def _drag(self, x: list[float]) -> tuple[float, float, float, float, float, float]:
+        """Body force and moment of drag on the air-relative velocity: per unit −k_rd(Ω1 + Ω2)v⊥
+        at its hinge (Gazebo's rotor drag, v⊥ ⊥ the thrust axis d_i), and −½ρC_dA|v|v."""
+        wind_n, wind_e, wind_d = self._wind
+        ox, oy, oz = x[10:13]
+        vx, vy, vz = _to_body(x[6:10], (x[3] - wind_n, x[4] - wind_e, x[5] - wind_d))
+        body = -self._body_drag * math.sqrt(vx * vx + vy * vy + vz * vz)
+        fx, fy, fz = body * vx, body * vy, body * vz
+        mx = my = mz = 0.0
+        k_drag = self._rotor_drag
+        for i, ((rx, ry, rz), (lx, ly, lz)) in enumerate(self._drag_geometry):
+            sin_a, cos_a = math.sin(x[_A0 + i]), math.cos(x[_A0 + i])
+            dx, dy, dz = sin_a * lx, sin_a * ly, sin_a * lz - cos_a
+            # the air-relative velocity at the hinge, v + ω × r_i, less its part along d_i
+            ux = vx + oy * rz - oz * ry
+            uy = vy + oz * rx - ox * rz
+            uz = vz + ox * ry - oy * rx
+            along = ux * dx + uy * dy + uz * dz
+            gain = -k_drag * (x[_OM0 + 2 * i] + x[_OM0 + 2 * i + 1])
+            px = gain * (ux - along * dx)
+            py = gain * (uy - along * dy)
+            pz = gain * (uz - along * dz)
+            fx, fy, fz = fx + px, fy + py, fz + pz
+            mx += ry * pz - rz * py
+            my += rz * px - rx * pz
+            mz += rx * py - ry * px
+        return fx, fy, fz, mx, my, mz
+
     def truth(self) -> PhysicsTruth:
         """The current true state."""
         x = self.state
         motor_thrust = self.k_thrust * x[_OM] ** 2
+        if self._supported:  # at rest on the ground the reaction cancels gravity: −g e_z
+            specific_force = _to_body(x[_Q].tolist(), (0.0, 0.0, -self.gravity_mps2))
+        else:
+            specific_force = [f * self._inv_mass for f in self._force_body]
         return PhysicsTruth(
             time_s=self.time_s,
             pos_ned_m=x[_P].copy(),
@@ -196,6 +276,8 @@ class OctoPhysics:
             unit_rate_rps=self.arm @ x[_W] + x[_AD],
             motor_thrust_n=motor_thrust,
             unit_thrust_n=motor_thrust[0::2] + motor_thrust[1::2],
+            specific_force_body_mps2=np.array(specific_force),
+            wind_ned_mps=np.array(self._wind),
         )
 
     def _derivative(self, x: list[float], throttle: list[float]) -> list[float]:
@@ -207,7 +289,8 @@ class OctoPhysics:
         hx, hy, hz = j0 * ox, j1 * oy, j2 * oz
         hinge_torque = []
         speed_dot = []
-        max_speed, inv_tau = self._max_speed, self._inv_tau
+        max_speed, inv_up, inv_down = self._max_speed, self._inv_tau_up, self._inv_tau_down
+        coulomb, inv_smoothing = self._coulomb_nm, self._inv_coulomb_smoothing
         hinge_friction, lever, hinge_inertia = (
             self._hinge_friction,
             self._lever_m,
@@ -233,6 +316,8 @@ class OctoPhysics:
             my += lat * rsy - vert * rzy + drag * sin_a * ly
             mz += lat * rsz - vert * rzz + drag * (sin_a * lz - cos_a)
             friction = hinge_friction * tilt_rate
+            if coulomb:
+                friction += coulomb * math.tanh(tilt_rate * inv_smoothing)
             hinge_torque.append(lever * (t1 - t2) - friction)
             ax, ay, az = arm
             fric_x += friction * ax
@@ -242,8 +327,15 @@ class OctoPhysics:
             hx += spin_momentum * ax
             hy += spin_momentum * ay
             hz += spin_momentum * az
-            speed_dot.append((throttle[2 * i] * max_speed - s1) * inv_tau)
-            speed_dot.append((throttle[2 * i + 1] * max_speed - s2) * inv_tau)
+            e1 = throttle[2 * i] * max_speed - s1
+            e2 = throttle[2 * i + 1] * max_speed - s2
+            speed_dot.append(e1 * (inv_up if e1 > 0.0 else inv_down))
+            speed_dot.append(e2 * (inv_up if e2 > 0.0 else inv_down))
+        if self._aero:
+            dfx, dfy, dfz, dmx, dmy, dmz = self._drag_wrench
+            fx, fy, fz = fx + dfx, fy + dfy, fz + dfz
+            mx, my, mz = mx + dmx, my + dmy, mz + dmz
+        self._force_body = (fx, fy, fz)
         # J_body ω̇ = Σ r_i × f_i + drag + friction reaction − ω × H
         bx = mx + fric_x - (oy * hz - oz * hy)
         by = my + fric_y - (oz * hx - ox * hz)
@@ -292,6 +384,17 @@ class OctoPhysics:
             *tilt_acc,
             *speed_dot,
         ]
+
+
+def _to_body(q: list[float], v: tuple[float, float, float]) -> list[float]:
+    """R(q)^T v for q = [w, x, y, z] body → NED: a NED vector in body axes (plain floats)."""
+    w, x, y, z = q
+    vx, vy, vz = v
+    return [
+        (1 - 2 * (y * y + z * z)) * vx + 2 * (x * y + w * z) * vy + 2 * (x * z - w * y) * vz,
+        2 * (x * y - w * z) * vx + (1 - 2 * (x * x + z * z)) * vy + 2 * (y * z + w * x) * vz,
+        2 * (x * z + w * y) * vx + 2 * (y * z - w * x) * vy + (1 - 2 * (x * x + y * y)) * vz,
+    ]
 
 
 def _ground_contact(x: list[float], ground_z_m: float) -> bool:
