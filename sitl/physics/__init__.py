@@ -1,5 +1,15 @@
-"""The physics model of the vehicle (and, with the MAVLink issue, its process)."""
+"""The physics model of the vehicle, the world it flies in, its sensors and its process."""
 
 from .model import STATE_SIZE, OctoPhysics, PhysicsTruth
+from .world import WORLD_NAMES, World, WorldFileError, ideal_world, load_world
 
-__all__ = ["STATE_SIZE", "OctoPhysics", "PhysicsTruth"]
+__all__ = [
+    "STATE_SIZE",
+    "WORLD_NAMES",
+    "OctoPhysics",
+    "PhysicsTruth",
+    "World",
+    "WorldFileError",
+    "ideal_world",
+    "load_world",
+]

@@ -13,6 +13,8 @@ import numpy as np
 from firmware_model import ROTOR_COUNT, UNIT_COUNT, Effectiveness, Vehicle
 from firmware_model.rotation import Vec
 
+from .frames import to_body
+from .noise import Stream, stream_rng
 from .wind import WindField
 from .world import World, ideal_world
 
@@ -82,7 +84,7 @@ class OctoPhysics:
         if act.thrust_map_error_max_frac > 0.0:
             limit = act.thrust_map_error_max_frac
             self.thrust_map_error_frac = float(
-                np.random.default_rng([seed, 10]).uniform(-limit, limit)
+                stream_rng(seed, Stream.THRUST_MAP).uniform(-limit, limit)
             )
         true_k_thrust = rotor.thrust_coefficient_n_s2 * (1.0 + self.thrust_map_error_frac)
         self.k_thrust = true_k_thrust * spread[0]
@@ -234,7 +236,7 @@ class OctoPhysics:
         at its hinge (Gazebo's rotor drag, v⊥ ⊥ the thrust axis d_i), and −½ρC_dA|v|v."""
         wind_n, wind_e, wind_d = self._wind
         ox, oy, oz = x[10:13]
-        vx, vy, vz = _to_body(x[6:10], (x[3] - wind_n, x[4] - wind_e, x[5] - wind_d))
+        vx, vy, vz = to_body(x[6:10], (x[3] - wind_n, x[4] - wind_e, x[5] - wind_d))
         body = -self._body_drag * math.sqrt(vx * vx + vy * vy + vz * vz)
         fx, fy, fz = body * vx, body * vy, body * vz
         mx = my = mz = 0.0
@@ -262,7 +264,7 @@ class OctoPhysics:
         x = self.state
         motor_thrust = self.k_thrust * x[_OM] ** 2
         if self._supported:  # at rest on the ground the reaction cancels gravity: −g e_z
-            specific_force = _to_body(x[_Q].tolist(), (0.0, 0.0, -self.gravity_mps2))
+            specific_force = to_body(x[_Q].tolist(), (0.0, 0.0, -self.gravity_mps2))
         else:
             specific_force = [f * self._inv_mass for f in self._force_body]
         return PhysicsTruth(
@@ -384,17 +386,6 @@ class OctoPhysics:
             *tilt_acc,
             *speed_dot,
         ]
-
-
-def _to_body(q: list[float], v: tuple[float, float, float]) -> list[float]:
-    """R(q)^T v for q = [w, x, y, z] body → NED: a NED vector in body axes (plain floats)."""
-    w, x, y, z = q
-    vx, vy, vz = v
-    return [
-        (1 - 2 * (y * y + z * z)) * vx + 2 * (x * y + w * z) * vy + 2 * (x * z - w * y) * vz,
-        2 * (x * y - w * z) * vx + (1 - 2 * (x * x + z * z)) * vy + 2 * (y * z + w * x) * vz,
-        2 * (x * z + w * y) * vx + 2 * (y * z - w * x) * vy + (1 - 2 * (x * x + y * y)) * vz,
-    ]
 
 
 def _ground_contact(x: list[float], ground_z_m: float) -> bool:

@@ -5,10 +5,12 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Sequence
+from enum import IntEnum
+from typing import Generic, TypeVar
 
 import numpy as np
 
-__all__ = ["DelayLine", "SensorNoise", "per_sample_sigma"]
+__all__ = ["DelayLine", "SensorNoise", "Stream", "per_sample_sigma", "stream_rng"]
 
 
 def per_sample_sigma(density: float, dt_s: float) -> float:
@@ -49,13 +51,38 @@ class SensorNoise:
         return measured
 
 
-class DelayLine:
+_T = TypeVar("_T")
+
+
+class DelayLine(Generic[_T]):
     """Hands back what was pushed `frames` pushes ago (the first value until it is that full)."""
 
     def __init__(self, frames: int) -> None:
-        self._values: deque[np.ndarray] = deque(maxlen=frames + 1)
+        self._values: deque[_T] = deque(maxlen=frames + 1)
 
-    def push(self, value: np.ndarray) -> np.ndarray:
+    def push(self, value: _T) -> _T:
         """Store this frame's value and return the delayed one."""
         self._values.append(value)
         return self._values[0]
+
+
+class Stream(IntEnum):
+    """The k of each noise source's generator default_rng([seed, k]); default_rng(seed) stays
+    OctoPhysics's own (spread and initial offset), so a new source never shifts an old draw."""
+
+    GYRO = 1
+    ACCEL = 2
+    MAG = 3
+    BARO = 4
+    GPS_POSITION = 5
+    GPS_VELOCITY = 6
+    UNIT_TILT = 7
+    TURBULENCE = 8
+    GUSTS = 9
+    THRUST_MAP = 10
+    UNIT_GYRO = 11
+
+
+def stream_rng(seed: int, stream: Stream) -> np.random.Generator:
+    """The generator of one noise source for a run's seed."""
+    return np.random.default_rng([seed, int(stream)])

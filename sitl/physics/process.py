@@ -14,7 +14,7 @@ import math
 import select
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, TextIO
 
 import numpy as np
@@ -24,8 +24,10 @@ from firmware_model import ROTOR_COUNT, Vehicle
 from ..geo import DEFAULT_HOME, GeoOrigin
 from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink, wait_readable
 from ..processes.schedstat import SchedSample, sched_sample
+from .hil import HilEncoder
 from .model import OctoPhysics
 from .sensors import SensorModel
+from .world import World, ideal_world
 
 __all__ = ["SIM_COMPONENT_ID", "PhysicsConfig", "PhysicsServer"]
 
@@ -50,11 +52,12 @@ class PhysicsConfig:
     pos_sigma_m: float = 0.0
     att_sigma_rad: float = 0.0
     sensor_hz: float | None = None  # None: the vehicle's control rate
-    gps_hz: float = 10.0
+    gps_hz: float | None = None  # None: the world's GNSS rate
     reply_timeout_s: float = 1.0  # wall time before a frame is resent
     duration_s: float | None = None  # end each run after this much sim time
     runs: int | None = None  # serve this many connections, then exit (None: forever)
     home: GeoOrigin = DEFAULT_HOME
+    world: World = field(default_factory=ideal_world)  # sensors, wind, drag, actuators
 
 
 @dataclass
@@ -89,7 +92,6 @@ class PhysicsServer:
             )
         self.substeps = round(substeps)
         self.frame_dt_s = 1.0 / sensor_hz
-        self.gps_every = max(1, round(sensor_hz / config.gps_hz))
         self.ignored_commands = 0  # COMMAND_LONGs from the FC that are no motor failure
 
     def serve(self) -> list[RunStats]:
@@ -117,11 +119,12 @@ class PhysicsServer:
     def run(self, stream: TcpStream) -> RunStats:
         """One lockstep run over a connected FC."""
         cfg = self.config
-        physics = OctoPhysics(cfg.vehicle, cfg.seed)
+        physics = OctoPhysics(cfg.vehicle, cfg.seed, cfg.world)
         physics.reset_hover(np.array(cfg.start_pos_ned_m), cfg.pos_sigma_m, cfg.att_sigma_rad)
         if not cfg.airborne:
             physics.spin_down()
-        sensors = SensorModel(cfg.home, cfg.vehicle.body.gravity_mps2)
+        sensors = SensorModel(cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz)
+        hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2)
         stats = RunStats()
         held = True  # on the stand until the FC first arms
         flying_from: float | None = None
@@ -136,8 +139,7 @@ class PhysicsServer:
                     stats.ended = "duration reached"
                     break
                 payload = b"".join(
-                    encode(cls, args)
-                    for cls, args in sensors.frame(truth, with_gps=frame % self.gps_every == 0)
+                    encode(cls, args) for cls, args in hil.messages(truth, sensors.measure(truth))
                 )
                 reply = self._exchange(stream, payload, round(truth.time_s * 1e6), stats, physics)
                 if reply is None:

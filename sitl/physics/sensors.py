@@ -1,146 +1,138 @@
-"""The simulator's messages to the FC, built from the truth: PX4's HIL set plus OCTO_UNIT_STATE."""
+"""The FC's sensors in one world: each frame of truth measured with seeded noise, bias, latency.
+
+IMU, magnetometer and barometer deliver every frame, GNSS every `frame_hz / gps_hz` frames; the
+GNSS fix and the unit IMUs are delayed by whole frames. In the `ideal` world every error is zero
+and every measured value is the truth itself. Equations and values: docs/physics.md.
+"""
 
 from __future__ import annotations
 
 import math
-from typing import Any
 
-from ..geo import GeoOrigin
-from ..link import mavlink
+import numpy as np
+
+from firmware_model import UNIT_COUNT, Vehicle
+from firmware_model.rotation import Vec
+from firmware_model.sensing import (
+    BaroSample,
+    GpsSample,
+    ImuSample,
+    MagSample,
+    SensorFrame,
+    UnitSample,
+)
+
+from .frames import to_body
 from .model import PhysicsTruth
+from .noise import DelayLine, SensorNoise, Stream, per_sample_sigma, stream_rng
+from .world import World
 
-__all__ = ["HIL_SENSOR_FIELDS", "Outgoing", "SensorModel"]
+__all__ = ["GPS_3D_FIX", "SensorModel"]
 
-Outgoing = tuple[type, tuple[Any, ...]]
-"""A message to send, as its class and constructor arguments (`Codec.encode` takes them)."""
-
-# PX4 accepts a group only with all its bits: accel, gyro, mag, baro (abs, alt, temperature).
-HIL_SENSOR_FIELDS = 0b111 | 0b111 << 3 | 0b111 << 6 | 1 << 9 | 1 << 11 | 1 << 12
-_MAG_NED_GAUSS = [0.216, 0.015, 0.428]  # Earth's field near the default home, gauss
-_SEA_LEVEL_HPA = 1013.25
-_SEA_LEVEL_C = 15.0
-_LAPSE_C_PER_M = 0.0065
-_CM = 100.0
-
-
-def _pressure_hpa(alt_m: float) -> float:
-    """ISA troposphere pressure at an altitude AMSL."""
-    return _SEA_LEVEL_HPA * (1.0 - 2.25577e-5 * alt_m) ** 5.25588
-
-
-def _int16(value: float) -> int:
-    return max(-32767, min(32767, round(value)))
+GPS_3D_FIX = 3
 
 
 class SensorModel:
-    """Noise-free sensors; the accelerometer differentiates the true velocity between frames."""
+    """Measures one run's truth frame by frame; `seed` draws biases and noise (own streams).
+    A frame is a whole number of the vehicle's physics steps: the truth exists only there."""
 
-    def __init__(self, origin: GeoOrigin, gravity_mps2: float) -> None:
-        self.origin = origin
-        self.gravity_mps2 = gravity_mps2
-        self._last: tuple[float, list[float]] | None = None
-
-    def _specific_force_ned(self, time_s: float, vel: list[float]) -> list[float]:
-        """a − g in NED, a from the velocity change since the last frame (0 at the first)."""
-        last = self._last
-        self._last = (time_s, vel)
-        if last is None or time_s <= last[0]:
-            return [0.0, 0.0, -self.gravity_mps2]
-        dt = time_s - last[0]
-        return [
-            (vel[0] - last[1][0]) / dt,
-            (vel[1] - last[1][1]) / dt,
-            (vel[2] - last[1][2]) / dt - self.gravity_mps2,
-        ]
-
-    def frame(self, truth: PhysicsTruth, with_gps: bool) -> list[Outgoing]:
-        """The messages of one sensor frame; HIL_SENSOR id 0 goes last, as it drives the clock.
-
-        The messages are not built: on the lockstep's hot path a pymavlink object costs
-        twice its encoding."""
-        time_us = round(truth.time_s * 1e6)
-        q = truth.q_wb.tolist()
-        gyro = truth.rates_body_rps.tolist()
-        vel = truth.vel_ned_mps.tolist()
-        accel = _to_body(q, self._specific_force_ned(truth.time_s, vel))  # R^T (a − g), FRD
-        mag = _to_body(q, _MAG_NED_GAUSS)
-        north, east, down = truth.pos_ned_m.tolist()
-        lat, lon, alt = self.origin.to_global(north, east, down)
-        vn, ve, vd = vel
-        msgs: list[Outgoing] = [
-            (
-                mavlink.MAVLink_hil_state_quaternion_message,
-                (
-                    time_us,
-                    q,
-                    *gyro,
-                    round(lat * 1e7),
-                    round(lon * 1e7),
-                    round(alt * 1000.0),
-                    _int16(vn * _CM),
-                    _int16(ve * _CM),
-                    _int16(vd * _CM),
-                    0,
-                    min(65535, round(math.hypot(vn, ve) * _CM)),
-                    *(_int16(a / self.gravity_mps2 * 1000.0) for a in accel),
-                ),
-            ),
-            (
-                mavlink.MAVLink_octo_unit_state_message,
-                (
-                    time_us,
-                    truth.tilt_rad.tolist(),
-                    truth.tilt_rate_rps.tolist(),
-                    truth.unit_rate_rps.tolist(),
-                    truth.motor_thrust_n.tolist(),
-                    [north, east, down],
-                    vel,
-                ),
-            ),
-        ]
-        if with_gps:
-            ground_speed = math.hypot(vn, ve)
-            course = math.degrees(math.atan2(ve, vn)) % 360.0
-            gps = (
-                time_us,
-                3,  # 3D fix
-                round(lat * 1e7),
-                round(lon * 1e7),
-                round(alt * 1000.0),
-                100,  # HDOP × 100
-                100,  # VDOP × 100
-                min(65535, round(ground_speed * _CM)),
-                _int16(vn * _CM),
-                _int16(ve * _CM),
-                _int16(vd * _CM),
-                round(course * 100.0) % 36000 if ground_speed > 0.1 else 65535,
-                12,
-                0,
-                0,
-            )
-            msgs.append((mavlink.MAVLink_hil_gps_message, gps))
-        sensor = (
-            time_us,
-            *accel,
-            *gyro,
-            *mag,
-            _pressure_hpa(alt),
-            0.0,
-            alt,
-            _SEA_LEVEL_C - _LAPSE_C_PER_M * alt,
-            HIL_SENSOR_FIELDS,
-            0,
+    def __init__(
+        self,
+        world: World,
+        vehicle: Vehicle,
+        seed: int,
+        frame_dt_s: float,
+        gps_hz: float | None = None,
+    ) -> None:
+        imu, mag, baro, gps, unit = world.imu, world.mag, world.baro, world.gps, world.unit_sensor
+        dt = frame_dt_s
+        steps = dt * vehicle.rates.physics_hz
+        if steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-6:
+            raise ValueError(f"a sensor frame of {dt:g} s is no whole number of physics steps")
+        self.field_ned_gauss = list(mag.field_ned_gauss)
+        self._gyro = SensorNoise(
+            stream_rng(seed, Stream.GYRO),
+            dt,
+            [per_sample_sigma(imu.gyro_noise_density_rps_rthz, dt)] * 3,
+            [imu.gyro_bias_walk_rps2_rthz] * 3,
+            imu.gyro_bias_tau_s,
+            imu.gyro_turn_on_bias_sigma_rps,
         )
-        msgs.append((mavlink.MAVLink_hil_sensor_message, sensor))
-        return msgs
+        self._accel = SensorNoise(
+            stream_rng(seed, Stream.ACCEL),
+            dt,
+            [per_sample_sigma(imu.accel_noise_density_mps2_rthz, dt)] * 3,
+            [imu.accel_bias_walk_mps3_rthz] * 3,
+            imu.accel_bias_tau_s,
+            imu.accel_turn_on_bias_sigma_mps2,
+        )
+        self._mag = SensorNoise(
+            stream_rng(seed, Stream.MAG),
+            dt,
+            [per_sample_sigma(mag.noise_density_gauss_rthz, dt)] * 3,
+            [mag.bias_walk_gauss_ps_rthz] * 3,
+            mag.bias_tau_s,
+            mag.turn_on_bias_sigma_gauss,
+        )
+        self._baro = SensorNoise(
+            stream_rng(seed, Stream.BARO),
+            dt,
+            [baro.noise_m],
+            [baro.drift_walk_mps_rthz],
+            baro.drift_tau_s,
+        )
+        self.gps_every = max(1, round(1.0 / (dt * (gps_hz or gps.rate_hz))))
+        gps_dt = self.gps_every * dt
+        horizontal, vertical = gps.horizontal_noise_m, gps.vertical_noise_m
+        walk_h, walk_v = gps.horizontal_walk_mps_rthz, gps.vertical_walk_mps_rthz
+        self._gps_pos = SensorNoise(
+            stream_rng(seed, Stream.GPS_POSITION),
+            gps_dt,
+            [horizontal, horizontal, vertical],
+            [walk_h, walk_h, walk_v],
+            gps.walk_tau_s,
+        )
+        vel_h, vel_v = gps.horizontal_vel_noise_mps, gps.vertical_vel_noise_mps
+        self._gps_vel = SensorNoise(
+            stream_rng(seed, Stream.GPS_VELOCITY), gps_dt, [vel_h, vel_h, vel_v]
+        )
+        self._gps_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(gps.latency_s / dt))
+        self._tilt = SensorNoise(
+            stream_rng(seed, Stream.UNIT_TILT),
+            dt,
+            [math.radians(unit.tilt_noise_deg)] * UNIT_COUNT,
+            turn_on_sigma=math.radians(unit.tilt_bias_sigma_deg),
+        )
+        self._unit_gyro = SensorNoise(
+            stream_rng(seed, Stream.UNIT_GYRO),
+            dt,
+            [per_sample_sigma(unit.gyro_noise_density_rps_rthz, dt)] * UNIT_COUNT,
+            [unit.gyro_bias_walk_rps2_rthz] * UNIT_COUNT,
+            unit.gyro_bias_tau_s,
+            unit.gyro_turn_on_bias_sigma_rps,
+        )
+        self._unit_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(unit.latency_s / dt))
+        self._frame = 0
 
-
-def _to_body(q: list[float], v: list[float]) -> list[float]:
-    """R(q)^T v for q = [w, x, y, z] body → NED: a NED vector in body axes (plain floats)."""
-    w, x, y, z = q
-    vx, vy, vz = v
-    return [
-        (1 - 2 * (y * y + z * z)) * vx + 2 * (x * y + w * z) * vy + 2 * (x * z - w * y) * vz,
-        2 * (x * y - w * z) * vx + (1 - 2 * (x * x + z * z)) * vy + 2 * (y * z + w * x) * vz,
-        2 * (x * z + w * y) * vx + 2 * (y * z - w * x) * vy + (1 - 2 * (x * x + y * y)) * vz,
-    ]
+    def measure(self, truth: PhysicsTruth) -> SensorFrame:
+        """This frame's measurements (call once per frame, in order: the delays count frames)."""
+        gps_pos, gps_vel = self._gps_delay.push((truth.pos_ned_m, truth.vel_ned_mps))
+        tilt, unit_rate = self._unit_delay.push((truth.tilt_rad, truth.unit_rate_rps))
+        gps = None
+        if self._frame % self.gps_every == 0:
+            gps = GpsSample(self._gps_pos.add(gps_pos), self._gps_vel.add(gps_vel), GPS_3D_FIX)
+        self._frame += 1
+        field_body = np.array(to_body(truth.q_wb.tolist(), self.field_ned_gauss))
+        return SensorFrame(
+            time_s=truth.time_s,
+            imu=ImuSample(
+                accel_body_mps2=self._accel.add(truth.specific_force_body_mps2),
+                gyro_body_rps=self._gyro.add(truth.rates_body_rps),
+            ),
+            units=UnitSample(
+                tilt_rad=self._tilt.add(tilt), rate_rps=self._unit_gyro.add(unit_rate)
+            ),
+            mag=MagSample(field_body_gauss=self._mag.add(field_body)),
+            baro=BaroSample(height_m=float(self._baro.add(-truth.pos_ned_m[2:])[0])),
+            gps=gps,
+        )

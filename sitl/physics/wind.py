@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .noise import Stream, stream_rng
 from .world import WindParams
 
 __all__ = ["DrydenScales", "WindField", "dryden_scales", "one_minus_cosine"]
@@ -139,13 +140,13 @@ class WindField:
         self.along = (-math.cos(from_rad), -math.sin(from_rad), 0.0)  # where the wind blows to
         self.across = (-self.along[1], self.along[0], 0.0)  # 90° to its right, seen from above
         self._speed_mps = max(params.mean_speed_mps, params.frozen_field_min_speed_mps)
-        turbulence_rng = np.random.default_rng([seed, 8])
+        turbulence_rng = stream_rng(seed, Stream.TURBULENCE)
         self._turbulent = params.turbulence_w20_kt > 0.0
         self._u = _FirstOrder(turbulence_rng)
         self._v = _SecondOrder(turbulence_rng)
         self._w = _SecondOrder(turbulence_rng)
         self._gusts = (
-            _Gusts(params, np.random.default_rng([seed, 9]))
+            _Gusts(params, stream_rng(seed, Stream.GUSTS))
             if params.gust_amplitude_mps > 0.0
             else None
         )

@@ -13,9 +13,11 @@ import numpy as np
 from firmware_model import Vehicle
 from sitl.geo import DEFAULT_HOME
 from sitl.link import Codec, MavClient, mavlink
+from sitl.physics.hil import HilEncoder
 from sitl.physics.model import OctoPhysics
 from sitl.physics.process import SIM_COMPONENT_ID
 from sitl.physics.sensors import SensorModel
+from sitl.physics.world import ideal_world
 
 __all__ = ["RESYNC", "SimFrames", "StreamPeer", "answers_timesync", "sim_time_s"]
 
@@ -75,16 +77,15 @@ class SimFrames:
         self.physics = OctoPhysics(vehicle, 0)
         self.physics.reset_hover(np.zeros(3), 0.0, 0.0)
         self.physics.spin_down()
-        self.sensors = SensorModel(DEFAULT_HOME, vehicle.body.gravity_mps2)
         self.frame_dt_s = 1.0 / vehicle.rates.control_hz
-        self.count = 0
+        self.sensors = SensorModel(ideal_world(), vehicle, 0, self.frame_dt_s, gps_hz=10.0)
+        self.hil = HilEncoder(DEFAULT_HOME, vehicle.body.gravity_mps2)
 
     def next(self, codec: Codec) -> tuple[int, bytes]:
         """The next frame's time (us) and bytes; GPS every 25th frame."""
         truth = self.physics.truth()
-        msgs = self.sensors.frame(truth, with_gps=self.count % 25 == 0)
+        msgs = self.hil.messages(truth, self.sensors.measure(truth))
         self.physics.time_s += self.frame_dt_s
-        self.count += 1
         return round(truth.time_s * 1e6), b"".join(codec.encode(*m) for m in msgs)
 
 
