@@ -12,6 +12,8 @@ import numpy as np
 
 __all__ = ["DelayLine", "SensorNoise", "Stream", "per_sample_sigma", "stream_rng"]
 
+_BLOCK_FRAMES = 256
+
 
 def per_sample_sigma(density: float, dt_s: float) -> float:
     """White noise of density σ_d (per √Hz) sampled every dt: σ = σ_d·√f."""
@@ -27,28 +29,38 @@ class SensorNoise:
         rng: np.random.Generator,
         dt_s: float,
         white_sigma: Sequence[float],
-        walk_density: Sequence[float] = (0.0,),
+        walk_density: Sequence[float] | None = None,
         tau_s: float = math.inf,
         turn_on_sigma: float = 0.0,
     ) -> None:
         self._rng = rng
         self._axes = len(white_sigma)
-        self._white = np.asarray(white_sigma, dtype=float)
-        self._walk = np.asarray(walk_density, dtype=float) * math.sqrt(dt_s)
+        self._white = [float(v) for v in white_sigma]
+        walk = walk_density if walk_density is not None else [0.0] * self._axes
+        self._walk = [float(v) * math.sqrt(dt_s) for v in walk]
         self._decay = math.exp(-dt_s / tau_s)
-        self.bias = np.zeros(self._axes)
+        self.bias = [0.0] * self._axes
         if turn_on_sigma:
-            self.bias = turn_on_sigma * rng.standard_normal(self._axes)
-        self.active = bool(turn_on_sigma or np.any(self._white) or np.any(self._walk))
+            self.bias = (turn_on_sigma * rng.standard_normal(self._axes)).tolist()
+        self.active = bool(turn_on_sigma or any(self._white) or any(self._walk))
+        self._draws: list[list[float]] = []
+        self._next = 0
 
     def add(self, value: np.ndarray) -> np.ndarray:
         """The value as measured: the bias steps once, then value + bias + white noise."""
         if not self.active:
             return value
-        draws = self._rng.standard_normal(2 * self._axes)
-        self.bias = self.bias * self._decay + self._walk * draws[: self._axes]
-        measured: np.ndarray = value + self.bias + self._white * draws[self._axes :]
-        return measured
+        if self._next == len(self._draws):  # numpy's per-call cost: draw many frames at once
+            self._draws = self._rng.standard_normal((_BLOCK_FRAMES, 2 * self._axes)).tolist()
+            self._next = 0
+        draws = self._draws[self._next]
+        self._next += 1
+        axes, decay, bias = self._axes, self._decay, self.bias
+        measured = value.tolist()
+        for i in range(axes):
+            bias[i] = bias[i] * decay + self._walk[i] * draws[i]
+            measured[i] += bias[i] + self._white[i] * draws[axes + i]
+        return np.array(measured)
 
 
 _T = TypeVar("_T")
