@@ -7,6 +7,7 @@ u along the mean wind, v across it (to its right), w down. Equations in docs/phy
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -37,7 +38,12 @@ class DrydenScales:
 def dryden_scales(height_m: float, w20_kt: float) -> DrydenScales:
     """MIL-F-8785C low altitude, h in feet clamped to [10, 1000]: L_w = h, σ_w = 0.1·W20,
     L_u = L_v = h/(0.177 + 0.000823h)^1.2, σ_u = σ_v = σ_w/(0.177 + 0.000823h)^0.4."""
-    h_ft = min(_MAX_HEIGHT_FT, max(_MIN_HEIGHT_FT, height_m / _FT_M))
+    return _scales_at(min(_MAX_HEIGHT_FT, max(_MIN_HEIGHT_FT, height_m / _FT_M)), w20_kt)
+
+
+@functools.lru_cache(maxsize=64)
+def _scales_at(h_ft: float, w20_kt: float) -> DrydenScales:
+    """The scales at a clamped height (cached: low flights all sit on the 10 ft floor)."""
     base = 0.177 + 0.000823 * h_ft
     sigma_w = 0.1 * w20_kt * _KT_MPS
     return DrydenScales(
@@ -55,6 +61,35 @@ def one_minus_cosine(since_start_s: float, amplitude_mps: float, duration_s: flo
     return 0.5 * amplitude_mps * (1.0 - math.cos(2.0 * math.pi * since_start_s / duration_s))
 
 
+@functools.lru_cache(maxsize=64)
+def _first_order_step(
+    sigma: float, length_m: float, speed_mps: float, dt_s: float
+) -> tuple[float, float]:
+    """u_{k+1} = e^{−VΔt/L} u_k + σ√(1 − e^{−2VΔt/L}) n: the decay and the noise gain."""
+    decay = math.exp(-speed_mps * dt_s / length_m)
+    return decay, sigma * math.sqrt(1.0 - decay * decay)
+
+
+@functools.lru_cache(maxsize=64)
+def _second_order_step(sigma: float, p: float, dt_s: float) -> tuple[float, ...]:
+    """e^{AΔt} = e^{−pΔt}[[1 + pΔt, Δt], [−p²Δt, 1 − pΔt]] and the Cholesky factor of
+    Q_d = q ∫₀^Δt e^{−2ps} [s, 1 − ps]ᵀ[s, 1 − ps] ds, from I_n = ∫₀^Δt sⁿ e^{−2ps} ds."""
+    q = sigma * sigma / p
+    e = math.exp(-p * dt_s)
+    a = 2.0 * p
+    ea = math.exp(-a * dt_s)
+    i0 = (1.0 - ea) / a
+    i1 = (i0 - dt_s * ea) / a
+    i2 = (2.0 * i1 - dt_s * dt_s * ea) / a
+    q11 = q * i2
+    q12 = q * (i1 - p * i2)
+    q22 = q * (i0 - 2.0 * p * i1 + p * p * i2)
+    l11 = math.sqrt(q11)
+    l21 = q12 / l11
+    l22 = math.sqrt(max(0.0, q22 - l21 * l21))
+    return e * (1.0 + p * dt_s), e * dt_s, -e * p * p * dt_s, e * (1.0 - p * dt_s), l11, l21, l22
+
+
 class _FirstOrder:
     """Dryden H_u = σ√(2L/πV)/(1 + (L/V)s): an exact Gauss–Markov step, stationary from the
     start."""
@@ -69,9 +104,8 @@ class _FirstOrder:
             self.value = sigma * self._rng.standard_normal()
             self._started = True
             return self.value
-        decay = math.exp(-speed_mps * dt_s / length_m)
-        noise = sigma * math.sqrt(1.0 - decay * decay) * self._rng.standard_normal()
-        self.value = decay * self.value + noise
+        decay, gain = _first_order_step(sigma, length_m, speed_mps, dt_s)
+        self.value = decay * self.value + gain * self._rng.standard_normal()
         return self.value
 
 
@@ -87,31 +121,16 @@ class _SecondOrder:
 
     def step(self, sigma: float, length_m: float, speed_mps: float, dt_s: float) -> float:
         p = speed_mps / length_m
-        q = sigma * sigma / p
         n1, n2 = self._rng.standard_normal(2).tolist()
-        if not self._started:  # the stationary covariance: diag(q/4p³, q/4p)
-            self._x1 = math.sqrt(q / (4.0 * p**3)) * n1
-            self._x2 = math.sqrt(q / (4.0 * p)) * n2
+        if not self._started:  # the stationary covariance: diag(q/4p³, q/4p), q = σ²/p
+            self._x1 = sigma / (2.0 * p * p) * n1
+            self._x2 = sigma / (2.0 * p) * n2
             self._started = True
         else:
-            e = math.exp(-p * dt_s)
+            f11, f12, f21, f22, l11, l21, l22 = _second_order_step(sigma, p, dt_s)
             x1, x2 = self._x1, self._x2
-            self._x1 = e * ((1.0 + p * dt_s) * x1 + dt_s * x2)
-            self._x2 = e * (-p * p * dt_s * x1 + (1.0 - p * dt_s) * x2)
-            # Q_d = q ∫₀^Δt e^{−2ps} [s, 1 − ps]ᵀ[s, 1 − ps] ds, from I_n = ∫₀^Δt sⁿ e^{−2ps} ds.
-            a = 2.0 * p
-            ea = math.exp(-a * dt_s)
-            i0 = (1.0 - ea) / a
-            i1 = (i0 - dt_s * ea) / a
-            i2 = (2.0 * i1 - dt_s * dt_s * ea) / a
-            q11 = q * i2
-            q12 = q * (i1 - p * i2)
-            q22 = q * (i0 - 2.0 * p * i1 + p * p * i2)
-            l11 = math.sqrt(q11)
-            l21 = q12 / l11
-            l22 = math.sqrt(max(0.0, q22 - l21 * l21))
-            self._x1 += l11 * n1
-            self._x2 += l21 * n1 + l22 * n2
+            self._x1 = f11 * x1 + f12 * x2 + l11 * n1
+            self._x2 = f21 * x1 + f22 * x2 + l21 * n1 + l22 * n2
         return p * p * self._x1 + _SQRT3 * p * self._x2
 
 
