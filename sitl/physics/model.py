@@ -13,7 +13,7 @@ import numpy as np
 from firmware_model import ROTOR_COUNT, UNIT_COUNT, Effectiveness, Vehicle
 from firmware_model.rotation import Vec
 
-from .frames import to_body
+from ._rotation import to_body
 from .noise import Stream, stream_rng
 from .wind import WindField
 from .world import World, ideal_world
@@ -154,7 +154,10 @@ class OctoPhysics:
         hover_thrust_n = self.mass_kg * self.gravity_mps2 / ROTOR_COUNT
         self.state[_OM] = np.sqrt(hover_thrust_n / self.k_thrust)
         self._supported = False
-        self._derivative(self.state.tolist(), self.hover_throttle().tolist())  # sets the force
+        x = self.state.tolist()
+        if self._aero:
+            self._drag_wrench = self._drag(x)
+        self._derivative(x, self.hover_throttle().tolist())  # sets the accelerometer's force
 
     def hover_throttle(self) -> Vec:
         """The throttles that hold the trimmed hover of `reset_hover`."""

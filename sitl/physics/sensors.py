@@ -22,7 +22,7 @@ from firmware_model.sensing import (
     UnitSample,
 )
 
-from .frames import to_body
+from ._rotation import to_body
 from .model import PhysicsTruth
 from .noise import DelayLine, SensorNoise, Stream, per_sample_sigma, stream_rng
 from .world import World
