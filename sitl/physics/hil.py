@@ -30,7 +30,7 @@ _CM = 100.0
 
 def pressure_hpa(alt_m: float) -> float:
     """ISA troposphere pressure at an altitude AMSL."""
-    return _SEA_LEVEL_HPA * (1.0 - 2.25577e-5 * alt_m) ** 5.25588
+    return float(_SEA_LEVEL_HPA * (1.0 - 2.25577e-5 * alt_m) ** 5.25588)
 
 
 def _int16(value: float) -> int:

@@ -219,6 +219,7 @@ def load_world(name_or_path: str) -> World:
     estimator = table.get("estimator")
     if estimator not in _ESTIMATORS:
         raise WorldFileError(f"{file}: estimator must be one of {_ESTIMATORS}, got {estimator!r}")
+    estimator = typing.cast(Estimator, estimator)
     sections = {name: _build(cls, table, name, file) for name, cls in _SECTIONS.items()}
     world = World(
         name=file.stem,
