@@ -106,7 +106,8 @@ class PhysicsServer:
                 if not readable:
                     continue
                 sock, peer = self.server.accept()
-                self._say(f"FC connected from {peer[0]}:{peer[1]}: new run")
+                world = self.config.world
+                self._say(f"FC connected from {peer[0]}:{peer[1]}: new run in world {world.name}")
                 codec = Codec(
                     1, SIM_COMPONENT_ID, fast=(mavlink.MAVLINK_MSG_ID_HIL_ACTUATOR_CONTROLS,)
                 )
