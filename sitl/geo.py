@@ -56,9 +56,9 @@ def origin_from_fix(
 
 def isa_pressure_hpa(alt_m: float) -> float:
     """ISA troposphere static pressure at an altitude AMSL."""
-    return _SEA_LEVEL_HPA * (1.0 - _ISA_K * alt_m) ** _ISA_EXPONENT
+    return float(_SEA_LEVEL_HPA * (1.0 - _ISA_K * alt_m) ** _ISA_EXPONENT)
 
 
 def isa_altitude_m(pressure_hpa: float) -> float:
     """The altitude AMSL of an ISA pressure (inverse of isa_pressure_hpa)."""
-    return (1.0 - (pressure_hpa / _SEA_LEVEL_HPA) ** (1.0 / _ISA_EXPONENT)) / _ISA_K
+    return float((1.0 - (pressure_hpa / _SEA_LEVEL_HPA) ** (1.0 / _ISA_EXPONENT)) / _ISA_K)

@@ -122,6 +122,11 @@ def _add_physics(sub: Any) -> None:
         help="seeded start attitude offset per axis, 1-sigma",
     )
     parser.add_argument(
+        "--no-truth",
+        action="store_true",
+        help="withhold HIL_STATE_QUATERNION and OCTO_UNIT_STATE: the FC gets only its sensors",
+    )
+    parser.add_argument(
         "--sensor-hz",
         type=positive,
         metavar="HZ",
@@ -269,6 +274,7 @@ def _cmd_physics(args: argparse.Namespace) -> int:
         reply_timeout_s=args.reply_timeout,
         runs=args.runs,
         world=args.world,
+        truth_to_fc=not args.no_truth,
     )
     PhysicsServer(config, sys.stderr).serve()
     return 0

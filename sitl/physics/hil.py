@@ -8,7 +8,7 @@ from typing import Any
 
 from firmware_model.sensing import GpsSample, SensorFrame
 
-from ..geo import GeoOrigin
+from ..geo import GeoOrigin, isa_pressure_hpa
 from ..link import mavlink
 from .model import PhysicsTruth
 
@@ -22,15 +22,9 @@ _IMU_FIELDS = 0b111 | 0b111 << 3
 _MAG_FIELDS = 0b111 << 6
 _BARO_FIELDS = 1 << 9 | 1 << 11 | 1 << 12
 HIL_SENSOR_FIELDS = _IMU_FIELDS | _MAG_FIELDS | _BARO_FIELDS
-_SEA_LEVEL_HPA = 1013.25
 _SEA_LEVEL_C = 15.0
 _LAPSE_C_PER_M = 0.0065
 _CM = 100.0
-
-
-def pressure_hpa(alt_m: float) -> float:
-    """ISA troposphere pressure at an altitude AMSL."""
-    return float(_SEA_LEVEL_HPA * (1.0 - 2.25577e-5 * alt_m) ** 5.25588)
 
 
 def _int16(value: float) -> int:
@@ -43,19 +37,20 @@ class HilEncoder:
     The messages are not built: on the lockstep's hot path a pymavlink object costs twice its
     encoding."""
 
-    def __init__(self, origin: GeoOrigin, gravity_mps2: float) -> None:
+    def __init__(self, origin: GeoOrigin, gravity_mps2: float, with_truth: bool = True) -> None:
         self.origin = origin
         self.gravity_mps2 = gravity_mps2
+        self.with_truth = with_truth  # False: the FC gets only what it measures
 
     def messages(self, truth: PhysicsTruth, measured: SensorFrame) -> list[Outgoing]:
-        """The truth messages, then the measured ones of the same frame."""
+        """The truth messages (unless withheld), then the measured ones of the same frame."""
         time_us = round(truth.time_s * 1e6)
         north, east, down = truth.pos_ned_m.tolist()
         lat, lon, alt = self.origin.to_global(north, east, down)
         vel = truth.vel_ned_mps.tolist()
         vn, ve, vd = vel
         milli_g = 1000.0 / self.gravity_mps2
-        msgs: list[Outgoing] = [
+        truth_msgs: list[Outgoing] = [
             (
                 mavlink.MAVLink_hil_state_quaternion_message,
                 (
@@ -83,13 +78,17 @@ class HilEncoder:
                     truth.motor_thrust_n.tolist(),
                     [north, east, down],
                     vel,
+                    truth.wind_ned_mps.tolist(),
                 ),
             ),
+        ]
+        msgs = truth_msgs if self.with_truth else []
+        msgs.append(
             (
                 mavlink.MAVLink_octo_unit_sensor_message,
                 (time_us, measured.units.tilt_rad.tolist(), measured.units.rate_rps.tolist()),
-            ),
-        ]
+            )
+        )
         if measured.gps is not None:
             msgs.append((mavlink.MAVLink_hil_gps_message, self._gps(time_us, measured.gps)))
         msgs.append((mavlink.MAVLink_hil_sensor_message, self._sensor(time_us, measured)))
@@ -133,7 +132,7 @@ class HilEncoder:
             *measured.imu.accel_body_mps2.tolist(),
             *measured.imu.gyro_body_rps.tolist(),
             *mag,
-            pressure_hpa(pressure_alt),
+            isa_pressure_hpa(pressure_alt),
             0.0,
             pressure_alt,
             _SEA_LEVEL_C - _LAPSE_C_PER_M * pressure_alt,

@@ -190,6 +190,12 @@ class OctoPhysics:
             rotors.discard(rotor)
         self.failed_rotors = frozenset(rotors)
 
+    def hold(self, steps: int) -> None:
+        """Let `steps` periods pass with the vehicle held as it is (on its stand, before the FC
+        first arms): time moves, the state and what the sensors feel do not."""
+        for _ in range(steps):
+            self.time_s += self.dt_s
+
     def step(self, throttle: Vec) -> None:
         """Advance one physics period with the throttles held (zero-order hold)."""
         self.advance(throttle, 1)

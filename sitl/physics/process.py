@@ -58,6 +58,9 @@ class PhysicsConfig:
     runs: int | None = None  # serve this many connections, then exit (None: forever)
     home: GeoOrigin = DEFAULT_HOME
     world: World = field(default_factory=ideal_world)  # sensors, wind, drag, actuators
+    truth_to_fc: bool = (
+        True  # False (--no-truth): HIL_STATE_QUATERNION and OCTO_UNIT_STATE withheld
+    )
 
 
 @dataclass
@@ -68,6 +71,7 @@ class RunStats:
     resends: int = 0
     sim_time_s: float = 0.0
     wall_time_s: float = 0.0
+    final_pos_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # where the run left it
     ended: str = ""
     lockstep_wait_s: float = 0.0  # since the first armed frame, like the next two
     flying_frames: int = 0
@@ -125,7 +129,7 @@ class PhysicsServer:
         if not cfg.airborne:
             physics.spin_down()
         sensors = SensorModel(cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz)
-        hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2)
+        hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2, cfg.truth_to_fc)
         stats = RunStats()
         held = True  # on the stand until the FC first arms
         flying_from: float | None = None
@@ -156,8 +160,7 @@ class PhysicsServer:
                 if not held:
                     stats.flying_frames += 1
                 if held:
-                    for _ in range(self.substeps):
-                        physics.time_s += physics.dt_s
+                    physics.hold(self.substeps)
                 else:
                     physics.advance(throttle if armed else _STOPPED, self.substeps, _GROUND_Z_M)
                 frame += 1
@@ -172,6 +175,8 @@ class PhysicsServer:
         finally:
             stream.close()
             stats.sim_time_s = physics.time_s
+            north, east, down = physics.truth().pos_ned_m.tolist()
+            stats.final_pos_ned_m = (north, east, down)
             stats.wall_time_s = time.perf_counter() - wall_start
             if flying_from is not None:
                 stats.flying_wall_s = time.perf_counter() - flying_from
@@ -198,6 +203,8 @@ class PhysicsServer:
                     f"for one {stats.sched.runqueue_s * per_frame_us:.0f} us a frame"
                 )
         self._say(line)
+        north, east, down = stats.final_pos_ned_m
+        self._say(f"true position at the end {north:.3f}, {east:.3f}, {down:.3f} m (NED)")
 
     def _exchange(
         self,

@@ -161,6 +161,9 @@ class World:
     wind: WindParams
     aero: AeroParams
     actuators: ActuatorParams
+    fc_params: dict[str, float] = dataclasses.field(default_factory=dict)
+    """FC parameters an operator would set for this world's sensors ([fc_params]), e.g. an RTK
+    receiver's EKF2_GPS_P_NOISE; the FC checks them at startup."""
 
 
 _SECTIONS: dict[str, type[Any]] = {
@@ -213,7 +216,7 @@ def load_world(name_or_path: str) -> World:
         table = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise WorldFileError(f"world file {file} is not valid TOML: {exc}") from exc
-    unknown = set(table) - set(_SECTIONS) - {"estimator"}
+    unknown = set(table) - set(_SECTIONS) - {"estimator", "fc_params"}
     if unknown:
         raise WorldFileError(f"{file}: unknown key(s) or section(s) {sorted(unknown)}")
     estimator = table.get("estimator")
@@ -227,6 +230,7 @@ def load_world(name_or_path: str) -> World:
         sha256=hashlib.sha256(raw).hexdigest(),
         estimator=estimator,
         **sections,
+        fc_params=_fc_params(table.get("fc_params", {}), file),
     )
     if world.wind.mean_from_deg >= 360.0:
         raise WorldFileError(f"{file}: [wind] mean_from_deg must be below 360")
@@ -237,6 +241,18 @@ def load_world(name_or_path: str) -> World:
 def ideal_world() -> World:
     """The shipped `ideal` world, read once: the default of the physics and its server."""
     return load_world("ideal")
+
+
+def _fc_params(section: Any, file: Path) -> dict[str, float]:
+    """[fc_params]: parameter names (as the FC spells them) and numbers."""
+    if not isinstance(section, dict):
+        raise WorldFileError(f"{file}: [fc_params] must be a table of NAME = number")
+    params: dict[str, float] = {}
+    for name, value in section.items():
+        if not (name.isupper() and len(name) <= 16):
+            raise WorldFileError(f"{file}: [fc_params] {name!r} is not an FC parameter name")
+        params[name] = _number(value, name, f"{file}: [fc_params] {name}")
+    return params
 
 
 def _build(cls: type[Any], table: dict[str, Any], name: str, file: Path) -> Any:

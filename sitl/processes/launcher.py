@@ -21,7 +21,7 @@ from typing import IO
 from octogcs.host import child_env
 
 from ..errors import SitlError
-from ..physics.world import IDEAL_WORLD, World, load_world
+from ..physics.world import World, ideal_world
 
 __all__ = [
     "SitlProcessError",
@@ -84,7 +84,7 @@ class SitlProcesses:
     _errors: dict[str, str] = field(default_factory=dict)  # each child's `octo: error:` line
 
     def __post_init__(self) -> None:
-        world = self.world or load_world(IDEAL_WORLD)
+        world = self.world or ideal_world()
         self.physics_args = [*self.physics_args, "--world", world.source]
         self.fc_args = [*world_fc_args(world), *self.fc_args]
 

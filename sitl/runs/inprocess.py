@@ -17,7 +17,7 @@ from ..fc.estimation import Readiness, estimator_params
 from ..fc.params import GPS_REQUIRED_S
 from ..physics import OctoPhysics, PhysicsTruth
 from ..physics.sensors import SensorModel
-from ..physics.world import IDEAL_WORLD, World, load_world
+from ..physics.world import World, ideal_world
 from .metrics import FlightMetrics
 from .scenarios import Scenario
 from .step import StepSample, TruthSample
@@ -66,7 +66,7 @@ def run(
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
     FC waits for home before arming; the flight's clock starts then."""
-    world = world or load_world(IDEAL_WORLD)
+    world = world or ideal_world()
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     core = FlightCore(vehicle, allocator)

@@ -23,7 +23,7 @@ from octogcs.host import child_env
 
 from ..fc.params import REAL32
 from ..link import MavClient, expect, is_control_step, mavlink
-from ..physics.world import IDEAL_WORLD, World, load_world
+from ..physics.world import World, ideal_world
 from ..processes.launcher import SitlProcesses, free_udp_port
 from .inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
 from .metrics import FlightMetrics, lost_control
@@ -54,7 +54,7 @@ def run_mavlink(
 
     With `log_file`, `octogcs profile` flies it and records it there (pitch45/roll35 presets
     or the scenario's own profile). No world: the ideal one."""
-    world = world or load_world(IDEAL_WORLD)
+    world = world or ideal_world()
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     client = MavClient()

@@ -20,7 +20,7 @@ from octogcs.analysis.plots import plot_log
 from octogcs.analysis.series import LogError
 
 from ..bench.alloc import PAPER_MS, bench_alloc, record
-from ..physics.world import IDEAL_WORLD, World, load_world
+from ..physics.world import World, ideal_world
 from .lockstep import run_mavlink
 from .motor_failure import (
     FAIL_AT_S,
@@ -78,7 +78,7 @@ def run_paper(
 ) -> Path:
     """Fly in `world` (None: the ideal one), record, analyse and write `out_dir/report.md`;
     returns its path."""
-    world = world or load_world(IDEAL_WORLD)
+    world = world or ideal_world()
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "figures").mkdir(exist_ok=True)
     started = time.perf_counter()

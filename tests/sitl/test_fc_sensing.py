@@ -14,7 +14,7 @@ from sitl.fc.estimation import Readiness
 from sitl.fc.sensing import SensorDecoder
 from sitl.geo import GeoOrigin, isa_altitude_m, isa_pressure_hpa
 from sitl.link import mavlink
-from sitl.physics.sensors import HIL_SENSOR_FIELDS
+from sitl.physics.hil import HIL_SENSOR_FIELDS
 
 M = mavlink
 ORIGIN = GeoOrigin(47.0, 8.0, 500.0)

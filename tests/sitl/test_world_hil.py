@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from sitl.geo import DEFAULT_HOME
+from sitl.geo import DEFAULT_HOME, isa_pressure_hpa
 from sitl.link import Codec
 from sitl.physics import OctoPhysics, load_world
-from sitl.physics.hil import HIL_SENSOR_FIELDS, HilEncoder, pressure_hpa
+from sitl.physics.hil import HIL_SENSOR_FIELDS, HilEncoder
 from sitl.physics.sensors import SensorModel
 
 
@@ -31,7 +31,7 @@ def test_a_calm_frame_decodes_to_its_measurements(vehicle):
     accel = [sensor.xacc, sensor.yacc, sensor.zacc]
     np.testing.assert_allclose(accel, measured.imu.accel_body_mps2, atol=1e-5)
     assert sensor.pressure_alt == pytest.approx(DEFAULT_HOME.alt_m + measured.baro.height_m)
-    assert sensor.abs_pressure == pytest.approx(pressure_hpa(sensor.pressure_alt), rel=1e-6)
+    assert sensor.abs_pressure == pytest.approx(isa_pressure_hpa(sensor.pressure_alt), rel=1e-6)
     gps = by_type["HIL_GPS"]
     north, east, down = DEFAULT_HOME.to_local(gps.lat / 1e7, gps.lon / 1e7, gps.alt / 1000.0)
     np.testing.assert_allclose([north, east, down], measured.gps.pos_ned_m, atol=0.02)
