@@ -99,17 +99,25 @@ def heading_innovation(
     """Magnetic heading φ of m_w = Exp(−δθ) m_e: h = [m_x m_z, m_y m_z, −m_h²] / m_h² on δθ.
 
     The field's heading turns against a world yaw error; through the inclination a tilt error
-    turns it too, which the row says (so the tilt's uncertainty is in S), but with tilt far
-    better known from gravity and GPS the gain on tilt stays small. The field noise maps to
-    heading noise through the horizontal strength, σ_φ = σ_m / m_h.
+    turns it too, which the row says (so the tilt's uncertainty is in S). The row is of the
+    expected field (EKF2_MAG_DECL, EKF2_MAG_INCL), not the measured one: a row built from the
+    same noisy sample as the innovation correlates with it, and walked the tilt by 1.5° in
+    `calm` (docs/estimator.md). The field noise maps to heading noise through the measured
+    horizontal strength, σ_φ = σ_m / m_h.
     """
     error = heading_error(ekf, field, math.radians(p.mag_declination_deg))
     if error is None:
         return None
-    innovation, (mx, my, mz) = error
+    innovation, (mx, my, _) = error
     horizontal2 = mx * mx + my * my
+    declination = math.radians(p.mag_declination_deg)
+    tilt_coupling = math.tan(math.radians(p.mag_inclination_deg))  # m_z / m_h
     h = np.zeros(STATE_COUNT)
-    h[ANGLE : ANGLE + 3] = (mx * mz / horizontal2, my * mz / horizontal2, -1.0)
+    h[ANGLE : ANGLE + 3] = (
+        math.cos(declination) * tilt_coupling,
+        math.sin(declination) * tilt_coupling,
+        -1.0,
+    )
     noise_var = p.mag_noise_gauss**2 / horizontal2
     return ScalarInnovation(h, innovation, noise_var, p.mag_gate_sd)
 

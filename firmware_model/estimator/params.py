@@ -12,6 +12,8 @@ __all__ = ["ESTIMATOR_PARAMETERS", "EstimatorParameterError", "EstimatorParams",
 
 _DEFAULT_DECLINATION_DEG = math.degrees(math.atan2(0.015, 0.216))
 """Declination of the field [0.216, 0.015, 0.428] G (NED) at PX4 SITL's default home, ≈ 3.97°."""
+_DEFAULT_INCLINATION_DEG = math.degrees(math.atan2(0.428, math.hypot(0.216, 0.015)))
+"""Inclination of the same field, ≈ 63.2° (down positive)."""
 
 
 class EstimatorParameterError(FirmwareModelError, ValueError):
@@ -31,6 +33,7 @@ class EstimatorParams:
     baro_noise_m: float = 3.5  # EKF2_BARO_NOISE
     mag_noise_gauss: float = 0.05  # EKF2_MAG_NOISE
     mag_declination_deg: float = _DEFAULT_DECLINATION_DEG  # EKF2_MAG_DECL
+    mag_inclination_deg: float = _DEFAULT_INCLINATION_DEG  # EKF2_MAG_INCL (ours)
     gps_delay_ms: float = 110.0  # EKF2_GPS_DELAY
     predict_period_us: float = 10000.0  # EKF2_PREDICT_US
     gps_pos_gate_sd: float = 5.0  # EKF2_GPS_P_GATE
@@ -107,6 +110,12 @@ ESTIMATOR_PARAMETERS: dict[str, ParamSpec] = {
     ),
     "EKF2_MAG_DECL": ParamSpec(
         "mag_declination_deg", -180.0, 180.0, "Magnetic declination, east of true north (deg)"
+    ),
+    "EKF2_MAG_INCL": ParamSpec(
+        "mag_inclination_deg",
+        -89.0,
+        89.0,
+        "Magnetic inclination, down positive (deg); EKF2 takes it from its world magnetic model",
     ),
     "EKF2_GPS_DELAY": ParamSpec(
         "gps_delay_ms", 0.0, 300.0, "GPS measurement delay relative to IMU measurements (ms)"
