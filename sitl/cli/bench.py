@@ -49,15 +49,10 @@ def _add_sitl(bench_sub: Any) -> None:
     parser.set_defaults(handler=_cmd_sitl)
 
 
-def _add_alloc(bench_sub: Any) -> None:
-    parser = bench_sub.add_parser(
-        "alloc",
-        help="per-call allocator time and quality on recorded pitch45 wrenches (Table 1)",
-        description=(
-            "Record the allocator calls of one pitch45 flight, then time every allocator on "
-            "them in one run; ratios to FD beside the paper's, and peak thrust vs MMX."
-        ),
-    )
+def _add_interleaved(bench_sub: Any, name: str, help: str, description: str) -> Any:
+    """A bench that records one flight and times on it round by round: `--json`, `--rounds`
+    and `--vehicle`."""
+    parser = bench_sub.add_parser(name, help=help, description=description)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument(
         "--rounds",
@@ -67,29 +62,30 @@ def _add_alloc(bench_sub: Any) -> None:
         help="interleaved timing rounds (default 3)",
     )
     add_vehicle(parser)
+    return parser
+
+
+def _add_alloc(bench_sub: Any) -> None:
+    parser = _add_interleaved(
+        bench_sub,
+        "alloc",
+        "per-call allocator time and quality on recorded pitch45 wrenches (Table 1)",
+        "Record the allocator calls of one pitch45 flight, then time every allocator on them in "
+        "one run; ratios to FD beside the paper's, and peak thrust vs MMX.",
+    )
     parser.set_defaults(handler=_cmd_alloc)
 
 
 def _add_estimator(bench_sub: Any) -> None:
-    parser = bench_sub.add_parser(
+    parser = _add_interleaved(
+        bench_sub,
         "estimator",
-        help="the FC's estimator per control step against FD allocator calls, in one run",
-        description=(
-            "Record the sensor frames and allocator calls of one pitch45 flight in a world "
-            "with sensors, then time the estimator on every frame and FD on every call, "
-            "interleaved; the estimator may cost at most five FD calls per control step."
-        ),
-    )
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument(
-        "--rounds",
-        type=positive_int,
-        default=3,
-        metavar="N",
-        help="interleaved timing rounds (default 3)",
+        "the FC's estimator per control step against FD allocator calls, in one run",
+        "Record the sensor frames and allocator calls of one pitch45 flight in a world with "
+        "sensors, then time the estimator on every frame and FD on every call, interleaved; "
+        "the estimator may cost at most five FD calls per control step.",
     )
     add_world(parser, default="outdoor")
-    add_vehicle(parser)
     parser.set_defaults(handler=_cmd_estimator)
 
 
