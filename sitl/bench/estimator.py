@@ -1,5 +1,6 @@
 """`octo bench estimator`: the FC's estimator per control step against FD allocator calls,
-timed side by side on the sensor frames and wrenches of one flight in a world with sensors."""
+timed side by side on the sensor frames and wrenches of one flight in a world with sensors
+(a hover: in `outdoor` the paper's pitch45 loses control, see the README's "Worlds")."""
 
 from __future__ import annotations
 
@@ -23,12 +24,13 @@ __all__ = ["TARGET_FD_CALLS", "bench_estimator", "format_estimator", "record_fli
 TARGET_FD_CALLS = 5.0
 """The estimator may cost at most this many FD allocator calls per control step (issue 15)."""
 _RECORD_ALLOCATOR = "mmx"  # the recording flight must not diverge, so it cannot be FD's
+_SCENARIO = "hover"
 
 
 def record_flight(
-    vehicle: Vehicle, world: World, scenario_name: str = "pitch45", seed: int = 0
+    vehicle: Vehicle, world: World, seed: int = 0
 ) -> tuple[list[SensorFrame], list[RecordedCall]]:
-    """Every sensor frame and allocator call of one in-process flight, in order."""
+    """Every sensor frame and allocator call of one in-process hover, in order."""
     frames: list[SensorFrame] = []
     calls: list[RecordedCall] = []
     unit_limit_n = vehicle.unit_limit_n
@@ -36,7 +38,7 @@ def record_flight(
     def keep(sample: StepSample) -> None:
         calls.append(recorded_call(sample, unit_limit_n))
 
-    scenario = get_scenario(scenario_name)
+    scenario = get_scenario(_SCENARIO)
     inprocess.run(scenario, vehicle, _RECORD_ALLOCATOR, seed, keep, world, frames.append)
     if not frames:
         raise ValueError(f"world {world.name!r} flies on the truth: no sensor frames to time")
@@ -71,6 +73,7 @@ def bench_estimator(
     ratio = float(est.mean() / alloc.mean())
     return {
         "world": world.name,
+        "scenario": _SCENARIO,
         "frames": len(frames),
         "fd_calls": len(calls),
         "rounds": rounds,
@@ -87,7 +90,7 @@ def bench_estimator(
 def format_estimator(result: dict[str, Any]) -> str:
     """`bench_estimator`'s result for a person."""
     return (
-        f"{result['frames']} sensor frames and {result['fd_calls']} FD calls of pitch45 in the "
+        f"{result['frames']} sensor frames and {result['fd_calls']} FD calls of a hover in the "
         f"{result['world']} world, {result['rounds']} interleaved rounds\n"
         f"estimator  mean {result['estimator_mean_us']:.1f} µs  p99 "
         f"{result['estimator_p99_us']:.1f} µs per control step\n"

@@ -81,8 +81,8 @@ def _add_estimator(bench_sub: Any) -> None:
         bench_sub,
         "estimator",
         "the FC's estimator per control step against FD allocator calls, in one run",
-        "Record the sensor frames and allocator calls of one pitch45 flight in a world with "
-        "sensors, then time the estimator on every frame and FD on every call, interleaved; "
+        "Record the sensor frames and allocator calls of one hover in a world with sensors, "
+        "then time the estimator on every frame and FD on every call, interleaved; "
         "the estimator may cost at most five FD calls per control step.",
     )
     add_world(parser, default="outdoor")

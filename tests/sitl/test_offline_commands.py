@@ -1,4 +1,5 @@
-"""`octo bench alloc` and `octo train-nn` through the real CLI (structure, not speed)."""
+"""`octo bench alloc|estimator` and `octo train-nn` through the real CLI (structure, not
+speed)."""
 
 from __future__ import annotations
 
@@ -24,6 +25,24 @@ def test_bench_alloc_reports_every_allocator_against_fd_and_mmx():
     for row in rows.values():
         assert 0 < row["p50_us"] <= row["p99_us"]
         assert row["peak_vs_mmx_worst"] >= row["peak_vs_mmx_mean"] >= 1.0 - 1e-9
+
+
+def test_bench_estimator_times_the_estimator_against_fd_on_one_hover():
+    done = octo("bench", "estimator", "--rounds", "1", "--json")
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["world"] == "outdoor" and result["frames"] == result["fd_calls"] == 2500
+    assert 0 < result["fd_mean_us"] <= result["fd_p99_us"]
+    assert 0 < result["estimator_mean_us"] <= result["estimator_p99_us"]
+    ratio = result["estimator_mean_us"] / result["fd_mean_us"]
+    assert abs(result["ratio_to_fd"] - ratio) < 0.01
+    assert result["meets_target"] == (result["ratio_to_fd"] <= 5.0)
+
+
+def test_bench_estimator_refuses_a_world_without_sensors():
+    done = octo("bench", "estimator", "--world", "ideal")
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and "flies on the truth" in done.stderr
 
 
 def test_train_nn_writes_weights_report_and_dataset(tmp_path, eff):
