@@ -126,4 +126,4 @@ def test_live_scenario_flies_and_prints_live_lines():
     lines = done.stdout.splitlines()
     assert "in-process" in lines[0]
     assert sum(line.startswith("t=") for line in lines) == 20
-    assert "hover / fd / seed 0: held" in done.stdout
+    assert "hover / fd / seed 0 / world ideal: held" in done.stdout
