@@ -6,9 +6,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
-
 from firmware_model import Estimator, EstimatorParams, EstimatorStatus, Vehicle, VehicleEstimate
+from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
 
 from ..geo import GeoOrigin
 from .params import EKF_TYPES, ParamStore
@@ -96,15 +95,19 @@ class FcEstimation:
         return estimate
 
     def _current(self) -> Estimator:
-        """The estimator, rebuilt (and re-aligned) if its parameters changed since it was."""
+        """The estimator, rebuilt (and aligned again) if its parameters changed since it was;
+        the readiness count starts again with it, or when EKF2_REQ_GPS_H changes."""
         if self._estimator is None or self.params.generation != self._generation:
             self._generation = self.params.generation
             wanted = estimator_params(self.params.values)
+            required_s = self.params["EKF2_REQ_GPS_H"]
             if self._estimator is None or wanted != self._built_with:
                 self._estimator = Estimator(wanted, self.vehicle)
                 self._built_with = wanted
                 self._told = None
-            self._readiness = Readiness(self.params["EKF2_REQ_GPS_H"])
+                self._readiness = Readiness(required_s)
+            elif required_s != self._readiness.required_s:
+                self._readiness = Readiness(required_s)
         return self._estimator
 
     def _tell(self, status: EstimatorStatus) -> None:

@@ -77,12 +77,13 @@ def run(
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
     control_dt = core.dt_s
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
-    sensors = SensorModel(world, vehicle, seed, control_dt)
-    estimator = None
+    sensing: tuple[SensorModel, Estimator] | None = None
     if world.estimator != "truth":
+        sensors = SensorModel(world, vehicle, seed, control_dt)
         estimator = Estimator(estimator_params(world.fc_params), vehicle)
         required_s = world.fc_params.get("EKF2_REQ_GPS_H", GPS_REQUIRED_S)
         _align(physics, sensors, estimator, Readiness(required_s), substeps)
+        sensing = sensors, estimator
     start_s = physics.time_s
     metrics = FlightMetrics(scenario, vehicle, world.name)
     profile = scenario.profile
@@ -93,13 +94,13 @@ def run(
         truth = physics.truth()
         R_d = profile.attitude(time_s) if profile is not None else np.eye(3)
         setpoint = Setpoint(hold_pos, R_d)
-        if estimator is None:
+        if sensing is None:
             estimate = ideal_estimate(truth)
         else:
-            frame = sensors.measure(truth)
+            frame = sensing[0].measure(truth)
             if sensed is not None:
                 sensed(frame)
-            estimate = estimator.update(frame)
+            estimate = sensing[1].update(frame)
         output = core.step(time_s, estimate, setpoint)
         phase = profile.phase(time_s) if profile is not None else None
         sample = StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase)
