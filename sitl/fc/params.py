@@ -14,9 +14,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
 
 from firmware_model import ALLOCATORS, KGF_N, ROTOR_COUNT, EstimatorParams, Vehicle
+from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
 
 from ..link import mavlink
 
