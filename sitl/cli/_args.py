@@ -18,6 +18,7 @@ from octogcs.link import load_signing_key
 from ..errors import SitlError
 from ..fc.params import default_allocator
 from ..link import Endpoint, check_exposure, parse_endpoint
+from ..physics.sensors import GpsOutage
 from ..physics.world import WORLD_NAMES, World, WorldFileError, load_world
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "add_world",
     "address",
     "finite",
+    "gps_outage",
     "links",
     "ned",
     "non_negative",
@@ -108,6 +110,18 @@ def ned(text: str) -> tuple[float, float, float]:
         message = f"must be three numbers N,E,D in metres, got {text!r}"
         raise argparse.ArgumentTypeError(message) from None
     return north, east, down
+
+
+def gps_outage(text: str) -> GpsOutage:
+    """START,LENGTH in seconds of flight: START ≥ 0, LENGTH > 0."""
+    try:
+        start_s, length_s = (finite(value) for value in text.split(","))
+    except (ValueError, argparse.ArgumentTypeError):
+        start_s = length_s = math.nan
+    if not (start_s >= 0.0 and length_s > 0.0):
+        message = f"must be START,LENGTH in seconds (START >= 0, LENGTH > 0), got {text!r}"
+        raise argparse.ArgumentTypeError(message)
+    return GpsOutage(start_s, length_s)
 
 
 def url(kind: str) -> Callable[[str], Endpoint]:

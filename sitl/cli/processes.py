@@ -27,6 +27,7 @@ from ._args import (
     add_speed,
     add_vehicle,
     add_world,
+    gps_outage,
     links,
     ned,
     non_negative,
@@ -120,6 +121,12 @@ def _add_physics(sub: Any) -> None:
         default=0.0,
         metavar="DEG",
         help="seeded start attitude offset per axis, 1-sigma",
+    )
+    parser.add_argument(
+        "--gps-outage",
+        type=gps_outage,
+        metavar="START,LENGTH",
+        help="no GNSS fix from START for LENGTH seconds after the FC first arms",
     )
     parser.add_argument(
         "--no-truth",
@@ -275,6 +282,7 @@ def _cmd_physics(args: argparse.Namespace) -> int:
         runs=args.runs,
         world=args.world,
         truth_to_fc=not args.no_truth,
+        gps_outage=args.gps_outage,
     )
     PhysicsServer(config, sys.stderr).serve()
     return 0

@@ -29,8 +29,8 @@ from ..link import mavlink
 from .clock import FlightClock
 from .core_params import CoreParams
 from .failsafes import LinkFailsafes
+from .injection import FailureInjection
 from .modes import FlightMode
-from .motors import MotorFailures
 from .offboard import OffboardTargets
 from .params import ParamStore
 from .profile_run import ProfileRun
@@ -58,7 +58,7 @@ class Commander:
         self.setpoints = Setpoints(params, self.offboard)
         self.profile = ProfileRun(reporter)
         self.failsafes = LinkFailsafes(params, self.offboard, reporter)
-        self.motors = MotorFailures(reporter)
+        self.failures = FailureInjection(reporter)
         self._armed = False
         self._landed = True
         self._mode = FlightMode.POSCTL
@@ -143,7 +143,7 @@ class Commander:
             return False
         if self._landed and self._mode is not FlightMode.TAKEOFF:
             # A unit that is out stays still on the ground too: its lone rotor would turn it.
-            self._idle(IDLE_THROTTLE * self.motors.rotors_running())
+            self._idle(IDLE_THROTTLE * self.failures.rotors_running())
             return False
         if self.clock.start_flight():
             self.profile.start(self.clock.flight_s())
@@ -216,7 +216,7 @@ class Commander:
         reason = self.prearm_failure()
         if reason is not None:
             return reason
-        self.core_params.for_flight(self.motors.unit_health())
+        self.core_params.for_flight(self.failures.unit_health())
         self._armed = True
         self.clock.arm()
         self.setpoints.hold_here(self._estimate)
@@ -316,11 +316,16 @@ class Commander:
     def inject_motor_failure(self, motors: list[int], failed: bool) -> None:
         """MAV_CMD_INJECT_FAILURE for motors (0-based): forwarded to the simulator, where the
         rotor stops, and taken as the health flag (a unit with a failed rotor is shut down)."""
-        self.core.set_unit_health(self.motors.inject(motors, failed))
+        self.core.set_unit_health(self.failures.inject_motors(motors, failed))
+
+    def inject_gps_failure(self, failed: bool) -> None:
+        """MAV_CMD_INJECT_FAILURE for the GPS: forwarded to the simulator, which stops (or
+        resumes) its fixes; the estimator dead-reckons on the IMU in between."""
+        self.failures.inject_gps(failed)
 
     def take_sim_messages(self) -> list[Any]:
         """MAVLink messages for the simulator, to send ahead of this frame's reply."""
-        return self.motors.take_outbox()
+        return self.failures.take_outbox()
 
     # -- the simulator's lifecycle --------------------------------------------------------------
     def home_found(self) -> None:
@@ -349,8 +354,8 @@ class Commander:
         self._armed = False
         self._landed = True
         self._mode = FlightMode.POSCTL
-        self.motors.clear()
-        self.core.set_unit_health(self.motors.unit_health())
+        self.failures.clear()
+        self.core.set_unit_health(self.failures.unit_health())
         self.failsafes.restart()
         self.clock.restart()
         self.core.reset()

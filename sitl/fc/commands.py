@@ -154,17 +154,24 @@ def _profile(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> Com
 
 
 def _inject_failure(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
-    """Motor OFF/OK: the simulator stops (or restarts) the rotor; the FC shuts its unit down."""
+    """Motor or GPS, OFF/OK: the simulator stops the rotor (the FC shuts its unit down) or
+    silences the receiver (the FC's estimator dead-reckons)."""
     unit, kind = _whole(p, 0, "failure unit"), _whole(p, 1, "failure type")
-    instance = _whole(p, 2, "motor instance")
-    if unit != M.FAILURE_UNIT_SYSTEM_MOTOR:
-        return CommandResult(M.MAV_RESULT_UNSUPPORTED, "only motor failures are simulated")
+    instance = _whole(p, 2, "instance")
+    if unit not in (M.FAILURE_UNIT_SYSTEM_MOTOR, M.FAILURE_UNIT_SENSOR_GPS):
+        return CommandResult(M.MAV_RESULT_UNSUPPORTED, "only motor and GPS failures are simulated")
     if kind not in (M.FAILURE_TYPE_OK, M.FAILURE_TYPE_OFF):
-        return CommandResult(M.MAV_RESULT_UNSUPPORTED, "motor failures: OK or OFF only")
+        return CommandResult(M.MAV_RESULT_UNSUPPORTED, "failures: OK or OFF only")
+    failed = kind == M.FAILURE_TYPE_OFF
+    if unit == M.FAILURE_UNIT_SENSOR_GPS:
+        if instance not in (0, 1):
+            return _denied(f"GPS instance must be 1 (0 all), got {instance}")
+        cmd.inject_gps_failure(failed)
+        return CommandResult(M.MAV_RESULT_ACCEPTED)
     if not 0 <= instance <= ROTOR_COUNT:
         return _denied(f"motor instance must be 1..{ROTOR_COUNT} (0 all), got {instance}")
     motors = list(range(ROTOR_COUNT)) if instance == 0 else [instance - 1]
-    cmd.inject_motor_failure(motors, failed=kind == M.FAILURE_TYPE_OFF)
+    cmd.inject_motor_failure(motors, failed)
     return CommandResult(M.MAV_RESULT_ACCEPTED)
 
 

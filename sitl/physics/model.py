@@ -192,7 +192,9 @@ class OctoPhysics:
 
     def hold(self, steps: int) -> None:
         """Let `steps` periods pass with the vehicle held as it is (on its stand, before the FC
-        first arms): time moves, the state and what the sensors feel do not."""
+        first arms): time moves, the state does not, and the stand's reaction is felt (the
+        accelerometer reads −g e_z, whatever the rotors and the wind push)."""
+        self._supported = True
         for _ in range(steps):
             self.time_s += self.dt_s
 

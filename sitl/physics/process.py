@@ -26,7 +26,7 @@ from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink, wait_readabl
 from ..processes.schedstat import SchedSample, sched_sample
 from .hil import HilEncoder
 from .model import OctoPhysics
-from .sensors import SensorModel
+from .sensors import GpsOutage, SensorModel
 from .world import World, ideal_world
 
 __all__ = ["SIM_COMPONENT_ID", "PhysicsConfig", "PhysicsServer"]
@@ -36,6 +36,10 @@ _SAFETY_ARMED = 128
 _LOCKSTEP_FLAG = 1
 _STOPPED = np.zeros(ROTOR_COUNT)
 _GROUND_Z_M = 0.0
+_FAILURE_INSTANCES = {  # MAV_CMD_INJECT_FAILURE units simulated here: their highest instance
+    mavlink.FAILURE_UNIT_SYSTEM_MOTOR: ROTOR_COUNT,
+    mavlink.FAILURE_UNIT_SENSOR_GPS: 1,
+}
 _REPLY_SPIN_S = 0.002  # the FC replies within a control step's compute time: poll that long
 
 
@@ -61,6 +65,7 @@ class PhysicsConfig:
     truth_to_fc: bool = (
         True  # False (--no-truth): HIL_STATE_QUATERNION and OCTO_UNIT_STATE withheld
     )
+    gps_outage: GpsOutage | None = None  # in sim time from the first arming
 
 
 @dataclass
@@ -133,6 +138,8 @@ class PhysicsServer:
         stats = RunStats()
         held = True  # on the stand until the FC first arms
         flying_from: float | None = None
+        armed_at_s = 0.0
+        outage_on = False
         sched_from: SchedSample | None = None
         wall_start = time.perf_counter()
         frame = 0
@@ -146,19 +153,22 @@ class PhysicsServer:
                 payload = b"".join(
                     encode(cls, args) for cls, args in hil.messages(truth, sensors.measure(truth))
                 )
-                reply = self._exchange(stream, payload, round(truth.time_s * 1e6), stats, physics)
+                time_us = round(truth.time_s * 1e6)
+                reply = self._exchange(stream, payload, time_us, stats, physics, sensors)
                 if reply is None:
                     stats.ended = "FC disconnected"
                     break
                 armed = bool(reply.mode & _SAFETY_ARMED)
                 throttle = reply.controls[:ROTOR_COUNT]  # advance() clips, NaN to 0
                 if held and armed:
+                    armed_at_s = physics.time_s
                     flying_from = time.perf_counter()
                     sched_from = sched_sample()
                     stats.lockstep_wait_s = 0.0
                 held = held and not armed
                 if not held:
                     stats.flying_frames += 1
+                    outage_on = self._scheduled_outage(sensors, physics, armed_at_s, outage_on)
                 if held:
                     physics.hold(self.substeps)
                 else:
@@ -185,6 +195,19 @@ class PhysicsServer:
                 stats.sched = now - sched_from
             self._report(stats)
         return stats
+
+    def _scheduled_outage(
+        self, sensors: SensorModel, physics: OctoPhysics, armed_at_s: float, was_on: bool
+    ) -> bool:
+        """--gps-outage: silence the receiver over its window (at its edges only, so a failure
+        the FC injects is not undone); returns whether the window is on."""
+        outage = self.config.gps_outage
+        on = outage is not None and outage.covers(physics.time_s - armed_at_s)
+        if on != was_on:
+            sensors.gps_failed = on
+            edge = "began" if on else "ended"
+            self._say(f"scheduled GPS outage {edge} at t={physics.time_s:.3f} s")
+        return on
 
     def _report(self, stats: RunStats) -> None:
         line = (
@@ -213,6 +236,7 @@ class PhysicsServer:
         time_us: int,
         stats: RunStats,
         physics: OctoPhysics,
+        sensors: SensorModel,
     ) -> Any | None:
         """Send a frame and wait for its actuator reply, resending on timeout; a failure the
         FC forwards (COMMAND_LONG, sent before its reply) applies to this frame's step."""
@@ -237,26 +261,32 @@ class PhysicsServer:
                     stats.lockstep_wait_s += time.perf_counter() - waited_from
                     return msg
                 if msg.get_msgId() == mavlink.MAVLINK_MSG_ID_COMMAND_LONG:
-                    self._on_command(msg, physics)
+                    self._on_command(msg, physics, sensors)
         return None
 
-    def _on_command(self, msg: Any, physics: OctoPhysics) -> None:
-        """MAV_CMD_INJECT_FAILURE (motor, OFF or OK, instance 1..8 or 0 for all) from the FC."""
+    def _on_command(self, msg: Any, physics: OctoPhysics, sensors: SensorModel) -> None:
+        """MAV_CMD_INJECT_FAILURE from the FC, OFF or OK: a motor (instance 1..8, 0 for all)
+        or the GPS receiver (instance 0 or 1, there is one)."""
+        unit, instances = msg.param1, _FAILURE_INSTANCES.get(msg.param1, 0)
         if (
             msg.command != mavlink.MAV_CMD_INJECT_FAILURE
-            or msg.param1 != mavlink.FAILURE_UNIT_SYSTEM_MOTOR
+            or instances == 0
             or msg.param2 not in (mavlink.FAILURE_TYPE_OK, mavlink.FAILURE_TYPE_OFF)
-            or msg.param3 not in range(ROTOR_COUNT + 1)  # NaN and fractions are not in it
+            or msg.param3 not in range(instances + 1)  # NaN and fractions are not in it
         ):
             self.ignored_commands += 1
             if self.ignored_commands == 1:  # once: a flood must not flood the log too
-                self._say(f"ignored command {msg.command} from the FC (only motor failures)")
+                self._say(f"ignored command {msg.command} from the FC (only motor or GPS failures)")
             return
         failed = msg.param2 == mavlink.FAILURE_TYPE_OFF
         instance = int(msg.param3)
-        for rotor in range(ROTOR_COUNT) if instance == 0 else (instance - 1,):
-            physics.fail_rotor(rotor, failed)
-        which = "every motor" if instance == 0 else f"motor {instance}"
+        if unit == mavlink.FAILURE_UNIT_SENSOR_GPS:
+            sensors.gps_failed = failed
+            which = "GPS"
+        else:
+            for rotor in range(ROTOR_COUNT) if instance == 0 else (instance - 1,):
+                physics.fail_rotor(rotor, failed)
+            which = "every motor" if instance == 0 else f"motor {instance}"
         self._say(f"{which} {'failed' if failed else 'restored'} at t={physics.time_s:.3f} s")
 
     def _say(self, text: str) -> None:

@@ -1,13 +1,15 @@
 """The FC's sensors in one world: each frame of truth measured with seeded noise, bias, latency.
 
 IMU, magnetometer and barometer deliver every frame, GNSS every `frame_hz / gps_hz` frames; the
-GNSS fix and the unit IMUs are delayed by whole frames. In the `ideal` world every error is zero
-and every measured value is the truth itself. Equations and values: docs/physics.md.
+GNSS fix and the unit IMUs are delayed by whole frames. An injected GNSS failure (`gps_failed`)
+silences the receiver, as PX4 SITL's `failure gps off` does. In the `ideal` world every error
+is zero and every measured value is the truth itself. Equations and values: docs/physics.md.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -27,9 +29,21 @@ from .model import PhysicsTruth
 from .noise import DelayLine, SensorNoise, Stream, per_sample_sigma, stream_rng
 from .world import World
 
-__all__ = ["GPS_3D_FIX", "SensorModel"]
+__all__ = ["GPS_3D_FIX", "GpsOutage", "SensorModel"]
 
 GPS_3D_FIX = 3
+
+
+@dataclass(frozen=True)
+class GpsOutage:
+    """A scheduled loss of every GNSS fix (an urban canyon, a bridge), in flight time."""
+
+    start_s: float
+    length_s: float
+
+    def covers(self, flight_s: float) -> bool:
+        """Whether the receiver is silent `flight_s` into the flight."""
+        return self.start_s <= flight_s < self.start_s + self.length_s
 
 
 class SensorModel:
@@ -113,13 +127,14 @@ class SensorModel:
         )
         self._unit_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(unit.latency_s / dt))
         self._frame = 0
+        self.gps_failed = False  # an injected failure: no fix is delivered while it lasts
 
     def measure(self, truth: PhysicsTruth) -> SensorFrame:
         """This frame's measurements (call once per frame, in order: the delays count frames)."""
         gps_pos, gps_vel = self._gps_delay.push((truth.pos_ned_m, truth.vel_ned_mps))
         tilt, unit_rate = self._unit_delay.push((truth.tilt_rad, truth.unit_rate_rps))
         gps = None
-        if self._frame % self.gps_every == 0:
+        if self._frame % self.gps_every == 0 and not self.gps_failed:
             gps = GpsSample(self._gps_pos.add(gps_pos), self._gps_vel.add(gps_vel), GPS_3D_FIX)
         self._frame += 1
         field_body = np.array(to_body(truth.q_wb.tolist(), self.field_ned_gauss))

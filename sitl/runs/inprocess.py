@@ -88,6 +88,8 @@ def run(
     metrics = FlightMetrics(scenario, vehicle, world.name)
     profile = scenario.profile
     steps = round(scenario.duration_s * vehicle.rates.control_hz)
+    dead_reckoning_steps = 0
+    outage = scenario.gps_outage
     wall_start = time.perf_counter()
     for k in range(steps):
         time_s = k * control_dt
@@ -97,10 +99,13 @@ def run(
         if sensing is None:
             estimate = ideal_estimate(truth)
         else:
-            frame = sensing[0].measure(truth)
+            sensors, estimator = sensing
+            sensors.gps_failed = outage is not None and outage.covers(time_s)
+            frame = sensors.measure(truth)
             if sensed is not None:
                 sensed(frame)
-            estimate = sensing[1].update(frame)
+            estimate = estimator.update(frame)
+            dead_reckoning_steps += estimator.status.dead_reckoning
         output = core.step(time_s, estimate, setpoint)
         phase = profile.phase(time_s) if profile is not None else None
         sample = StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase)
@@ -110,7 +115,8 @@ def run(
             break
         physics.advance(output.motors.throttle, substeps)
     wall_time_s = time.perf_counter() - wall_start
-    return metrics.report(allocator, seed, wall_time_s)
+    dead_reckoning_s = None if sensing is None else dead_reckoning_steps * control_dt
+    return metrics.report(allocator, seed, wall_time_s, dead_reckoning_s)
 
 
 def _align(

@@ -61,6 +61,9 @@ def run_mavlink(
     physics_args, fc_args = airborne_args(
         vehicle, allocator, seed, scenario.hold_pos_ned_m, client.port
     )
+    if scenario.gps_outage is not None:
+        outage = scenario.gps_outage
+        physics_args += ["--gps-outage", f"{outage.start_s:g},{outage.length_s:g}"]
     gcs_port = free_udp_port()
     if log_file is not None:
         fc_args += ["--udp-out", f"127.0.0.1:{gcs_port}"]

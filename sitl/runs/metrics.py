@@ -45,6 +45,7 @@ class FlightMetrics:
         self.score_from_s = scenario.score_from_s
         self.hold_phase_only = scenario.profile is not None  # else the whole flight is a hold
         self.pos_sq = np.zeros(3)
+        self.pos_max = np.zeros(3)
         self.att_sq = np.zeros(3)
         self.att_max = np.zeros(3)
         self.est_att_sq = np.zeros(3)
@@ -88,6 +89,7 @@ class FlightMetrics:
         if time_s >= self.score_from_s:
             self.samples += 1
             self.pos_sq += pos_err**2
+            self.pos_max = np.maximum(self.pos_max, np.abs(pos_err))
             self.att_sq += att_err_deg**2
             self.att_max = np.maximum(self.att_max, np.abs(att_err_deg))
             est_euler = rot_to_euler(quat_to_rot(sample.q_wb))
@@ -110,9 +112,16 @@ class FlightMetrics:
             return False
         return True
 
-    def report(self, allocator: str, seed: int, wall_time_s: float) -> dict[str, Any]:
+    def report(
+        self,
+        allocator: str,
+        seed: int,
+        wall_time_s: float,
+        dead_reckoning_s: float | None = None,
+    ) -> dict[str, Any]:
         """The whole `octo scenario --json` object: what was flown, then `result()`; MN's
-        fallbacks (over the whole flight, null for the other allocators) after the scores."""
+        fallbacks (over the whole flight, null for the other allocators) after the scores, and
+        how long the estimator dead-reckoned (null where it is not known)."""
         is_mn = allocator == "mn"
         vehicle = self.vehicle
         return {
@@ -125,6 +134,7 @@ class FlightMetrics:
             **self.result(),
             "mn_fallback_steps": self.fallback_steps if is_mn else None,
             "mn_fallback_s": round(self.fallback_steps * self.dt_s, 3) if is_mn else None,
+            "dead_reckoning_s": _round(dead_reckoning_s),
             "vehicle": vehicle.source,
             "vehicle_sha256": vehicle.sha256,
             "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),
@@ -144,6 +154,7 @@ class FlightMetrics:
             "diverged_at_s": _round(self.diverged_at_s),
             "end_reason": self.end_reason,
             "pos_rmse_m": _list(np.sqrt(self.pos_sq / n), 5),
+            "pos_max_err_m": _list(self.pos_max, 4),
             "att_rmse_deg": _list(np.sqrt(self.att_sq / n), 4),
             "att_max_err_deg": _list(self.att_max, 4),
             "est_att_rmse_deg": _list(np.sqrt(self.est_att_sq / n), 4),

@@ -7,6 +7,8 @@ from dataclasses import dataclass, replace
 
 from firmware_model import TrapezoidProfile
 
+from ..physics.sensors import GpsOutage
+
 __all__ = ["SCENARIOS", "Scenario", "get_scenario"]
 
 HOVER_POS_NED_M = (0.0, 0.0, -2.0)
@@ -23,6 +25,7 @@ class Scenario:
     profile: TrapezoidProfile | None = None
     motor_cap_kgf: float | None = None  # None: the vehicle file's cap
     hold_pos_ned_m: tuple[float, float, float] = HOVER_POS_NED_M
+    gps_outage: GpsOutage | None = None  # no GNSS fix for a while (worlds with sensors)
 
     def with_amplitude(self, amplitude_deg: float) -> Scenario:
         """The same scenario with another profile amplitude."""
@@ -47,6 +50,16 @@ SCENARIOS: dict[str, Scenario] = {
             description="hold 2 m for 60 s (the first 2 s settle the seeded initial offset)",
             duration_s=60.0,
             score_from_s=2.0,
+        ),
+        Scenario(
+            name="gpsloss",
+            description=(
+                "hold 2 m for 30 s with no GPS fix from 10 s to 15 s: dead reckoning on the IMU, "
+                "then GPS aiding again (in a world with sensors)"
+            ),
+            duration_s=30.0,
+            score_from_s=2.0,
+            gps_outage=GpsOutage(10.0, 5.0),
         ),
         Scenario(
             name="pitch45",

@@ -20,6 +20,10 @@ from sitl import cli
         (["fc", "--param", "EKF2_GPS_P_NOISE"], "--param: must be NAME=VALUE", "fc"),
         (["fc", "--param", "EKF_TYPE=x"], "--param: must be NAME=VALUE with a number", "fc"),
         (["fc", "--estimator", "kalman"], "--estimator: invalid choice: 'kalman'", "fc"),
+        (["physics", "--gps-outage", "10"], "--gps-outage: must be START,LENGTH", "physics"),
+        (["physics", "--gps-outage", "10,0"], "--gps-outage: must be START,LENGTH", "physics"),
+        (["physics", "--gps-outage=-1,5"], "--gps-outage: must be START,LENGTH", "physics"),
+        (["physics", "--gps-outage", "nan,5"], "--gps-outage: must be START,LENGTH", "physics"),
     ],
 )
 def test_refused_values_are_one_line_pointing_at_help(

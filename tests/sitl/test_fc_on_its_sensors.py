@@ -11,11 +11,21 @@ from sitl.physics.world import load_world
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = pytest.mark.timeout(120)
+pytestmark = pytest.mark.timeout(150)
 _FINAL = re.compile(r"true position at the end ([-\d.]+), ([-\d.]+), ([-\d.]+) m")
 
 
-def test_with_every_truth_message_withheld_it_arms_takes_off_and_hovers(tmp_path):
+def _text(part):
+    return lambda m: part in getattr(m, "text", "")
+
+
+def _is(kind):
+    return lambda m: m.get_type() == kind
+
+
+def test_with_every_truth_message_withheld_it_arms_takes_off_hovers_and_flies_out_a_gps_loss(
+    tmp_path,
+):
     client = MavClient()
     processes = SitlProcesses(
         ["--no-truth", "--runs", "1"],
@@ -29,7 +39,16 @@ def test_with_every_truth_message_withheld_it_arms_takes_off_and_hovers(tmp_path
             client.wait(lambda m: m.get_type() == "HOME_POSITION", 60, "home")
             assert client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == 0
             assert client.command(M.MAV_CMD_NAV_TAKEOFF, *[0] * 6, 2.0).result == 0
-            client.wait(lambda m: "Takeoff complete" in getattr(m, "text", ""), 40, "takeoff")
+            client.wait(_text("Takeoff complete"), 40, "takeoff")
+            inject, gps = M.MAV_CMD_INJECT_FAILURE, M.FAILURE_UNIT_SENSOR_GPS
+            assert client.command(inject, gps, M.FAILURE_TYPE_OFF, 0).result == 0
+            client.wait(_text("GPS lost, dead reckoning"), 3, "dead reckoning")
+            lost_ms = client.wait(_is("LOCAL_POSITION_NED"), 1, "a position").time_boot_ms
+            # 5 s of simulated time without a fix (dead reckoning declared 0.5 s into it)
+            client.wait(lambda m: _is("LOCAL_POSITION_NED")(m) and m.time_boot_ms > lost_ms + 4500,
+                        15, "5 s of dead reckoning")  # fmt: skip
+            assert client.command(inject, gps, M.FAILURE_TYPE_OK, 0).result == 0
+            client.wait(_text("GPS aiding resumed"), 3, "GPS aiding again")
             for msg in client.messages(3.0):
                 seen.add(msg.get_type())
                 if msg.get_type() == "ESTIMATOR_STATUS":

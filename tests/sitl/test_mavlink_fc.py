@@ -224,14 +224,20 @@ def test_killing_physics_is_reported_within_a_second_and_a_new_run_resumes(fresh
     assert client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
 
 
-def test_motor_failure_injection_is_accepted_for_motors_only(fresh_link):
+def test_failure_injection_is_accepted_for_motors_and_the_gps_only(fresh_link):
     client, _ = fresh_link
     inject = M.MAV_CMD_INJECT_FAILURE
     motor = M.FAILURE_UNIT_SYSTEM_MOTOR
     assert client.command(inject, motor, M.FAILURE_TYPE_OFF, 3).result == M.MAV_RESULT_ACCEPTED
     assert client.command(inject, motor, M.FAILURE_TYPE_OFF, 12).result == M.MAV_RESULT_DENIED
     gps = M.FAILURE_UNIT_SENSOR_GPS
-    assert client.command(inject, gps, M.FAILURE_TYPE_OFF, 0).result == M.MAV_RESULT_UNSUPPORTED
+    assert client.command(inject, gps, M.FAILURE_TYPE_OFF, 2).result == M.MAV_RESULT_DENIED
+    assert client.command(inject, gps, M.FAILURE_TYPE_OFF, 1).result == M.MAV_RESULT_ACCEPTED
+    assert client.command(inject, gps, M.FAILURE_TYPE_OK, 0).result == M.MAV_RESULT_ACCEPTED
+    mag = M.FAILURE_UNIT_SENSOR_MAG
+    assert client.command(inject, mag, M.FAILURE_TYPE_OFF, 0).result == M.MAV_RESULT_UNSUPPORTED
+    stuck = M.FAILURE_TYPE_STUCK
+    assert client.command(inject, gps, stuck, 0).result == M.MAV_RESULT_UNSUPPORTED
 
 
 def test_offboard_setpoint_loss_falls_back_to_position_hold(fresh_link):

@@ -12,6 +12,8 @@ from firmware_model.rotation import euler_to_rot
 from sitl.link import Endpoint, MavClient, mavlink
 from sitl.physics import OctoPhysics
 from sitl.physics.process import PhysicsConfig, PhysicsServer
+from sitl.physics.sensors import SensorModel
+from sitl.physics.world import load_world
 from sitl.processes.launcher import SitlProcesses
 from sitl.runs.motor_failure import (
     PITCH_DEG,
@@ -91,25 +93,33 @@ def test_inject_failure_reaches_the_physics_and_ok_restores_the_rotor(tmp_path):
     assert "octo physics: motor 3 restored at t=" in log
 
 
-def test_physics_server_takes_motor_failures_and_ignores_the_rest_quietly(vehicle):
+def test_physics_server_takes_motor_and_gps_failures_and_ignores_the_rest_quietly(vehicle):
     log = io.StringIO()
     server = PhysicsServer(PhysicsConfig(vehicle, Endpoint("tcpin", "127.0.0.1", 0)), log)
     try:
         physics = OctoPhysics(vehicle)
+        sensors = SensorModel(load_world("calm"), vehicle, 0, 1.0 / vehicle.rates.control_hz)
 
         def command(*params):
             values = [*params, *[0.0] * (7 - len(params))]
             return M.MAVLink_command_long_message(0, 0, M.MAV_CMD_INJECT_FAILURE, 0, *values)
 
         motor = M.FAILURE_UNIT_SYSTEM_MOTOR
-        server._on_command(command(motor, M.FAILURE_TYPE_OFF, 5), physics)
+        gps = M.FAILURE_UNIT_SENSOR_GPS
+        server._on_command(command(motor, M.FAILURE_TYPE_OFF, 5), physics, sensors)
         assert physics.failed_rotors == {4}
         for hostile in (math.nan, 2.5, 9.0, -1.0):
-            server._on_command(command(motor, M.FAILURE_TYPE_OFF, hostile), physics)
-        server._on_command(command(M.FAILURE_UNIT_SENSOR_GPS, M.FAILURE_TYPE_OFF, 1), physics)
-        assert physics.failed_rotors == {4}
-        assert server.ignored_commands == 5 and log.getvalue().count("ignored command") == 1
-        server._on_command(command(motor, M.FAILURE_TYPE_OK, 0), physics)
+            server._on_command(command(motor, M.FAILURE_TYPE_OFF, hostile), physics, sensors)
+        server._on_command(command(gps, M.FAILURE_TYPE_OFF, 2), physics, sensors)
+        server._on_command(command(M.FAILURE_UNIT_SENSOR_MAG, M.FAILURE_TYPE_OFF), physics, sensors)
+        assert physics.failed_rotors == {4} and not sensors.gps_failed
+        assert server.ignored_commands == 6 and log.getvalue().count("ignored command") == 1
+        server._on_command(command(motor, M.FAILURE_TYPE_OK, 0), physics, sensors)
         assert physics.failed_rotors == frozenset()
+        server._on_command(command(gps, M.FAILURE_TYPE_OFF, 1), physics, sensors)
+        assert sensors.gps_failed and "GPS failed at t=" in log.getvalue()
+        assert all(sensors.measure(physics.truth()).gps is None for _ in range(100))
+        server._on_command(command(gps, M.FAILURE_TYPE_OK, 0), physics, sensors)
+        assert any(sensors.measure(physics.truth()).gps is not None for _ in range(100))
     finally:
         server.server.close()

@@ -28,6 +28,7 @@ def test_the_estimate_is_scored_against_the_truth(outdoor_hover):
     result = outdoor_hover
     # RTK GNSS: the position estimate is centimetric; the tilts are filtered from their sensors.
     assert all(0.0 < rmse < 0.05 for rmse in result["est_pos_rmse_m"]), result["est_pos_rmse_m"]
+    assert result["dead_reckoning_s"] == 0.0  # GPS aiding never broke
     assert all(0.0 < rmse < 1.0 for rmse in result["est_tilt_rmse_deg"])
     # Measured 0.32 / 0.79 / 0.69° on this seed: above the 0.5°, for the reasons the
     # README's "Worlds" section measures (a bound that keeps it from getting worse, not the goal).

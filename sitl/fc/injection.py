@@ -1,4 +1,5 @@
-"""Injected motor failures: the rotors off, the units that shuts down, the simulator told."""
+"""Injected failures (MAV_CMD_INJECT_FAILURE): motors off and the units that shut down, or the
+GPS receiver silenced; each forwarded to the simulator, where it happens."""
 
 from __future__ import annotations
 
@@ -11,21 +12,21 @@ from firmware_model import ROTOR_COUNT, UNIT_COUNT
 from ..link import mavlink
 from .reporter import SEV_CRITICAL, SEV_INFO, Reporter
 
-__all__ = ["MotorFailures"]
+__all__ = ["FailureInjection"]
 
 _ROTORS_PER_UNIT = ROTOR_COUNT // UNIT_COUNT
 
 
-class MotorFailures:
-    """MAV_CMD_INJECT_FAILURE for motors: the rotors off, and the messages that tell the
-    simulator (where the rotor stops), queued for its next frame."""
+class FailureInjection:
+    """What has been failed on purpose, and the messages that tell the simulator (where the
+    rotor stops, or the receiver goes quiet), queued for its next frame."""
 
     def __init__(self, report: Reporter) -> None:
         self.report = report
         self._off: set[int] = set()  # 0-based motor indices
         self._outbox: list[Any] = []
 
-    def inject(self, motors: list[int], failed: bool) -> tuple[bool, ...]:
+    def inject_motors(self, motors: list[int], failed: bool) -> tuple[bool, ...]:
         """Fail (or restore) `motors` (0-based); returns the unit health that follows."""
         for motor in motors:
             if failed:
@@ -33,14 +34,7 @@ class MotorFailures:
             else:
                 self._off.discard(motor)
         instance = 0 if len(motors) > 1 else motors[0] + 1
-        self._outbox.append(
-            mavlink.MAVLink_command_long_message(
-                0, 0, mavlink.MAV_CMD_INJECT_FAILURE, 0,
-                mavlink.FAILURE_UNIT_SYSTEM_MOTOR,
-                mavlink.FAILURE_TYPE_OFF if failed else mavlink.FAILURE_TYPE_OK,
-                instance, 0, 0, 0, 0,
-            )
-        )  # fmt: skip
+        self._forward(mavlink.FAILURE_UNIT_SYSTEM_MOTOR, failed, instance)
         health = self.unit_health()
         out = [i + 1 for i, ok in enumerate(health) if not ok]
         which = "every motor" if instance == 0 else f"motor {instance}"
@@ -50,6 +44,22 @@ class MotorFailures:
             + (f"unit {', '.join(map(str, out))} shut down" if out else "all units flying"),
         )
         return health
+
+    def inject_gps(self, failed: bool) -> None:
+        """Silence (or restore) the GPS receiver; the estimator finds out as a real one would,
+        from the fixes that stop coming."""
+        self._forward(mavlink.FAILURE_UNIT_SENSOR_GPS, failed, 0)
+        self.report.say(
+            SEV_CRITICAL if failed else SEV_INFO, f"GPS {'failed' if failed else 'restored'}"
+        )
+
+    def _forward(self, unit: int, failed: bool, instance: int) -> None:
+        kind = mavlink.FAILURE_TYPE_OFF if failed else mavlink.FAILURE_TYPE_OK
+        self._outbox.append(
+            mavlink.MAVLink_command_long_message(
+                0, 0, mavlink.MAV_CMD_INJECT_FAILURE, 0, unit, kind, instance, 0, 0, 0, 0
+            )
+        )
 
     def unit_health(self) -> tuple[bool, ...]:
         """A unit is healthy while none of its rotors has failed (its hinge needs both)."""
@@ -68,6 +78,6 @@ class MotorFailures:
         return outbox
 
     def clear(self) -> None:
-        """A new physics run starts with every rotor turning."""
+        """A new physics run starts with every rotor turning and the GPS receiving."""
         self._off.clear()
         self._outbox.clear()
