@@ -6,15 +6,26 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
+from .dialect import EVERY_STEP_US, STEP_STREAMS, mavlink
 from .link import GCS_COMPONENT_ID, GCS_SYSTEM_ID, Link
 from .recorder import Recorder, RecorderStats
-from .services import CommandService, EventBus, ParamService, ProfileCommander, VehicleActions
+from .services import (
+    CommandService,
+    EventBus,
+    ParamService,
+    ProfileCommander,
+    StreamRequests,
+    VehicleActions,
+)
 from .services.profile import Progress
 from .vehicle import VehicleModel
 
-__all__ = ["DEFAULT_URL", "GcsSession", "software_version"]
+__all__ = ["DEFAULT_URL", "VIEW_STEP_US", "GcsSession", "software_version"]
 
 DEFAULT_URL = "udpin:127.0.0.1:14550"
+VIEW_STEP_US = 50_000
+"""OCTO_CONTROL_STEP interval the vehicle model asks for (20 Hz): the unit panels and profile
+phases; a recording asks for every step and its ground truth."""
 
 
 def software_version() -> str:
@@ -42,6 +53,8 @@ class GcsSession:
         self.commands = CommandService(self.link, self.model, self.events)
         self.params = ParamService(self.link, self.model, self.events)
         self.actions = VehicleActions(self.commands, self.params)
+        self.streams = StreamRequests(self.link)
+        self.streams.want("model", mavlink.MAVLINK_MSG_ID_OCTO_CONTROL_STEP, VIEW_STEP_US)
         self.recorder: Recorder | None = None
 
     def start(self) -> GcsSession:
@@ -80,6 +93,8 @@ class GcsSession:
         self.recorder = recorder
         self.link.subscribe(recorder.on_message)
         self.events.subscribe(recorder.on_event)
+        for msg_id in STEP_STREAMS:  # every step and its truth, on this link only
+            self.streams.want("recorder", msg_id, EVERY_STEP_US)
         if self.model.params:
             self.record_parameters()
         return recorder
@@ -95,6 +110,7 @@ class GcsSession:
         recorder, self.recorder = self.recorder, None
         if recorder is None:
             return None
+        self.streams.release("recorder")
         self.link.unsubscribe(recorder.on_message)
         self.events.unsubscribe(recorder.on_event)
         return recorder.stop()

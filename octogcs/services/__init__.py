@@ -5,6 +5,7 @@ from .commands import CommandError, CommandOutcome, CommandService, command_name
 from .events import EventBus, GcsEvent
 from .params import ParamError, ParamService, read_param_file, write_param_file
 from .profile import PRESETS, ProfileCommander, ProfileError, ProfileSpec
+from .streams import StreamRequests
 
 __all__ = [
     "ALLOCATORS",
@@ -19,6 +20,7 @@ __all__ = [
     "ProfileCommander",
     "ProfileError",
     "ProfileSpec",
+    "StreamRequests",
     "VehicleActions",
     "command_name",
     "read_param_file",

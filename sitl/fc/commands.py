@@ -18,6 +18,7 @@ from ..errors import SitlError
 from ..link import mavlink
 from .commander import Commander
 from .modes import mode_from_custom
+from .streams import OFF, LinkStreams
 from .telemetry import Telemetry
 
 __all__ = ["CommandResult", "handle_command"]
@@ -26,7 +27,8 @@ M = mavlink
 _FORCE_MAGIC = 21196
 _MAX_PROFILE_S = 600.0  # per phase and for the start delay: longer is no test a user means
 _MAX_YAW_AMPLITUDE_DEG = 360.0
-_INTERVAL_OFF_US = -1.0
+_MAX_INTERVAL_US = 2**31 - 1  # MESSAGE_INTERVAL.interval_us is an int32
+_MAX_MESSAGE_ID = 2**16 - 1  # MESSAGE_INTERVAL.message_id is a uint16
 
 
 @dataclass(frozen=True)
@@ -35,7 +37,7 @@ class CommandResult:
 
     result: int
     reason: str | None = None
-    reply: tuple[Any, ...] = ()  # messages to send after the ACK (REQUEST_MESSAGE)
+    reply: tuple[Any, ...] = ()  # sent after the ACK, on the link that asked
 
 
 class _ParamError(SitlError):
@@ -64,7 +66,9 @@ def _from(reason: str | None) -> CommandResult:
     return CommandResult(M.MAV_RESULT_DENIED, reason)
 
 
-def _arm(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _arm(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     if p[0] == 1.0:
         reason = cmd.arm()
         return (
@@ -81,7 +85,9 @@ def _denied(reason: str) -> CommandResult:
     return CommandResult(M.MAV_RESULT_DENIED, reason)
 
 
-def _takeoff(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _takeoff(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     # param7 is AMSL in PX4; MAVProxy sends a height. Above home's altitude it is AMSL.
     # NaN or 0 asks for MIS_TAKEOFF_ALT.
     altitude = p[6]
@@ -95,11 +101,15 @@ def _takeoff(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> Com
     return _from(cmd.takeoff(height))
 
 
-def _land(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _land(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     return _from(cmd.land())
 
 
-def _set_mode(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _set_mode(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     if not _whole(p, 0, "base mode") & M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
         return _denied("DO_SET_MODE needs MAV_MODE_FLAG_CUSTOM_MODE_ENABLED (PX4 modes)")
     main, sub = _whole(p, 1, "custom main mode"), _whole(p, 2, "custom sub mode")
@@ -109,7 +119,9 @@ def _set_mode(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> Co
     return _from(cmd.set_mode(mode, wall))
 
 
-def _request_message(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _request_message(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     msg_id = _whole(p, 0, "message id")
     builder = tel.builders.get(msg_id)
     if builder is None:
@@ -120,17 +132,36 @@ def _request_message(cmd: Commander, p: list[float], wall: float, tel: Telemetry
     return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(msg,))
 
 
-def _message_interval(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _message_interval(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    """SET_MESSAGE_INTERVAL, for the link it came on only (as PX4)."""
     msg_id = _whole(p, 0, "message id")
     interval_us = _finite(p, 1, "interval")
-    if interval_us < 0.0 and interval_us != _INTERVAL_OFF_US:
+    if interval_us < 0.0 and interval_us != OFF:
         return _denied(f"interval must be -1 (off), 0 (default) or > 0 us, got {interval_us:g}")
-    if not tel.set_interval(msg_id, interval_us):
+    if interval_us > _MAX_INTERVAL_US:
+        return _denied(f"interval must be <= {_MAX_INTERVAL_US} us, got {interval_us:g}")
+    if not link.streamable(msg_id):
         return _denied(f"message {msg_id} cannot be streamed")
+    link.set_interval(msg_id, math.ceil(interval_us))
     return CommandResult(M.MAV_RESULT_ACCEPTED)
 
 
-def _profile(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _get_interval(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    """GET_MESSAGE_INTERVAL: MESSAGE_INTERVAL of this link (0: not streamable, -1: off)."""
+    msg_id = _whole(p, 0, "message id")
+    if not 0 <= msg_id <= _MAX_MESSAGE_ID:
+        return _denied(f"message id must be 0..{_MAX_MESSAGE_ID}, got {msg_id}")
+    reply = M.MAVLink_message_interval_message(msg_id, link.interval_us(msg_id))
+    return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(reply,))
+
+
+def _profile(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     axis_index = int(p[0]) if math.isfinite(p[0]) else -1
     if not 0 <= axis_index < len(AXES) or p[0] != axis_index:
         return _denied(f"profile axis must be 0 roll, 1 pitch or 2 yaw, got {p[0]:g}")
@@ -153,7 +184,9 @@ def _profile(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> Com
     return CommandResult(M.MAV_RESULT_IN_PROGRESS)
 
 
-def _inject_failure(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _inject_failure(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     """Motor OFF/OK: the simulator stops (or restarts) the rotor; the FC shuts its unit down."""
     unit, kind = _whole(p, 0, "failure unit"), _whole(p, 1, "failure type")
     instance = _whole(p, 2, "motor instance")
@@ -169,19 +202,21 @@ def _inject_failure(cmd: Commander, p: list[float], wall: float, tel: Telemetry)
 
 
 def _autopilot_version(
-    cmd: Commander, p: list[float], wall: float, tel: Telemetry
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
 ) -> CommandResult:
     return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(tel.autopilot_version(),))
 
 
-def _home(cmd: Commander, p: list[float], wall: float, tel: Telemetry) -> CommandResult:
+def _home(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
     msg = tel.home_position()
     if msg is None:
         return CommandResult(M.MAV_RESULT_TEMPORARILY_REJECTED, "no home position yet")
     return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(msg,))
 
 
-Handler = Callable[[Commander, list[float], float, Telemetry], CommandResult]
+Handler = Callable[[Commander, list[float], float, Telemetry, LinkStreams], CommandResult]
 _HANDLERS: dict[int, Handler] = {
     M.MAV_CMD_COMPONENT_ARM_DISARM: _arm,
     M.MAV_CMD_NAV_TAKEOFF: _takeoff,
@@ -189,6 +224,7 @@ _HANDLERS: dict[int, Handler] = {
     M.MAV_CMD_DO_SET_MODE: _set_mode,
     M.MAV_CMD_REQUEST_MESSAGE: _request_message,
     M.MAV_CMD_SET_MESSAGE_INTERVAL: _message_interval,
+    M.MAV_CMD_GET_MESSAGE_INTERVAL: _get_interval,
     M.MAV_CMD_USER_1: _profile,
     M.MAV_CMD_INJECT_FAILURE: _inject_failure,
     M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: _autopilot_version,
@@ -197,7 +233,12 @@ _HANDLERS: dict[int, Handler] = {
 
 
 def handle_command(
-    cmd: Commander, command: int, params: list[float], wall: float, tel: Telemetry
+    cmd: Commander,
+    command: int,
+    params: list[float],
+    wall: float,
+    tel: Telemetry,
+    link: LinkStreams,
 ) -> CommandResult:
     """Run one command; unknown ones are UNSUPPORTED, as every COMMAND_LONG needs an ACK.
 
@@ -208,7 +249,7 @@ def handle_command(
     if handler is None:
         return CommandResult(M.MAV_RESULT_UNSUPPORTED)
     try:
-        return handler(cmd, params, wall, tel)
+        return handler(cmd, params, wall, tel, link)
     except _ParamError as exc:
         return _denied(str(exc))
     except (ValueError, OverflowError) as exc:

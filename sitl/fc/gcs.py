@@ -18,6 +18,7 @@ import numpy as np
 from ..link import mavlink
 from .commander import Commander
 from .commands import handle_command
+from .links import Origin
 from .modes import mode_from_custom
 from .params import ParamStore, encode_value
 from .telemetry import Telemetry
@@ -44,7 +45,8 @@ _MISSION_TYPES = frozenset(
 
 
 class GcsHandler:
-    """Answers one GCS message at a time; `send` broadcasts on every GCS link."""
+    """Answers one GCS message at a time, on the link it came on (`Origin`); `send` broadcasts
+    on every GCS link (STATUSTEXT, COMMAND_ACK and a changed parameter's value, as PX4 does)."""
 
     def __init__(
         self,
@@ -63,7 +65,7 @@ class GcsHandler:
         self._text_id = 0
         self._noted_wall: dict[str, float] = {}
         self._param_list_wall: float | None = None
-        self.dispatch: dict[int, Callable[[Any, float], None]] = {
+        self.dispatch: dict[int, Callable[[Any, float, Origin], None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
             M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST: self._param_list,
             M.MAVLINK_MSG_ID_PARAM_REQUEST_READ: self._param_read,
@@ -85,8 +87,9 @@ class GcsHandler:
         """Well-framed messages dropped for their content, since start."""
         return self.tel.status.rejected
 
-    def handle(self, msg: Any, wall: float) -> None:
-        """Handle one message addressed to us (or broadcast); others are ignored, unanswered."""
+    def handle(self, msg: Any, wall: float, origin: Origin) -> None:
+        """Handle one message addressed to us (or broadcast) that came on `origin`; others are
+        ignored, unanswered."""
         self.tel.status.received += 1
         target = getattr(msg, "target_system", 0)
         if target not in (0, self.system_id):
@@ -100,7 +103,7 @@ class GcsHandler:
         if handler is None:
             return
         try:
-            handler(msg, wall)
+            handler(msg, wall, origin)
         except (ValueError, TypeError, OverflowError, IndexError, UnicodeError) as exc:
             # A well-framed message with unusable content: dropped and counted, never fatal.
             self._drop(msg, wall, str(exc))
@@ -130,15 +133,15 @@ class GcsHandler:
         self.send(M.MAVLink_command_ack_message(command, result, progress, 0, 0, 0))
 
     # -- link --------------------------------------------------------------------------
-    def _heartbeat(self, msg: Any, wall: float) -> None:
+    def _heartbeat(self, msg: Any, wall: float, origin: Origin) -> None:
         if msg.type == M.MAV_TYPE_GCS:
             self.last_heard_wall = wall
 
-    def _timesync(self, msg: Any, wall: float) -> None:
+    def _timesync(self, msg: Any, wall: float, origin: Origin) -> None:
         if msg.tc1 == 0:
-            self.send(M.MAVLink_timesync_message(time.monotonic_ns(), msg.ts1))
+            origin.send(M.MAVLink_timesync_message(time.monotonic_ns(), msg.ts1))
 
-    def _ftp(self, msg: Any, wall: float) -> None:
+    def _ftp(self, msg: Any, wall: float, origin: Origin) -> None:
         # No MAVLink FTP: a NAK makes MAVProxy fall back to PARAM_REQUEST_LIST at once.
         request = bytes(msg.payload)
         seq = int.from_bytes(request[0:2], "little")
@@ -149,7 +152,7 @@ class GcsHandler:
         nak[4] = 1
         nak[5] = request[3]
         nak[12] = _FTP_ERR_FILE_NOT_FOUND
-        self.send(
+        origin.send(
             M.MAVLink_file_transfer_protocol_message(
                 0, msg.get_srcSystem(), msg.get_srcComponent(), list(nak)
             )
@@ -167,7 +170,7 @@ class GcsHandler:
             index,
         )
 
-    def _param_list(self, msg: Any, wall: float) -> None:
+    def _param_list(self, msg: Any, wall: float, origin: Origin) -> None:
         last = self._param_list_wall
         if last is not None and wall - last < PARAM_LIST_S:
             # A flood of requests must not become a flood sixty times its size; a peer
@@ -176,17 +179,17 @@ class GcsHandler:
             return
         self._param_list_wall = wall
         for index in range(len(self.params.specs)):
-            self.send(self.param_value(index))
+            origin.send(self.param_value(index))
 
-    def _param_read(self, msg: Any, wall: float) -> None:
+    def _param_read(self, msg: Any, wall: float, origin: Origin) -> None:
         name = _name(msg.param_id)
         index = msg.param_index if msg.param_index >= 0 else self.params.index.get(name)
         if index is None or not 0 <= index < len(self.params.specs):
             self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name or msg.param_index}")
             return
-        self.send(self.param_value(index))
+        origin.send(self.param_value(index))
 
-    def _param_set(self, msg: Any, wall: float) -> None:
+    def _param_set(self, msg: Any, wall: float, origin: Origin) -> None:
         name = _name(msg.param_id)
         index = self.params.index.get(name)
         if index is None:
@@ -202,7 +205,7 @@ class GcsHandler:
         self.send(self.param_value(index))  # the echo: the new value, or the unchanged one
 
     # -- commands -----------------------------------------------------------------------
-    def _command_long(self, msg: Any, wall: float) -> None:
+    def _command_long(self, msg: Any, wall: float, origin: Origin) -> None:
         params = [
             msg.param1,
             msg.param2,
@@ -212,70 +215,70 @@ class GcsHandler:
             msg.param6,
             msg.param7,
         ]
-        self._command(msg.command, params, wall)
+        self._command(msg.command, params, wall, origin)
 
-    def _command_int(self, msg: Any, wall: float) -> None:
+    def _command_int(self, msg: Any, wall: float, origin: Origin) -> None:
         params = [msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z]
-        self._command(msg.command, [float(p) for p in params], wall)
+        self._command(msg.command, [float(p) for p in params], wall, origin)
 
-    def _command(self, command: int, params: list[float], wall: float) -> None:
-        result = handle_command(self.cmd, command, params, wall, self.tel)
+    def _command(self, command: int, params: list[float], wall: float, origin: Origin) -> None:
+        result = handle_command(self.cmd, command, params, wall, self.tel, origin.streams)
         self.ack(command, result.result)
         if result.reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, result.reason)
         for reply in result.reply:
-            self.send(reply)
+            origin.send(reply)
 
-    def _set_mode(self, msg: Any, wall: float) -> None:
+    def _set_mode(self, msg: Any, wall: float, origin: Origin) -> None:
         mode = mode_from_custom((msg.custom_mode >> 16) & 0xFF, (msg.custom_mode >> 24) & 0xFF)
         reason = "unknown mode" if mode is None else self.cmd.set_mode(mode, wall)
         if reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, f"Mode change refused: {reason}")
 
     # -- missions: none stored, uploads refused --------------------------------------------
-    def _mission_type_known(self, msg: Any, wall: float) -> bool:
+    def _mission_type_known(self, msg: Any, wall: float, origin: Origin) -> bool:
         """An unknown mission type is answered MISSION_ACK UNSUPPORTED and counted."""
         if msg.mission_type in _MISSION_TYPES:
             return True
         self._drop(msg, wall, f"unknown mission type {msg.mission_type}")
-        self._mission_ack(msg, M.MAV_MISSION_UNSUPPORTED)
+        self._mission_ack(msg, M.MAV_MISSION_UNSUPPORTED, origin)
         return False
 
-    def _mission_ack(self, msg: Any, result: int) -> None:
-        self.send(
+    def _mission_ack(self, msg: Any, result: int, origin: Origin) -> None:
+        origin.send(
             M.MAVLink_mission_ack_message(
                 msg.get_srcSystem(), msg.get_srcComponent(), result, msg.mission_type
             )
         )
 
-    def _mission_list(self, msg: Any, wall: float) -> None:
-        if not self._mission_type_known(msg, wall):
+    def _mission_list(self, msg: Any, wall: float, origin: Origin) -> None:
+        if not self._mission_type_known(msg, wall, origin):
             return
-        self.send(
+        origin.send(
             M.MAVLink_mission_count_message(
                 msg.get_srcSystem(), msg.get_srcComponent(), 0, msg.mission_type
             )
         )
 
-    def _mission_upload(self, msg: Any, wall: float) -> None:
-        if not self._mission_type_known(msg, wall):
+    def _mission_upload(self, msg: Any, wall: float, origin: Origin) -> None:
+        if not self._mission_type_known(msg, wall, origin):
             return
         self.say(M.MAV_SEVERITY_WARNING, "Missions are not supported by this FC")
-        self._mission_ack(msg, M.MAV_MISSION_UNSUPPORTED)
+        self._mission_ack(msg, M.MAV_MISSION_UNSUPPORTED, origin)
 
-    def _mission_clear(self, msg: Any, wall: float) -> None:
-        if self._mission_type_known(msg, wall):
-            self._mission_ack(msg, M.MAV_MISSION_ACCEPTED)
+    def _mission_clear(self, msg: Any, wall: float, origin: Origin) -> None:
+        if self._mission_type_known(msg, wall, origin):
+            self._mission_ack(msg, M.MAV_MISSION_ACCEPTED, origin)
 
     # -- offboard setpoints ------------------------------------------------------------------
-    def _attitude_target(self, msg: Any, wall: float) -> None:
+    def _attitude_target(self, msg: Any, wall: float, origin: Origin) -> None:
         q = np.array(msg.q, dtype=float)
         if not np.all(np.isfinite(q)) or not 0.5 <= np.linalg.norm(q) <= 2.0:
             self._drop(msg, wall, "attitude quaternion not finite or far from unit length")
             return
         self.cmd.offboard_attitude(q, wall)
 
-    def _position_target(self, msg: Any, wall: float) -> None:
+    def _position_target(self, msg: Any, wall: float, origin: Origin) -> None:
         if msg.coordinate_frame != M.MAV_FRAME_LOCAL_NED or msg.type_mask & _POSITION_IGNORED:
             self._drop(msg, wall, "position targets: LOCAL_NED x, y, z only")
             return

@@ -7,6 +7,7 @@ physics integrates. It never exits on simulator loss: it reports it and waits fo
 
 from __future__ import annotations
 
+import functools
 import gc
 import sys
 import time
@@ -33,6 +34,7 @@ from ..processes.schedstat import SchedSample, sched_sample
 from .commander import Commander
 from .estimation import FcEstimation
 from .gcs import GcsHandler
+from .links import GcsLink, GcsLinks
 from .params import (
     ALLOCATOR_IDS,
     ALLOCATOR_NAMES,
@@ -130,16 +132,17 @@ class FlightController:
             reason = self.params.assign(name, value)
             if reason is not None:
                 raise FcConfigError(f"--param {name}={value:g}: {reason}")
-        self.links = [UdpLink(local_bind_for(out), out, self.codec) for out in config.outputs] + [
+        sockets = [UdpLink(local_bind_for(out), out, self.codec) for out in config.outputs] + [
             UdpLink(inp, None, self.codec) for inp in config.inputs
         ]
+        self.links = GcsLinks(sockets, self.codec)
         self.commander = Commander(config.vehicle, self.params, self.reporter)
         self.truth = SimTruth()
         self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)
         self.status = FcStatus()
         self.telemetry = Telemetry(self.commander, self.status)
         self.gcs = GcsHandler(
-            self.commander, self.params, self.telemetry, self.broadcast, config.system_id
+            self.commander, self.params, self.telemetry, self.links.broadcast, config.system_id
         )
         self.reporter.gcs = self.gcs
         self.sim: TcpStream | None = None
@@ -170,17 +173,10 @@ class FlightController:
             return f"CTRL_RATE_HZ must divide {self.config.vehicle.rates.control_hz:g} Hz"
         return None
 
-    def broadcast(self, msg: Any) -> None:
-        """Queue one message on every GCS link (flushed within _FLUSH_S)."""
-        data = self.codec.pack(msg)
-        for link in self.links:
-            link.queue(data)
-
     def _flush(self, wall: float) -> None:
         if wall >= self._next_flush_wall:
             self._next_flush_wall = wall + _FLUSH_S
-            for link in self.links:
-                link.flush()
+            self.links.flush()
 
     def run(self, duration_s: float | None = None) -> None:
         """Serve until the wall-time duration ends (None: until interrupted)."""
@@ -188,7 +184,7 @@ class FlightController:
         gc.freeze()  # startup's objects out of the collector's view: no 10 ms full collections
         self._say(
             f"system {self.config.system_id}, streaming to "
-            + ", ".join(link.name for link in self.links)
+            + ", ".join(link.udp.name for link in self.links)
             + ("; MAVLink signing on" if self.codec.signing else "")
         )
         try:
@@ -198,9 +194,7 @@ class FlightController:
             self._report_cpu()
             if self.codec.timestamps is not None:
                 self.codec.timestamps.close()
-            for link in self.links:
-                link.flush()
-                link.close()
+            self.links.close()
             if self.sim is not None:
                 self.sim.close()
 
@@ -210,7 +204,8 @@ class FlightController:
         if self.sim is None and wall >= self._next_connect_wall:
             self._connect(wall)
         sim = self.sim
-        readable: list[Any] = [*self.links] if sim is None else [*self.links, sim]
+        sockets = [link.udp for link in self.links]
+        readable: list[Any] = sockets if sim is None else [*sockets, sim]
         spin_s = self._spin_s if sim is not None else 0.0
         ready = wait_readable(readable, spin_s, _MAX_SELECT_S)
         for source in ready:
@@ -218,7 +213,7 @@ class FlightController:
                 self._on_sim(sim.receive(), time.monotonic())
                 self._drop_sim_if_closed()  # EOF or a failed reply: never select on it again
             else:
-                self._on_gcs(source.receive(), time.monotonic())
+                self._on_gcs(source.receive(), time.monotonic(), self.links.by_socket(source))
         wall = time.monotonic()
         if wall < self._next_chores_wall:
             return  # in lockstep this loop turns thousands of times a second
@@ -235,18 +230,20 @@ class FlightController:
             + self.gcs.rejected
             + sim_dropped
         )
-        for msg in self.telemetry.due(wall):
-            self.broadcast(msg)
+        summary = self.telemetry.drop_summary(wall)
+        if summary is not None:
+            self.links.broadcast(summary)
+        self.links.send_due(wall, self.telemetry.builders)
         self._flush(wall)
 
     # -- the ground-station links -----------------------------------------------------------
-    def _on_gcs(self, msgs: list[Any], wall: float) -> None:
+    def _on_gcs(self, msgs: list[Any], wall: float, origin: GcsLink) -> None:
         """Hand accepted messages to the handler; say once that frames are being rejected."""
         for msg in msgs:
             if msg.get_msgId() == M.MAVLINK_MSG_ID_SETUP_SIGNING:
                 self._refuse_setup_signing()
             else:
-                self.gcs.handle(msg, wall)
+                self.gcs.handle(msg, wall, origin)
         if self.codec.rejected and not self._told_rejected:
             self._told_rejected = True
             self.reporter.say(
@@ -401,13 +398,22 @@ class FlightController:
             if self._sched_from is None:
                 self._sched_from = sched_sample()  # count from the first armed frame
             self._run_frames += 1
-        if self.commander.snapshot.stepped and self.telemetry.control_step_due():
-            step = self.telemetry.control_step()
-            if step is not None:
-                self.broadcast(step)
-                truth = self.truth.message(time_us)
-                if truth is not None:  # for scoring and logs, beside the step it goes with
-                    self.broadcast(truth)
+        if self.commander.snapshot.stepped and self.links.wants_steps:
+            self._send_steps(time_us)
+
+    def _send_steps(self, time_us: int) -> None:
+        """The step streams of this control step; truth (for scoring and logs) goes only beside
+        the step it belongs to."""
+        step = functools.cache(self.telemetry.control_step)  # built only when a link is due
+        self.links.send_steps(
+            time_us,
+            {
+                M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: step,
+                M.MAVLINK_MSG_ID_OCTO_GROUND_TRUTH: lambda: (
+                    None if step() is None else self.truth.message(time_us)
+                ),
+            },
+        )
 
     def _report_cpu(self) -> None:
         """Frames of the current run, with CPU and run-queue time per frame (for the bench)."""

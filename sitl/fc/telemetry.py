@@ -1,7 +1,5 @@
-"""What the FC streams: one builder per message id, scheduled by SET_MESSAGE_INTERVAL.
+"""What the FC streams: one builder per message id (when each goes out: `streams`).
 
-Intervals are wall time, so a ground station sees normal rates at any sim speed; the one
-exception is OCTO_CONTROL_STEP, sent every control step (sim time), as a log must have each.
 Builders read the commander's `ControlSnapshot` of the last sensor frame, its arming and mode
 state, and `FcStatus`; SYS_STATUS carries the drop counters `drops` describes. Integer fields
 are clamped (`_fields`), so a diverged or hostile state never makes a message unpackable.
@@ -25,10 +23,9 @@ from .drops import DropWindow
 from .modes import base_mode_flags
 from .status import FcStatus
 
-__all__ = ["CONTROL_STEP_ID", "Telemetry", "capabilities"]
+__all__ = ["Telemetry", "capabilities"]
 
 M = mavlink
-CONTROL_STEP_ID = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
 _OUTPUT_SLOTS = 32  # ACTUATOR_OUTPUT_STATUS.actuator
 _SENSORS = (
     M.MAV_SYS_STATUS_SENSOR_3D_GYRO
@@ -47,29 +44,6 @@ _CONTROL = (
     | M.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
 )
 _PREARM = M.MAV_SYS_STATUS_PREARM_CHECK
-_DEFAULT_HZ = {
-    M.MAVLINK_MSG_ID_HEARTBEAT: 1.0,
-    M.MAVLINK_MSG_ID_SYS_STATUS: 1.0,
-    M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 1.0,
-    M.MAVLINK_MSG_ID_ATTITUDE: 20.0,
-    M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION: 20.0,
-    M.MAVLINK_MSG_ID_ATTITUDE_TARGET: 10.0,
-    M.MAVLINK_MSG_ID_LOCAL_POSITION_NED: 10.0,
-    M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: 10.0,
-    M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 10.0,
-    M.MAVLINK_MSG_ID_GPS_RAW_INT: 5.0,
-    M.MAVLINK_MSG_ID_ESTIMATOR_STATUS: 1.0,
-    M.MAVLINK_MSG_ID_HOME_POSITION: 0.5,
-    M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: 10.0,
-    M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: 0.0,
-    CONTROL_STEP_ID: math.inf,  # every control step
-}
-
-
-def _default_interval(msg_id: int) -> float:
-    """Seconds between sends; 0 means off (for OCTO_CONTROL_STEP, any other value: on)."""
-    hz = _DEFAULT_HZ[msg_id]
-    return math.inf if math.isinf(hz) else 0.0 if hz == 0.0 else 1.0 / hz
 
 
 def _warning(text: str) -> Any:
@@ -94,8 +68,6 @@ class Telemetry:
     def __init__(self, commander: Commander, status: FcStatus) -> None:
         self.cmd = commander
         self.status = status
-        self.interval_s = {msg_id: _default_interval(msg_id) for msg_id in _DEFAULT_HZ}
-        self._next_wall: dict[int, float] = {}
         self.drops = DropWindow()
         self.builders: dict[int, Callable[[], Any | None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
@@ -112,39 +84,13 @@ class Telemetry:
             M.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
             M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
             M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
-            CONTROL_STEP_ID: self.control_step,
+            M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: self.control_step,
         }
 
-    def set_interval(self, msg_id: int, interval_us: float) -> bool:
-        """SET_MESSAGE_INTERVAL: −1 stops, 0 restores the default; False for unknown ids."""
-        if msg_id not in self.builders:
-            return False
-        if interval_us < 0:
-            self.interval_s[msg_id] = 0.0
-        elif interval_us == 0 or msg_id == CONTROL_STEP_ID:  # that one: every step, or off
-            self.interval_s[msg_id] = _default_interval(msg_id)
-        else:
-            self.interval_s[msg_id] = interval_us / 1e6
-        self._next_wall.pop(msg_id, None)
-        return True
-
-    def due(self, wall_now: float) -> list[Any]:
-        """The wall-time streams whose interval has elapsed, and the drop summary when due."""
+    def drop_summary(self, wall_now: float) -> Any | None:
+        """STATUSTEXT summing up the drops of the last window, when one has ended with drops."""
         summary = self.drops.tick(wall_now, self.status.dropped, self.status.received)
-        out = [] if summary is None else [_warning(summary)]
-        for msg_id, interval in self.interval_s.items():
-            if interval == 0.0 or msg_id == CONTROL_STEP_ID:
-                continue
-            if wall_now >= self._next_wall.get(msg_id, 0.0):
-                self._next_wall[msg_id] = wall_now + interval
-                msg = self.builders[msg_id]()
-                if msg is not None:
-                    out.append(msg)
-        return out
-
-    def control_step_due(self) -> bool:
-        """Whether OCTO_CONTROL_STEP goes out this control step."""
-        return self.interval_s[CONTROL_STEP_ID] != 0.0
+        return None if summary is None else _warning(summary)
 
     # -- builders --------------------------------------------------------------------------
     @property

@@ -13,6 +13,8 @@ from collections import deque
 from collections.abc import Callable, Iterator
 from typing import Any
 
+from octogcs.dialect import EVERY_STEP_US, STEP_STREAMS
+
 from .codec import Codec, mavlink
 
 __all__ = ["MavClient", "expect", "is_control_step"]
@@ -201,6 +203,17 @@ class MavClient:
             f"COMMAND_ACK for {command}",
             keep,
         )
+
+    def stream(self, msg_id: int, interval_us: float) -> None:
+        """SET_MESSAGE_INTERVAL on this client's link (−1 off, 0 default); RuntimeError
+        unless accepted."""
+        expect(self.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, interval_us))
+
+    def stream_steps(self) -> None:
+        """OCTO_CONTROL_STEP and OCTO_GROUND_TRUTH at every control step on this link (off
+        on every link until asked for)."""
+        for msg_id in STEP_STREAMS:
+            self.stream(msg_id, EVERY_STEP_US)
 
     def set_param(self, name: str, value: float, param_type: int, timeout_s: float = 3.0) -> Any:
         """PARAM_SET; returns the echoed PARAM_VALUE."""

@@ -20,13 +20,27 @@ from octogcs.link.signing_store import TimestampKeeper, start_signing
 
 from ._fast import FastEncoder, fast_decoders, fast_encoder
 
-__all__ = ["Codec", "mavlink"]
+__all__ = ["Codec", "Sender", "mavlink"]
 
 _MAGIC_V2 = 0xFD
 _HEADER_AND_CRC = 12  # magic, 9 header bytes, 2 CRC bytes
 _SIGNATURE = 13
 _SIGNED = 0x01
 _LINK_ID = 0  # one signing stream for everything this codec sends
+
+
+class Sender:
+    """Packs messages with its own sequence numbers: a receiver counts a skipped number as a
+    lost packet, so each link numbers only what it sends (as each PX4 instance does)."""
+
+    def __init__(self, mav: Any) -> None:
+        self.mav = mav
+
+    def pack(self, msg: Any) -> bytes:
+        """Encode one message with the next sequence number (signed when signing)."""
+        data: bytes = msg.pack(self.mav)
+        self.mav.seq = (self.mav.seq + 1) % 256
+        return data
 
 
 class Codec:
@@ -62,6 +76,7 @@ class Codec:
             )
             # pymavlink would check signatures itself in decode once `mav` has a key.
             self._decoder = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
+        self._sender = Sender(self.mav)
 
     @property
     def signing(self) -> bool:
@@ -70,9 +85,16 @@ class Codec:
 
     def pack(self, msg: Any) -> bytes:
         """Encode one message with the next sequence number (signed when signing)."""
-        data: bytes = msg.pack(self.mav)
-        self.mav.seq = (self.mav.seq + 1) % 256
-        return data
+        return self._sender.pack(msg)
+
+    def sender(self) -> Sender:
+        """A sender with its own sequence numbers and this codec's ids and signing state (one
+        signature timestamp for all, so it never repeats)."""
+        mav = mavlink.MAVLink(
+            None, srcSystem=self.mav.srcSystem, srcComponent=self.mav.srcComponent
+        )
+        mav.signing = self.mav.signing
+        return Sender(mav)
 
     def encode(self, cls: type, args: Sequence[Any]) -> bytes:
         """Encode the message `cls(*args)` with the next sequence number, the same bytes as

@@ -71,6 +71,7 @@ def run_mavlink(
                 _prepare(client, scenario, vehicle)
             else:
                 client.wait_heartbeat(_SETUP_TIMEOUT_S)
+                client.stream_steps()  # the scorer's; octogcs asks for its own on its link
                 gcs = subprocess.Popen(
                     _octogcs_profile(scenario, vehicle, allocator, log_file, gcs_port),
                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=child_env(),
@@ -148,9 +149,10 @@ def _prepare(client: MavClient, scenario: Scenario, vehicle: Vehicle) -> None:
     echo = client.set_param("MOT_CAP_KGF", vehicle.limits.motor_thrust_cap_kgf, REAL32)
     if abs(echo.param_value - vehicle.limits.motor_thrust_cap_kgf) > 1e-6:
         raise RuntimeError(f"FC refused MOT_CAP_KGF: {client.statustext[-1:]}")
-    # OCTO_CONTROL_STEP is all the scoring needs; the rest would only load the loop.
+    # OCTO_CONTROL_STEP and its truth are all the scoring needs; the rest would only load the loop.
+    client.stream_steps()
     for msg_id in _GCS_STREAMS:
-        client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, -1)
+        client.stream(msg_id, -1)
     for _ in range(3):
         client.send_position_target(scenario.hold_pos_ned_m)
         time.sleep(_SETPOINT_PERIOD_S)

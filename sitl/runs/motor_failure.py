@@ -27,6 +27,7 @@ from firmware_model import (
     Vehicle,
 )
 from firmware_model.rotation import quat_to_rot
+from octogcs.dialect import EVERY_STEP_US
 
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
@@ -186,6 +187,7 @@ def _prepare(client: MavClient, vehicle: Vehicle) -> None:
     echo = client.set_param("MOT_CAP_KGF", cap, M.MAV_PARAM_TYPE_REAL32)
     if abs(echo.param_value - cap) > 1e-6:
         raise RuntimeError(f"FC refused MOT_CAP_KGF {cap:g}")
+    client.stream(M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP, EVERY_STEP_US)  # no truth: not scored on it
     for _ in range(3):
         client.send_position_target(HOLD_POS_NED_M)
         time.sleep(_SETPOINT_PERIOD_S)

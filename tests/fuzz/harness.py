@@ -10,10 +10,11 @@ import numpy as np
 
 from firmware_model import Vehicle, VehicleEstimate
 from sitl.fc import FcConfig, FlightController
+from sitl.fc.streams import LinkStreams
 from sitl.geo import DEFAULT_HOME
 from sitl.link import Codec, Endpoint, mavlink
 
-__all__ = ["InProcessFc", "level_estimate"]
+__all__ = ["CapturedLink", "InProcessFc", "level_estimate"]
 
 M = mavlink
 _NOWHERE = Endpoint("tcp", "127.0.0.1", 9)  # never connected: nothing calls the loop
@@ -33,6 +34,18 @@ def level_estimate(**changes: Any) -> VehicleEstimate:
     return VehicleEstimate(**values)
 
 
+class CapturedLink:
+    """A ground-station link that keeps what is sent on it (the `Origin` of a message)."""
+
+    def __init__(self, sent: list[Any]) -> None:
+        self.streams = LinkStreams()
+        self.sent = sent
+
+    def send(self, msg: Any) -> None:
+        """Keep `msg`."""
+        self.sent.append(msg)
+
+
 class InProcessFc:
     """A FlightController with its GCS output captured and a GCS-side codec to talk to it."""
 
@@ -41,6 +54,7 @@ class InProcessFc:
         self.sent: list[Any] = []
         self.gcs = Codec(255, M.MAV_COMP_ID_MISSIONPLANNER)
         self.fc.gcs.send = self.sent.append
+        self.link = CapturedLink(self.sent)  # the one link messages come on
         self.make_ready()
 
     def __repr__(self) -> str:
@@ -57,19 +71,24 @@ class InProcessFc:
     def handle(self, msg: Any) -> list[Any]:
         """Hand one message to the GCS handler; returns what the FC sent in reply."""
         self.sent.clear()
-        self.fc.gcs.handle(msg, time.monotonic())
+        self.fc.gcs.handle(msg, time.monotonic(), self.link)
         return list(self.sent)
 
     def feed(self, data: bytes) -> list[Any]:
         """One datagram as it would arrive on a GCS link; returns what the FC sent in reply."""
         self.sent.clear()
         for msg in self.fc.codec.parse(data, datagram=True):
-            self.fc.gcs.handle(msg, time.monotonic())
+            self.fc.gcs.handle(msg, time.monotonic(), self.link)
         return list(self.sent)
 
     def frame(self, msg: Any) -> bytes:
         """`msg` packed by the GCS side."""
         return self.gcs.pack(msg)
+
+    def every_stream(self) -> list[Any]:
+        """One of every message the FC can stream (those with something to say)."""
+        built = (build() for build in self.fc.telemetry.builders.values())
+        return [msg for msg in built if msg is not None]
 
     def packs(self, msgs: list[Any]) -> bool:
         """Every message packs into a frame (no field out of its type's range)."""

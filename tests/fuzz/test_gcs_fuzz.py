@@ -35,6 +35,7 @@ _USED = {
     M.MAV_CMD_DO_SET_MODE: (0, 1, 2),
     M.MAV_CMD_REQUEST_MESSAGE: (0,),
     M.MAV_CMD_SET_MESSAGE_INTERVAL: (0, 1),
+    M.MAV_CMD_GET_MESSAGE_INTERVAL: (0,),
     M.MAV_CMD_USER_1: (0, 1, 2, 3, 4),
     M.MAV_CMD_INJECT_FAILURE: (0, 1, 2),
 }
@@ -76,7 +77,7 @@ def test_hostile_messages_never_raise_and_every_command_gets_one_ack(fc, message
     for msg in messages:
         decoded = _wire(fc, msg)
         _check_reply(fc, decoded, fc.handle(decoded))
-    assert fc.packs(fc.fc.telemetry.due(math.inf))  # every stream still builds
+    assert fc.packs(fc.every_stream())  # every stream still builds
     fc.make_ready()
     survived("fc-gcs", len(messages))
 

@@ -27,6 +27,7 @@ def test_with_every_truth_message_withheld_it_arms_takes_off_and_hovers(tmp_path
     try:
         with processes:
             client.wait(lambda m: m.get_type() == "HOME_POSITION", 60, "home")
+            client.stream_steps()  # truth too, if the FC had any
             assert client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == 0
             assert client.command(M.MAV_CMD_NAV_TAKEOFF, *[0] * 6, 2.0).result == 0
             client.wait(lambda m: "Takeoff complete" in getattr(m, "text", ""), 40, "takeoff")
@@ -38,6 +39,7 @@ def test_with_every_truth_message_withheld_it_arms_takes_off_and_hovers(tmp_path
                     position = msg
     finally:
         client.close()
+    assert "OCTO_CONTROL_STEP" in seen
     assert "OCTO_GROUND_TRUTH" not in seen  # the FC had no truth to forward
     assert status.flags & M.ESTIMATOR_ATTITUDE and status.flags & M.ESTIMATOR_POS_HORIZ_ABS
     assert position.z == pytest.approx(-2.0, abs=0.2)

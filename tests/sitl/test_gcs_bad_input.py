@@ -62,9 +62,9 @@ def test_disarm_with_a_nan_force_flag_is_a_plain_disarm(fc):
 
 
 def test_a_refused_interval_leaves_the_stream_rate(fc):
-    before = fc.fc.telemetry.interval_s[M.MAVLINK_MSG_ID_ATTITUDE]
+    before = fc.link.streams.interval_us(M.MAVLINK_MSG_ID_ATTITUDE)
     _command(fc, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ATTITUDE, NAN)
-    assert fc.fc.telemetry.interval_s[M.MAVLINK_MSG_ID_ATTITUDE] == before
+    assert fc.link.streams.interval_us(M.MAVLINK_MSG_ID_ATTITUDE) == before
 
 
 def test_an_unknown_mission_type_is_answered_unsupported_and_counted(fc):
@@ -102,14 +102,15 @@ def test_a_param_set_of_the_wrong_type_is_echoed_unchanged_and_explained(fc):
 def test_drops_are_summed_up_once_a_window_and_rated_in_sys_status(fc):
     tel, status = fc.fc.telemetry, fc.fc.status
     start = 1000.0
-    tel.due(start)
+    assert tel.drop_summary(start) is None
     status.dropped, status.received, status.rejected = 30, 90, 10
-    assert _texts(tel.due(start + DROP_WINDOW_S / 2)) == []
-    assert _texts(tel.due(start + DROP_WINDOW_S)) == ["Dropped 30 bad messages in the last 10 s"]
+    assert tel.drop_summary(start + DROP_WINDOW_S / 2) is None
+    summary = tel.drop_summary(start + DROP_WINDOW_S)
+    assert summary.text == "Dropped 30 bad messages in the last 10 s"
     sys_status = tel.sys_status()
     assert sys_status.drop_rate_comm == 2500  # c%: 30 of 120
     assert (sys_status.errors_comm, sys_status.errors_count1) == (30, 10)
-    assert _texts(tel.due(start + 2 * DROP_WINDOW_S)) == []  # nothing new: no text, rate 0
+    assert tel.drop_summary(start + 2 * DROP_WINDOW_S) is None  # nothing new: no text, rate 0
     assert tel.sys_status().drop_rate_comm == 0
     status.dropped = 70_000
     assert tel.sys_status().errors_comm == 0xFFFF
@@ -128,9 +129,9 @@ def test_a_flood_of_param_list_requests_gets_one_list_each_half_second(fc):
     request = M.MAVLink_param_request_list_message(1, 1)
     count = len(fc.fc.params.specs)
     for wall in (100.0, 100.2, 100.45):
-        fc.fc.gcs.handle(request, wall)
+        fc.fc.gcs.handle(request, wall, fc.link)
     values = [m for m in fc.sent if m.get_type() == "PARAM_VALUE"]
     assert len(values) == count  # one list, the repeats dropped
     assert fc.fc.gcs.rejected == 2
-    fc.fc.gcs.handle(request, 100.5)
+    fc.fc.gcs.handle(request, 100.5, fc.link)
     assert len([m for m in fc.sent if m.get_type() == "PARAM_VALUE"]) == 2 * count

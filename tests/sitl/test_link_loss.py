@@ -76,7 +76,6 @@ def flying():
         client.wait_heartbeat(15)
         gcs = _Gcs(client)
         gcs.wait(lambda m: m.get_type() == "HOME_POSITION", 15, "HOME_POSITION")
-        client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP, -1)
         for name, value, kind in (
             ("COM_DL_LOSS_T", _LOSS_S, REAL32),
             ("COM_FAIL_ACT_T", _FAIL_ACT_S, REAL32),
