@@ -1,4 +1,4 @@
-"""StreamRequests: wanted intervals asked of the vehicle until confirmed, and again after a restart."""
+"""StreamRequests: intervals asked of the vehicle until confirmed, and again after a restart."""
 
 from __future__ import annotations
 
