@@ -77,6 +77,7 @@ class GcsHandler:
             M.MAVLINK_MSG_ID_MISSION_COUNT: self._mission_upload,
             M.MAVLINK_MSG_ID_MISSION_CLEAR_ALL: self._mission_clear,
             M.MAVLINK_MSG_ID_TIMESYNC: self._timesync,
+            M.MAVLINK_MSG_ID_PING: self._ping,
             M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET: self._attitude_target,
             M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED: self._position_target,
             M.MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL: self._ftp,
@@ -137,6 +138,16 @@ class GcsHandler:
         if msg.type == M.MAV_TYPE_GCS:
             self.last_heard_wall = wall
 
+    def _ping(self, msg: Any, wall: float, origin: Origin) -> None:
+        """A PING request (target 0/0) is answered as PX4 does: same time and seq, addressed
+        to the sender; a PING addressed to us would be a reply, and we send no requests."""
+        if msg.target_system == 0 and msg.target_component == 0:
+            origin.send(
+                M.MAVLink_ping_message(
+                    msg.time_usec, msg.seq, msg.get_srcSystem(), msg.get_srcComponent()
+                )
+            )
+
     def _timesync(self, msg: Any, wall: float, origin: Origin) -> None:
         if msg.tc1 == 0:
             origin.send(M.MAVLink_timesync_message(time.monotonic_ns(), msg.ts1))
@@ -181,25 +192,46 @@ class GcsHandler:
         for index in range(len(self.params.specs)):
             origin.send(self.param_value(index))
 
+    def _param_error(self, msg: Any, origin: Origin, index: int, error: int) -> None:
+        """PARAM_ERROR to the peer whose request failed (MAV_PARAM_ERROR `error`)."""
+        origin.send(
+            M.MAVLink_param_error_message(
+                msg.get_srcSystem(),
+                msg.get_srcComponent(),
+                _name(msg.param_id).encode(),
+                index,
+                error,
+            )
+        )
+
     def _param_read(self, msg: Any, wall: float, origin: Origin) -> None:
         name = _name(msg.param_id)
         index = msg.param_index if msg.param_index >= 0 else self.params.index.get(name)
         if index is None or not 0 <= index < len(self.params.specs):
             self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name or msg.param_index}")
+            self._param_error(msg, origin, msg.param_index, M.MAV_PARAM_ERROR_DOES_NOT_EXIST)
             return
         origin.send(self.param_value(index))
 
     def _param_set(self, msg: Any, wall: float, origin: Origin) -> None:
+        """Set and echo; a refusal also gets PARAM_ERROR (so a peer need not time out) and a
+        STATUSTEXT with the reason, and the echo carries the unchanged value (QGC shows it)."""
         name = _name(msg.param_id)
         index = self.params.index.get(name)
         if index is None:
             self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name}")
+            self._param_error(msg, origin, -1, M.MAV_PARAM_ERROR_DOES_NOT_EXIST)
             return
-        reason = self.cmd.refuse_param(name) or self.params.set(
-            name, msg.param_value, msg.param_type
-        )
+        refusal = self.cmd.refuse_param(name)
+        reason = refusal or self.params.set(name, msg.param_value, msg.param_type)
         if reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, f"Param refused: {reason}")
+            error = (
+                M.MAV_PARAM_ERROR_PERMISSION_DENIED
+                if refusal is not None
+                else M.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE
+            )
+            self._param_error(msg, origin, index, error)
         else:
             self.cmd.param_changed(name)
         self.send(self.param_value(index))  # the echo: the new value, or the unchanged one
