@@ -43,6 +43,7 @@ from .params import (
     ParamStore,
     param_table,
 )
+from .sensor_streams import BARO_FIELDS
 from .status import FcStatus
 from .telemetry import Telemetry
 from .truth import SimTruth
@@ -273,6 +274,7 @@ class FlightController:
         self.truth.reset()  # nothing of the previous run is this run's state
         self.estimation.reset()
         self.status.gps = self.status.estimator = None
+        self.status.sensor = self.status.baro = None
         self._actuator = b""
         self._last_frame_wall = time.monotonic()
         self._last_frame_us = -1
@@ -351,6 +353,9 @@ class FlightController:
         self.status.home_local_m = (north, east, down)
         self.commander.home_found()
         self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
+        origin = self.telemetry.gps_global_origin()
+        if origin is not None:  # as PX4 when its EKF sets the origin
+            self.links.broadcast(origin)
 
     def _on_frame(self, sensor: Any, wall: float) -> None:
         """One HIL_SENSOR closes a frame: estimate, control, reply, then telemetry."""
@@ -372,6 +377,9 @@ class FlightController:
         if time_us < self._last_frame_us:
             self.commander.simulator_connected()
         self._last_frame_us = time_us
+        self.status.sensor = sensor
+        if sensor.fields_updated & BARO_FIELDS == BARO_FIELDS:
+            self.status.baro = sensor
         if self.estimation.active:
             est = self.estimation.update(sensor)
             self.status.estimator = self.estimation.status

@@ -1,5 +1,5 @@
-"""Link facts the FC process keeps for telemetry: simulator freshness, home, the raw GPS fix,
-the estimator's health, message counts."""
+"""Link facts the FC process keeps for telemetry: simulator freshness, home, the raw GPS fix
+and sensor samples, the estimator's health, message counts."""
 
 from __future__ import annotations
 
@@ -27,4 +27,6 @@ class FcStatus:
     received: int = 0  # messages decoded on the GCS links
     motor_thrust_n: np.ndarray = field(default_factory=lambda: np.zeros(ROTOR_COUNT))  # measured
     gps: Any = None  # the last HIL_GPS: the receiver's raw fix
+    sensor: Any = None  # the last HIL_SENSOR id 0: IMU, mag, baro as measured
+    baro: Any = None  # the last HIL_SENSOR id 0 that carried the barometer
     estimator: EstimatorStatus | None = None  # None: not flying on the FC's own estimator

@@ -21,6 +21,16 @@ from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
 from .commander import Commander
 from .drops import DropWindow
 from .modes import base_mode_flags
+from .sensor_streams import gps_raw_int, highres_imu, scaled_pressure
+from .state_streams import (
+    altitude,
+    gps_global_origin,
+    heading_deg,
+    mission_current,
+    odometry,
+    system_time,
+    vfr_hud,
+)
 from .status import FcStatus
 
 __all__ = ["Telemetry", "capabilities"]
@@ -63,7 +73,7 @@ def capabilities() -> int:
 
 
 class Telemetry:
-    """Builds and schedules the FC's outgoing stream."""
+    """Builds the FC's outgoing messages, each from the state of the last sensor frame."""
 
     def __init__(self, commander: Commander, status: FcStatus) -> None:
         self.cmd = commander
@@ -85,6 +95,14 @@ class Telemetry:
             M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
             M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
             M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: self.control_step,
+            M.MAVLINK_MSG_ID_VFR_HUD: self.vfr_hud,
+            M.MAVLINK_MSG_ID_ALTITUDE: self.altitude,
+            M.MAVLINK_MSG_ID_ODOMETRY: self.odometry,
+            M.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN: self.gps_global_origin,
+            M.MAVLINK_MSG_ID_HIGHRES_IMU: self.highres_imu,
+            M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
+            M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: system_time(self._time_boot_ms),
+            M.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
         }
 
     def drop_summary(self, wall_now: float) -> Any | None:
@@ -174,13 +192,20 @@ class Telemetry:
             self._time_boot_ms, w, x, y, z, p, q, r, [0.0] * 4
         )
 
+    def _thrust_share(self) -> float:
+        """Collective thrust as a share of the eight motors' limit (0 with no output)."""
+        snap = self.cmd.snapshot
+        if snap.output is None:
+            return 0.0
+        return float(np.sum(snap.output.allocation.thrust_n)) / (ROTOR_COUNT * snap.motor_limit_n)
+
     def attitude_target(self) -> Any | None:
         """ATTITUDE_TARGET: the attitude setpoint; thrust is the collective share of the limit."""
         snap = self.cmd.snapshot
         sp, out = snap.setpoint, snap.output
         if sp is None or out is None:
             return None
-        thrust = float(np.sum(out.allocation.thrust_n)) / (ROTOR_COUNT * snap.motor_limit_n)
+        thrust = self._thrust_share()
         return M.MAVLink_attitude_target_message(
             self._time_boot_ms,
             M.ATTITUDE_TARGET_TYPEMASK_BODY_ROLL_RATE_IGNORE
@@ -240,8 +265,7 @@ class Telemetry:
             return None
         lat, lon, alt = where
         vn, ve, vd = (float(v) for v in est.vel_ned_mps)
-        yaw = float(rot_to_euler(est.R_wb)[2])
-        heading = math.degrees(yaw) % 360.0 if math.isfinite(yaw) else 0.0
+        heading = heading_deg(est)
         relative_alt_m = self.status.home_local_m[2] - float(est.pos_ned_m[2])
         return M.MAVLink_global_position_int_message(
             self._time_boot_ms,
@@ -258,20 +282,41 @@ class Telemetry:
     def gps_raw(self) -> Any | None:
         """GPS_RAW_INT: the receiver's last fix as the simulator sent it (HIL_GPS)."""
         gps = self.status.gps
-        if gps is None:
+        return None if gps is None else gps_raw_int(gps)
+
+    def highres_imu(self) -> Any | None:
+        """HIGHRES_IMU: the last IMU sample (HIL_SENSOR)."""
+        sensor = self.status.sensor
+        return None if sensor is None else highres_imu(sensor)
+
+    def scaled_pressure(self) -> Any | None:
+        """SCALED_PRESSURE: the last barometer sample (HIL_SENSOR with the baro fields)."""
+        baro = self.status.baro
+        return None if baro is None else scaled_pressure(baro, self._time_boot_ms)
+
+    def vfr_hud(self) -> Any | None:
+        """VFR_HUD, once the estimate has a place on the globe (its altitude is AMSL)."""
+        est, where = self.cmd.snapshot.estimate, self._global()
+        if est is None or where is None:
             return None
-        return M.MAVLink_gps_raw_int_message(
-            usec(self.cmd.snapshot.time_s),
-            gps.fix_type,
-            gps.lat,
-            gps.lon,
-            gps.alt,
-            gps.eph,
-            gps.epv,
-            gps.vel,
-            gps.cog,
-            gps.satellites_visible,
-        )
+        return vfr_hud(est, where[2], self._thrust_share())
+
+    def altitude(self) -> Any | None:
+        """ALTITUDE, once home is known."""
+        est, home = self.cmd.snapshot.estimate, self.status.home
+        if est is None or home is None or self._global() is None:
+            return None
+        return altitude(est, usec(self.cmd.snapshot.time_s), home, self.status.home_local_m[2])
+
+    def odometry(self) -> Any | None:
+        """ODOMETRY of the estimate."""
+        est = self.cmd.snapshot.estimate
+        return None if est is None else odometry(est, usec(self.cmd.snapshot.time_s))
+
+    def gps_global_origin(self) -> Any | None:
+        """GPS_GLOBAL_ORIGIN, once the local frame has its geodetic origin (with home)."""
+        home = self.status.home
+        return None if home is None else gps_global_origin(home, usec(self.cmd.snapshot.time_s))
 
     def estimator_status(self) -> Any | None:
         """ESTIMATOR_STATUS as PX4's EKF2 sends it: what the estimate is good for, and the
