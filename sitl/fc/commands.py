@@ -204,7 +204,9 @@ def _inject_failure(
 def _autopilot_version(
     cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
 ) -> CommandResult:
-    return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(tel.autopilot_version(),))
+    return CommandResult(
+        M.MAV_RESULT_ACCEPTED, reply=(tel.builders[M.MAVLINK_MSG_ID_AUTOPILOT_VERSION](),)
+    )
 
 
 def _home(

@@ -141,7 +141,7 @@ class FlightController:
         self.truth = SimTruth()
         self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)
         self.status = FcStatus()
-        self.telemetry = Telemetry(self.commander, self.status)
+        self.telemetry = Telemetry(self.commander, self.status, config.system_id)
         self.gcs = GcsHandler(
             self.commander, self.params, self.telemetry, self.links.broadcast, config.system_id
         )

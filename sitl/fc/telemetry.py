@@ -20,6 +20,7 @@ from ..link import mavlink
 from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
 from .commander import Commander
 from .drops import DropWindow
+from .identity import autopilot_version
 from .modes import base_mode_flags
 from .sensor_streams import gps_raw_int, highres_imu, scaled_pressure
 from .state_streams import (
@@ -33,7 +34,7 @@ from .state_streams import (
 )
 from .status import FcStatus
 
-__all__ = ["Telemetry", "capabilities"]
+__all__ = ["Telemetry"]
 
 M = mavlink
 _OUTPUT_SLOTS = 32  # ACTUATOR_OUTPUT_STATUS.actuator
@@ -60,22 +61,10 @@ def _warning(text: str) -> Any:
     return M.MAVLink_statustext_message(M.MAV_SEVERITY_WARNING, text.encode(), 0, 0)
 
 
-def capabilities() -> int:
-    """AUTOPILOT_VERSION.capabilities: MAVLink 2, byte-wise params, attitude target, COMMAND_INT."""
-    return (
-        M.MAV_PROTOCOL_CAPABILITY_MAVLINK2
-        | M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE
-        | M.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
-        | M.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
-        | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
-        | M.MAV_PROTOCOL_CAPABILITY_MISSION_INT
-    )
-
-
 class Telemetry:
     """Builds the FC's outgoing messages, each from the state of the last sensor frame."""
 
-    def __init__(self, commander: Commander, status: FcStatus) -> None:
+    def __init__(self, commander: Commander, status: FcStatus, system_id: int) -> None:
         self.cmd = commander
         self.status = status
         self.drops = DropWindow()
@@ -93,7 +82,7 @@ class Telemetry:
             M.MAVLINK_MSG_ID_ESTIMATOR_STATUS: self.estimator_status,
             M.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
             M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
-            M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
+            M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: lambda: autopilot_version(system_id),
             M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: self.control_step,
             M.MAVLINK_MSG_ID_VFR_HUD: self.vfr_hud,
             M.MAVLINK_MSG_ID_ALTITUDE: self.altitude,
@@ -380,12 +369,6 @@ class Telemetry:
         snap = self.cmd.snapshot
         throttle = [float(v) for v in snap.throttle] + [0.0] * (_OUTPUT_SLOTS - ROTOR_COUNT)
         return M.MAVLink_actuator_output_status_message(usec(snap.time_s), 0xFF, throttle)
-
-    def autopilot_version(self) -> Any:
-        """AUTOPILOT_VERSION with the capability bits peers check."""
-        return M.MAVLink_autopilot_version_message(
-            capabilities(), 0x01000000, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0, [0] * 18
-        )
 
     def control_step(self) -> Any | None:
         """OCTO_CONTROL_STEP: estimate, setpoint, u_d, allocation and units of this step."""
