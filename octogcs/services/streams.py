@@ -2,7 +2,8 @@
 
 A PX4 vehicle keeps intervals per link and forgets them when it restarts, so each wanted
 interval is sent (SET_MESSAGE_INTERVAL) and checked (GET_MESSAGE_INTERVAL → MESSAGE_INTERVAL)
-at each vehicle heartbeat until confirmed, and again after the vehicle was silent (a restart).
+at each vehicle heartbeat until confirmed, checked again every RECHECK_S, and sent again
+when a check disagrees or the vehicle was silent (a restart).
 Several owners may want one stream: the shortest interval wins; released, it goes off.
 """
 
@@ -17,11 +18,13 @@ from typing import Any, Protocol
 from ..dialect import mavlink
 from ..link import LinkError
 
-__all__ = ["OFF", "StreamRequests"]
+__all__ = ["OFF", "RECHECK_S", "StreamRequests"]
 
 M = mavlink
 OFF = -1
 """The interval that turns a stream off."""
+RECHECK_S = 10.0
+"""How often a confirmed interval is checked again (a vehicle restarted in a blink forgets it)."""
 _SILENT_S = 3.0  # a vehicle heartbeat after this much silence: it may have restarted
 _TRIES = 5  # asks per stream before giving up (a vehicle without the stream denies it)
 
@@ -44,6 +47,7 @@ class StreamRequests:
         self._claims: dict[int, dict[str, int]] = {}  # msg id → owner → interval (µs)
         self._confirmed: set[int] = set()
         self._tries: dict[int, int] = {}
+        self._checked_s: dict[int, float] = {}
         self._heartbeat_s: float | None = None
         link.subscribe(self.on_message)
 
@@ -92,6 +96,9 @@ class StreamRequests:
                 wanted = self._wanted(msg.message_id)
                 if (msg.interval_us > 0) == (wanted > 0):  # 0: not available, so not on
                     self._confirmed.add(msg.message_id)
+                    self._checked_s[msg.message_id] = self._clock()
+                elif msg.message_id in self._confirmed:
+                    self._changed(msg.message_id)  # forgotten: asked again at the next beat
 
     def _wanted(self, msg_id: int) -> int:
         return min(self._claims.get(msg_id, {}).values(), default=OFF)
@@ -101,20 +108,24 @@ class StreamRequests:
         self._tries[msg_id] = 0
 
     def _ask(self) -> None:
-        """Send SET then GET_MESSAGE_INTERVAL for each stream not yet confirmed (lock held)."""
+        """SET then GET_MESSAGE_INTERVAL for each stream not yet confirmed, GET alone for a
+        confirmed one due its check (lock held)."""
         target = self.link.target
         if target is None:
             return
+        now = self._clock()
         for msg_id in self._claims:
-            if msg_id in self._confirmed or self._tries[msg_id] >= _TRIES:
-                continue
-            self._tries[msg_id] += 1
-            interval_us = self._wanted(msg_id)
-            for command, params in (
-                (M.MAV_CMD_SET_MESSAGE_INTERVAL, (msg_id, interval_us)),
-                (M.MAV_CMD_GET_MESSAGE_INTERVAL, (msg_id, 0)),
-            ):
-                with contextlib.suppress(LinkError):  # closed for a reconnect: asked again
-                    self.link.send(
-                        M.MAVLink_command_long_message(*target, command, 0, *params, 0, 0, 0, 0, 0)
-                    )
+            if msg_id in self._confirmed:
+                if now - self._checked_s.get(msg_id, now) >= RECHECK_S:
+                    self._checked_s[msg_id] = now
+                    self._send(target, M.MAV_CMD_GET_MESSAGE_INTERVAL, msg_id, 0)
+            elif self._tries[msg_id] < _TRIES:
+                self._tries[msg_id] += 1
+                self._send(target, M.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, self._wanted(msg_id))
+                self._send(target, M.MAV_CMD_GET_MESSAGE_INTERVAL, msg_id, 0)
+
+    def _send(self, target: tuple[int, int], command: int, msg_id: int, value: int) -> None:
+        with contextlib.suppress(LinkError):  # closed for a reconnect: asked again
+            self.link.send(
+                M.MAVLink_command_long_message(*target, command, 0, msg_id, value, 0, 0, 0, 0, 0)
+            )

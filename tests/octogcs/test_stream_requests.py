@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 
 from octogcs.dialect import mavlink
-from octogcs.services.streams import OFF, StreamRequests
+from octogcs.services.streams import OFF, RECHECK_S, StreamRequests
 
 M = mavlink
 STEP = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
@@ -101,6 +101,26 @@ def test_after_a_silent_vehicle_everything_is_asked_again(setup):
     clock.now_s = 20.0
     link.hear(_heartbeat())
     assert not streams.confirmed(STEP)
+    assert (M.MAV_CMD_SET_MESSAGE_INTERVAL, STEP, 1.0) in link.asked()
+
+
+def test_a_confirmed_stream_is_checked_now_and_then_and_asked_again_if_forgotten(setup):
+    link, clock, streams = setup
+    link.target = (1, 1)
+    streams.want("recorder", STEP, 1)
+    link.hear(M.MAVLink_message_interval_message(STEP, 1))
+    link.asked()
+    beats = []
+    for second in range(1, round(RECHECK_S) + 1):  # a heartbeat a second
+        clock.now_s = float(second)
+        link.hear(_heartbeat())
+        beats.append(link.asked())
+    assert beats[:-1] == [[]] * (len(beats) - 1)
+    assert beats[-1] == [(M.MAV_CMD_GET_MESSAGE_INTERVAL, STEP, 0.0)]
+    link.hear(M.MAVLink_message_interval_message(STEP, OFF))  # restarted in a blink
+    assert not streams.confirmed(STEP)
+    clock.now_s += 1.0
+    link.hear(_heartbeat())
     assert (M.MAV_CMD_SET_MESSAGE_INTERVAL, STEP, 1.0) in link.asked()
 
 
