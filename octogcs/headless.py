@@ -140,11 +140,12 @@ def run_record(
     except KeyboardInterrupt:
         pass
     finally:
+        if tlog_writer is not None:  # first: the MCAP holds every frame of the tlog, and more
+            session.link.unsubscribe(tlog_writer.on_message)
+            tlog_writer.close()
         stats = session.stop_recording() or recorder.stats()
         _note(f"wrote {stats.messages} messages to {path}")
         if tlog_writer is not None:
-            session.link.unsubscribe(tlog_writer.on_message)
-            tlog_writer.close()
             _note(f"wrote {tlog_writer.frames} MAVLink frames to {tlog}")
 
 
