@@ -180,3 +180,35 @@ def test_two_links_keep_their_own_intervals_and_lose_nothing_over_a_hovering_min
     assert 5 <= hud.throttle <= 95
     gps = next(m for _, m in reversed(sdk.received) if m.get_type() == "GPS_RAW_INT")
     assert gps.vel < 0xFFFF and gps.h_acc > 0 and gps.v_acc > 0 and gps.vel_acc > 0
+
+
+def _on(peer: Peer, msg_type: str) -> Callable[[Peer, Any], bool]:
+    return lambda p, m: p is peer and m.get_type() == msg_type
+
+
+def test_a_plain_pymavlink_tool_gets_pings_param_errors_and_the_messages_it_requests(peers):
+    gcs, sdk = peers
+    both = [gcs, sdk]
+    home = _until(both, _on(sdk, "HOME_POSITION"), 30, "home")
+
+    sdk.conn.mav.ping_send(123_456, 7, 0, 0)
+    pong = _until(both, _on(sdk, "PING"), 5, "PING reply")
+    assert (pong.time_usec, pong.seq, pong.target_system) == (123_456, 7, 245)
+
+    sdk.conn.mav.param_set_send(1, 1, b"MPC_TKO_SPEED", 1e6, M.MAV_PARAM_TYPE_REAL32)
+    refused = _until(both, _on(sdk, "PARAM_ERROR"), 5, "PARAM_ERROR")
+    assert refused.param_id == "MPC_TKO_SPEED"
+    assert refused.error == M.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE
+
+    requested = {}
+    for msg_id, name in (
+        (M.MAVLINK_MSG_ID_HIGHRES_IMU, "HIGHRES_IMU"),
+        (M.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN, "GPS_GLOBAL_ORIGIN"),
+    ):
+        assert _ack(sdk, both, M.MAV_CMD_REQUEST_MESSAGE, msg_id) == M.MAV_RESULT_ACCEPTED
+        requested[name] = _until(both, _on(sdk, name), 5, name)  # sent after the ACK
+    imu, origin = requested["HIGHRES_IMU"], requested["GPS_GLOBAL_ORIGIN"]
+    assert imu.zacc == pytest.approx(-9.81, abs=0.3)  # at rest on the ground: −g in FRD
+    assert imu.fields_updated & 0b111_111  # accel and gyro fresh
+    assert origin.latitude == pytest.approx(home.latitude, abs=100)  # home sits at the origin
+    assert all(m.get_type() != "HIGHRES_IMU" for _, m in gcs.received)  # asked on the other
