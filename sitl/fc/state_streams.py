@@ -61,15 +61,23 @@ def altitude(est: VehicleEstimate, time_us: int, home: GeoOrigin, home_down_m: f
 def odometry(est: VehicleEstimate, time_us: int) -> Any:
     """ODOMETRY: pose in local NED, velocity and rates in body FRD (its child frame), as
     PX4's autopilot estimate; covariances unknown."""
-    vel_body = est.R_wb.T @ est.vel_ned_mps
+    x, y, z = (f32(float(v)) for v in est.pos_ned_m)
+    vx, vy, vz = (f32(float(v)) for v in est.R_wb.T @ est.vel_ned_mps)
+    p, q, r = (f32(float(v)) for v in est.rates_body_rps)
     return M.MAVLink_odometry_message(
         time_us,
         M.MAV_FRAME_LOCAL_NED,
         M.MAV_FRAME_BODY_FRD,
-        *(f32(float(v)) for v in est.pos_ned_m),
+        x,
+        y,
+        z,
         [f32(float(v)) for v in est.q_wb],
-        *(f32(float(v)) for v in vel_body),
-        *(f32(float(v)) for v in est.rates_body_rps),
+        vx,
+        vy,
+        vz,
+        p,
+        q,
+        r,
         _COVARIANCE_UNKNOWN,
         _COVARIANCE_UNKNOWN,
         0,
