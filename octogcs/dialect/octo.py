@@ -9770,9 +9770,10 @@ setattr(MAVLink_octo_unit_state_message, "name", mavlink_msg_deprecated_name_pro
 
 class MAVLink_octo_control_step_message(MAVLink_message):
     """
-    FC to ground station, once per control step: estimate, setpoint,
-    wrench u_d, the allocation and the unit states, for live plots,
-    logs and scoring.
+    FC to ground station, at control steps on a link that asks for it
+    (SET_MESSAGE_INTERVAL; off by default): estimate, setpoint, wrench
+    u_d, the allocation and the unit states, for live plots, logs and
+    scoring.
     """
 
     id = MAVLINK_MSG_ID_OCTO_CONTROL_STEP
@@ -10024,7 +10025,8 @@ setattr(MAVLink_octo_unit_sensor_message, "name", mavlink_msg_deprecated_name_pr
 
 class MAVLink_octo_ground_truth_message(MAVLink_message):
     """
-    FC to ground station, once per control step: the simulator's true
+    FC to ground station, with the OCTO_CONTROL_STEP of the same step
+    on a link that asks for it (off by default): the simulator's true
     state, forwarded for scoring and logs only (the FC never controls
     on it outside EKF_TYPE truth).
     """
@@ -35203,7 +35205,8 @@ class MAVLink(object):
         profile_phase: int,
     ) -> MAVLink_octo_control_step_message:
         """
-        FC to ground station, once per control step: estimate, setpoint,
+        FC to ground station, at control steps on a link that asks for it
+        (SET_MESSAGE_INTERVAL; off by default): estimate, setpoint,
         wrench u_d, the allocation and the unit states, for live
         plots, logs and scoring.
 
@@ -35265,7 +35268,8 @@ class MAVLink(object):
         force_mavlink1: bool = False,
     ) -> None:
         """
-        FC to ground station, once per control step: estimate, setpoint,
+        FC to ground station, at control steps on a link that asks for it
+        (SET_MESSAGE_INTERVAL; off by default): estimate, setpoint,
         wrench u_d, the allocation and the unit states, for live
         plots, logs and scoring.
 
@@ -35358,7 +35362,8 @@ class MAVLink(object):
         wind_ned: Sequence[float],
     ) -> MAVLink_octo_ground_truth_message:
         """
-        FC to ground station, once per control step: the simulator's true
+        FC to ground station, with the OCTO_CONTROL_STEP of the same step on a
+        link that asks for it (off by default): the simulator's true
         state, forwarded for scoring and logs only (the FC never
         controls on it outside EKF_TYPE truth).
 
@@ -35387,7 +35392,8 @@ class MAVLink(object):
         force_mavlink1: bool = False,
     ) -> None:
         """
-        FC to ground station, once per control step: the simulator's true
+        FC to ground station, with the OCTO_CONTROL_STEP of the same step on a
+        link that asks for it (off by default): the simulator's true
         state, forwarded for scoring and logs only (the FC never
         controls on it outside EKF_TYPE truth).
 

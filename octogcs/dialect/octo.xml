@@ -50,7 +50,7 @@
       <field type="float[3]" name="wind_ned" units="m/s">Wind velocity at the vehicle, NED (truth, for scoring; the FC never flies on it).</field>
     </message>
     <message id="52501" name="OCTO_CONTROL_STEP">
-      <description>FC to ground station, once per control step: estimate, setpoint, wrench u_d, the allocation and the unit states, for live plots, logs and scoring.</description>
+      <description>FC to ground station, at control steps on a link that asks for it (SET_MESSAGE_INTERVAL; off by default): estimate, setpoint, wrench u_d, the allocation and the unit states, for live plots, logs and scoring.</description>
       <field type="uint64_t" name="time_usec" units="us">Simulation time of the step.</field>
       <field type="float[4]" name="q">Estimated attitude quaternion w, x, y, z (body FRD to NED).</field>
       <field type="float[3]" name="pos_ned" units="m">Estimated position, local NED.</field>
@@ -75,7 +75,7 @@
       <field type="float[4]" name="unit_rate" units="rad/s">Measured unit inertial rate about its arm (unit gyro).</field>
     </message>
     <message id="52503" name="OCTO_GROUND_TRUTH">
-      <description>FC to ground station, once per control step: the simulator's true state, forwarded for scoring and logs only (the FC never controls on it outside EKF_TYPE truth).</description>
+      <description>FC to ground station, with the OCTO_CONTROL_STEP of the same step on a link that asks for it (off by default): the simulator's true state, forwarded for scoring and logs only (the FC never controls on it outside EKF_TYPE truth).</description>
       <field type="uint64_t" name="time_usec" units="us">Simulation time of the state.</field>
       <field type="float[4]" name="q">True attitude quaternion w, x, y, z (body FRD to NED).</field>
       <field type="float[3]" name="pos_ned" units="m">True position, local NED of the home point.</field>
