@@ -1,7 +1,5 @@
-"""What the FC streams: one builder per message id, scheduled by SET_MESSAGE_INTERVAL.
+"""What the FC streams: one builder per message id (when each goes out: `streams`).
 
-Intervals are wall time, so a ground station sees normal rates at any sim speed; the one
-exception is OCTO_CONTROL_STEP, sent every control step (sim time), as a log must have each.
 Builders read the commander's `ControlSnapshot` of the last sensor frame, its arming and mode
 state, and `FcStatus`; SYS_STATUS carries the drop counters `drops` describes. Integer fields
 are clamped (`_fields`), so a diverged or hostile state never makes a message unpackable.
@@ -22,13 +20,23 @@ from ..link import mavlink
 from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
 from .commander import Commander
 from .drops import DropWindow
+from .identity import autopilot_version
 from .modes import base_mode_flags
+from .sensor_streams import gps_raw_int, highres_imu, scaled_pressure
+from .state_streams import (
+    altitude,
+    gps_global_origin,
+    heading_deg,
+    mission_current,
+    odometry,
+    system_time,
+    vfr_hud,
+)
 from .status import FcStatus
 
-__all__ = ["CONTROL_STEP_ID", "Telemetry", "capabilities"]
+__all__ = ["Telemetry"]
 
 M = mavlink
-CONTROL_STEP_ID = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
 _OUTPUT_SLOTS = 32  # ACTUATOR_OUTPUT_STATUS.actuator
 _SENSORS = (
     M.MAV_SYS_STATUS_SENSOR_3D_GYRO
@@ -47,55 +55,18 @@ _CONTROL = (
     | M.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
 )
 _PREARM = M.MAV_SYS_STATUS_PREARM_CHECK
-_DEFAULT_HZ = {
-    M.MAVLINK_MSG_ID_HEARTBEAT: 1.0,
-    M.MAVLINK_MSG_ID_SYS_STATUS: 1.0,
-    M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 1.0,
-    M.MAVLINK_MSG_ID_ATTITUDE: 20.0,
-    M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION: 20.0,
-    M.MAVLINK_MSG_ID_ATTITUDE_TARGET: 10.0,
-    M.MAVLINK_MSG_ID_LOCAL_POSITION_NED: 10.0,
-    M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: 10.0,
-    M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 10.0,
-    M.MAVLINK_MSG_ID_GPS_RAW_INT: 5.0,
-    M.MAVLINK_MSG_ID_ESTIMATOR_STATUS: 1.0,
-    M.MAVLINK_MSG_ID_HOME_POSITION: 0.5,
-    M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: 10.0,
-    M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: 0.0,
-    CONTROL_STEP_ID: math.inf,  # every control step
-}
-
-
-def _default_interval(msg_id: int) -> float:
-    """Seconds between sends; 0 means off (for OCTO_CONTROL_STEP, any other value: on)."""
-    hz = _DEFAULT_HZ[msg_id]
-    return math.inf if math.isinf(hz) else 0.0 if hz == 0.0 else 1.0 / hz
 
 
 def _warning(text: str) -> Any:
     return M.MAVLink_statustext_message(M.MAV_SEVERITY_WARNING, text.encode(), 0, 0)
 
 
-def capabilities() -> int:
-    """AUTOPILOT_VERSION.capabilities: MAVLink 2, byte-wise params, attitude target, COMMAND_INT."""
-    return (
-        M.MAV_PROTOCOL_CAPABILITY_MAVLINK2
-        | M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE
-        | M.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
-        | M.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
-        | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
-        | M.MAV_PROTOCOL_CAPABILITY_MISSION_INT
-    )
-
-
 class Telemetry:
-    """Builds and schedules the FC's outgoing stream."""
+    """Builds the FC's outgoing messages, each from the state of the last sensor frame."""
 
-    def __init__(self, commander: Commander, status: FcStatus) -> None:
+    def __init__(self, commander: Commander, status: FcStatus, system_id: int) -> None:
         self.cmd = commander
         self.status = status
-        self.interval_s = {msg_id: _default_interval(msg_id) for msg_id in _DEFAULT_HZ}
-        self._next_wall: dict[int, float] = {}
         self.drops = DropWindow()
         self.builders: dict[int, Callable[[], Any | None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
@@ -111,40 +82,22 @@ class Telemetry:
             M.MAVLINK_MSG_ID_ESTIMATOR_STATUS: self.estimator_status,
             M.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
             M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
-            M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
-            CONTROL_STEP_ID: self.control_step,
+            M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: lambda: autopilot_version(system_id),
+            M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: self.control_step,
+            M.MAVLINK_MSG_ID_VFR_HUD: self.vfr_hud,
+            M.MAVLINK_MSG_ID_ALTITUDE: self.altitude,
+            M.MAVLINK_MSG_ID_ODOMETRY: self.odometry,
+            M.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN: self.gps_global_origin,
+            M.MAVLINK_MSG_ID_HIGHRES_IMU: self.highres_imu,
+            M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
+            M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: system_time(self._time_boot_ms),
+            M.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
         }
 
-    def set_interval(self, msg_id: int, interval_us: float) -> bool:
-        """SET_MESSAGE_INTERVAL: −1 stops, 0 restores the default; False for unknown ids."""
-        if msg_id not in self.builders:
-            return False
-        if interval_us < 0:
-            self.interval_s[msg_id] = 0.0
-        elif interval_us == 0 or msg_id == CONTROL_STEP_ID:  # that one: every step, or off
-            self.interval_s[msg_id] = _default_interval(msg_id)
-        else:
-            self.interval_s[msg_id] = interval_us / 1e6
-        self._next_wall.pop(msg_id, None)
-        return True
-
-    def due(self, wall_now: float) -> list[Any]:
-        """The wall-time streams whose interval has elapsed, and the drop summary when due."""
+    def drop_summary(self, wall_now: float) -> Any | None:
+        """STATUSTEXT summing up the drops of the last window, when one has ended with drops."""
         summary = self.drops.tick(wall_now, self.status.dropped, self.status.received)
-        out = [] if summary is None else [_warning(summary)]
-        for msg_id, interval in self.interval_s.items():
-            if interval == 0.0 or msg_id == CONTROL_STEP_ID:
-                continue
-            if wall_now >= self._next_wall.get(msg_id, 0.0):
-                self._next_wall[msg_id] = wall_now + interval
-                msg = self.builders[msg_id]()
-                if msg is not None:
-                    out.append(msg)
-        return out
-
-    def control_step_due(self) -> bool:
-        """Whether OCTO_CONTROL_STEP goes out this control step."""
-        return self.interval_s[CONTROL_STEP_ID] != 0.0
+        return None if summary is None else _warning(summary)
 
     # -- builders --------------------------------------------------------------------------
     @property
@@ -228,13 +181,20 @@ class Telemetry:
             self._time_boot_ms, w, x, y, z, p, q, r, [0.0] * 4
         )
 
+    def _thrust_share(self) -> float:
+        """Collective thrust as a share of the eight motors' limit (0 with no output)."""
+        snap = self.cmd.snapshot
+        if snap.output is None:
+            return 0.0
+        return float(np.sum(snap.output.allocation.thrust_n)) / (ROTOR_COUNT * snap.motor_limit_n)
+
     def attitude_target(self) -> Any | None:
         """ATTITUDE_TARGET: the attitude setpoint; thrust is the collective share of the limit."""
         snap = self.cmd.snapshot
         sp, out = snap.setpoint, snap.output
         if sp is None or out is None:
             return None
-        thrust = float(np.sum(out.allocation.thrust_n)) / (ROTOR_COUNT * snap.motor_limit_n)
+        thrust = self._thrust_share()
         return M.MAVLink_attitude_target_message(
             self._time_boot_ms,
             M.ATTITUDE_TARGET_TYPEMASK_BODY_ROLL_RATE_IGNORE
@@ -294,8 +254,7 @@ class Telemetry:
             return None
         lat, lon, alt = where
         vn, ve, vd = (float(v) for v in est.vel_ned_mps)
-        yaw = float(rot_to_euler(est.R_wb)[2])
-        heading = math.degrees(yaw) % 360.0 if math.isfinite(yaw) else 0.0
+        heading = heading_deg(est)
         relative_alt_m = self.status.home_local_m[2] - float(est.pos_ned_m[2])
         return M.MAVLink_global_position_int_message(
             self._time_boot_ms,
@@ -312,20 +271,41 @@ class Telemetry:
     def gps_raw(self) -> Any | None:
         """GPS_RAW_INT: the receiver's last fix as the simulator sent it (HIL_GPS)."""
         gps = self.status.gps
-        if gps is None:
+        return None if gps is None else gps_raw_int(gps)
+
+    def highres_imu(self) -> Any | None:
+        """HIGHRES_IMU: the last IMU sample (HIL_SENSOR)."""
+        sensor = self.status.sensor
+        return None if sensor is None else highres_imu(sensor)
+
+    def scaled_pressure(self) -> Any | None:
+        """SCALED_PRESSURE: the last barometer sample (HIL_SENSOR with the baro fields)."""
+        baro = self.status.baro
+        return None if baro is None else scaled_pressure(baro, self._time_boot_ms)
+
+    def vfr_hud(self) -> Any | None:
+        """VFR_HUD, once the estimate has a place on the globe (its altitude is AMSL)."""
+        est, where = self.cmd.snapshot.estimate, self._global()
+        if est is None or where is None:
             return None
-        return M.MAVLink_gps_raw_int_message(
-            usec(self.cmd.snapshot.time_s),
-            gps.fix_type,
-            gps.lat,
-            gps.lon,
-            gps.alt,
-            gps.eph,
-            gps.epv,
-            gps.vel,
-            gps.cog,
-            gps.satellites_visible,
-        )
+        return vfr_hud(est, where[2], self._thrust_share())
+
+    def altitude(self) -> Any | None:
+        """ALTITUDE, once home is known."""
+        est, home = self.cmd.snapshot.estimate, self.status.home
+        if est is None or home is None or self._global() is None:
+            return None
+        return altitude(est, usec(self.cmd.snapshot.time_s), home, self.status.home_local_m[2])
+
+    def odometry(self) -> Any | None:
+        """ODOMETRY of the estimate."""
+        est = self.cmd.snapshot.estimate
+        return None if est is None else odometry(est, usec(self.cmd.snapshot.time_s))
+
+    def gps_global_origin(self) -> Any | None:
+        """GPS_GLOBAL_ORIGIN, once the local frame has its geodetic origin (with home)."""
+        home = self.status.home
+        return None if home is None else gps_global_origin(home, usec(self.cmd.snapshot.time_s))
 
     def estimator_status(self) -> Any | None:
         """ESTIMATOR_STATUS as PX4's EKF2 sends it: what the estimate is good for, and the
@@ -389,12 +369,6 @@ class Telemetry:
         snap = self.cmd.snapshot
         throttle = [float(v) for v in snap.throttle] + [0.0] * (_OUTPUT_SLOTS - ROTOR_COUNT)
         return M.MAVLink_actuator_output_status_message(usec(snap.time_s), 0xFF, throttle)
-
-    def autopilot_version(self) -> Any:
-        """AUTOPILOT_VERSION with the capability bits peers check."""
-        return M.MAVLink_autopilot_version_message(
-            capabilities(), 0x01000000, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, 0, [0] * 18
-        )
 
     def control_step(self) -> Any | None:
         """OCTO_CONTROL_STEP: estimate, setpoint, u_d, allocation and units of this step."""
