@@ -125,6 +125,8 @@ def _gain_specs(vehicle: Vehicle) -> list[ParamSpec]:
 
 def param_table(vehicle: Vehicle) -> list[ParamSpec]:
     """Every FC parameter, in PARAM_VALUE index order."""
+    from .battery_params import battery_specs  # it builds on ParamSpec, defined here
+
     hover_kgf = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / ROTOR_COUNT / KGF_N
     control_hz = vehicle.rates.control_hz
     return [
@@ -208,6 +210,7 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             "s",
             "simulator silence timeout (wall time); then failsafe: disarm and wait",
         ),
+        *battery_specs(),
         *_estimator_specs(),
         *_gain_specs(vehicle),
     ]

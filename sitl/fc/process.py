@@ -31,6 +31,7 @@ from ..link import (
     wait_readable,
 )
 from ..processes.schedstat import SchedSample, sched_sample
+from .battery import FcBattery
 from .commander import Commander
 from .estimation import FcEstimation
 from .gcs import GcsHandler
@@ -141,7 +142,8 @@ class FlightController:
         self.truth = SimTruth()
         self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)
         self.status = FcStatus()
-        self.telemetry = Telemetry(self.commander, self.status, config.system_id)
+        self.battery = FcBattery(self.params, self.reporter)
+        self.telemetry = Telemetry(self.commander, self.status, config.system_id, self.battery)
         self.gcs = GcsHandler(
             self.commander, self.params, self.telemetry, self.links.broadcast, config.system_id
         )
@@ -170,6 +172,8 @@ class FlightController:
                 return f"allocator {name} is not built into this FC yet"
         if spec.name == "EKF_TYPE" and value not in EKF_TYPES.values():
             return "EKF_TYPE must be " + " or ".join(f"{v} ({n})" for n, v in EKF_TYPES.items())
+        if spec.name == "COM_LOW_BAT_ACT" and value == 1:
+            return "COM_LOW_BAT_ACT 1 is not used (as in PX4): 0 warn, 2 land"
         if spec.name == "CTRL_RATE_HZ" and self.config.vehicle.rates.control_hz % value:
             return f"CTRL_RATE_HZ must divide {self.config.vehicle.rates.control_hz:g} Hz"
         return None
@@ -273,6 +277,7 @@ class FlightController:
         self.sim = TcpStream(sock, codec)
         self.truth.reset()  # nothing of the previous run is this run's state
         self.estimation.reset()
+        self.battery.reset()
         self.status.gps = self.status.estimator = None
         self.status.sensor = self.status.baro = None
         self._actuator = b""
@@ -326,6 +331,8 @@ class FlightController:
             elif msg_id == M.MAVLINK_MSG_ID_HIL_GPS:
                 self.estimation.decoder.on_gps(msg)
                 self.status.gps = msg
+            elif msg_id == M.MAVLINK_MSG_ID_BATTERY_STATUS:
+                self.battery.on_reading(msg, self.commander.clock.time_s, self.commander)
             elif msg_id == M.MAVLINK_MSG_ID_HIL_SENSOR and msg.id == 0:
                 self._on_frame(msg, wall)
             elif msg_id == M.MAVLINK_MSG_ID_UNKNOWN:

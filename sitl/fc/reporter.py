@@ -6,11 +6,12 @@ from typing import Protocol
 
 from ..link import mavlink
 
-__all__ = ["SEV_CRITICAL", "SEV_INFO", "SEV_WARNING", "Reporter"]
+__all__ = ["SEV_CRITICAL", "SEV_EMERGENCY", "SEV_INFO", "SEV_WARNING", "Reporter"]
 
 SEV_INFO = mavlink.MAV_SEVERITY_INFO
 SEV_WARNING = mavlink.MAV_SEVERITY_WARNING
 SEV_CRITICAL = mavlink.MAV_SEVERITY_CRITICAL
+SEV_EMERGENCY = mavlink.MAV_SEVERITY_EMERGENCY
 
 
 class Reporter(Protocol):

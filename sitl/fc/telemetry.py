@@ -18,6 +18,8 @@ from firmware_model.rotation import rot_to_euler, rot_to_quat
 
 from ..link import mavlink
 from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
+from .battery import FcBattery
+from .battery_streams import battery_status, sys_status_battery
 from .commander import Commander
 from .drops import DropWindow
 from .identity import autopilot_version
@@ -64,9 +66,12 @@ def _warning(text: str) -> Any:
 class Telemetry:
     """Builds the FC's outgoing messages, each from the state of the last sensor frame."""
 
-    def __init__(self, commander: Commander, status: FcStatus, system_id: int) -> None:
+    def __init__(
+        self, commander: Commander, status: FcStatus, system_id: int, battery: FcBattery
+    ) -> None:
         self.cmd = commander
         self.status = status
+        self.battery = battery
         self.drops = DropWindow()
         self.builders: dict[int, Callable[[], Any | None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
@@ -92,6 +97,9 @@ class Telemetry:
             M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
             M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: system_time(self._time_boot_ms),
             M.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
+            M.MAVLINK_MSG_ID_BATTERY_STATUS: lambda: battery_status(
+                battery.estimate, battery.warning
+            ),
         }
 
     def drop_summary(self, wall_now: float) -> Any | None:
@@ -124,22 +132,23 @@ class Telemetry:
 
     def sys_status(self) -> Any:
         """Sensors, the pre-arm bit MAVSDK's is_armable reads, and the drop counters."""
-        present = _SENSORS | _CONTROL | _PREARM
-        health = _CONTROL
+        battery = sys_status_battery(self.battery.estimate, self.battery.warning)
+        present = _SENSORS | _CONTROL | _PREARM | battery.present
+        health = _CONTROL | battery.healthy
         if self.status.sim_fresh:
             health |= _SENSORS
         if self.cmd.prearm_failure() is None or self.cmd.armed:
             health |= _PREARM
-        enabled = present if self.cmd.armed else _SENSORS | _PREARM
+        enabled = present if self.cmd.armed else _SENSORS | _PREARM | battery.present
         status = self.status
         return M.MAVLink_sys_status_message(
             present,
             enabled,
             health,
             0,
-            16800,
-            -1,
-            -1,
+            battery.voltage_mv,
+            battery.current_ca,
+            battery.remaining_pct,
             self.drops.rate_cpct,
             min(status.dropped, UINT16),
             min(status.rejected, UINT16),

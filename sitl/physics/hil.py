@@ -10,9 +10,10 @@ from firmware_model.sensing import GpsSample, SensorFrame
 
 from ..geo import GeoOrigin, isa_pressure_hpa
 from ..link import mavlink
+from .battery import PackReading
 from .model import PhysicsTruth
 
-__all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "Outgoing"]
+__all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "Outgoing", "battery_status"]
 
 Outgoing = tuple[type, tuple[Any, ...]]
 """A message to send, as its class and constructor arguments (`Codec.encode` takes them)."""
@@ -25,6 +26,31 @@ HIL_SENSOR_FIELDS = _IMU_FIELDS | _MAG_FIELDS | _BARO_FIELDS
 _SEA_LEVEL_C = 15.0
 _LAPSE_C_PER_M = 0.0065
 _CM = 100.0
+
+
+_UINT16_MAX = 65535
+_INT16_MAX = 32767
+_VOLTAGE_CELLS = 10  # BATTERY_STATUS.voltages
+
+
+def battery_status(reading: PackReading) -> Outgoing:
+    """BATTERY_STATUS as a power module measures it: the pack voltage in cell 0 (cells not
+    measured: UINT16_MAX), the current; charge, consumption and time left unknown (−1)."""
+    millivolts = min(_UINT16_MAX - 1, round(reading.voltage_v * 1000.0))
+    return (
+        mavlink.MAVLink_battery_status_message,
+        (
+            0,
+            mavlink.MAV_BATTERY_FUNCTION_ALL,
+            mavlink.MAV_BATTERY_TYPE_LIPO,
+            _INT16_MAX,  # temperature unknown
+            [millivolts] + [_UINT16_MAX] * (_VOLTAGE_CELLS - 1),
+            _int16(reading.current_a * _CM),
+            -1,
+            -1,
+            -1,
+        ),
+    )
 
 
 def _int16(value: float) -> int:

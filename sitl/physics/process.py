@@ -24,7 +24,8 @@ from firmware_model import ROTOR_COUNT, Vehicle
 from ..geo import DEFAULT_HOME, GeoOrigin
 from ..link import Codec, Endpoint, TcpStream, listen_tcp, mavlink, wait_readable
 from ..processes.schedstat import SchedSample, sched_sample
-from .hil import HilEncoder
+from .battery import LipoPack
+from .hil import HilEncoder, battery_status
 from .model import OctoPhysics
 from .sensors import GpsOutage, SensorModel
 from .world import World, ideal_world
@@ -40,6 +41,7 @@ _FAILURE_INSTANCES = {  # MAV_CMD_INJECT_FAILURE units simulated here: their hig
     mavlink.FAILURE_UNIT_SYSTEM_MOTOR: ROTOR_COUNT,
     mavlink.FAILURE_UNIT_SENSOR_GPS: 1,
 }
+_BATTERY_HZ = 10.0  # BATTERY_STATUS to the FC: a power module's rate (PX4's ADC battery: 10 Hz)
 _REPLY_SPIN_S = 0.002  # the FC replies within a control step's compute time: poll that long
 
 
@@ -135,6 +137,8 @@ class PhysicsServer:
             physics.spin_down()
         sensors = SensorModel(cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz)
         hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2, cfg.truth_to_fc)
+        pack = LipoPack(cfg.world.battery)
+        battery_every = max(1, round(1.0 / (_BATTERY_HZ * self.frame_dt_s)))
         stats = RunStats()
         held = True  # on the stand until the FC first arms
         flying_from: float | None = None
@@ -150,9 +154,10 @@ class PhysicsServer:
                 if cfg.duration_s is not None and truth.time_s >= cfg.duration_s - 1e-9:
                     stats.ended = "duration reached"
                     break
-                payload = b"".join(
-                    encode(cls, args) for cls, args in hil.messages(truth, sensors.measure(truth))
-                )
+                outgoing = hil.messages(truth, sensors.measure(truth))
+                if frame % battery_every == 0:  # ahead of HIL_SENSOR, which closes the frame
+                    outgoing.insert(-1, battery_status(pack.reading))
+                payload = b"".join(encode(cls, args) for cls, args in outgoing)
                 time_us = round(truth.time_s * 1e6)
                 reply = self._exchange(stream, payload, time_us, stats, physics, sensors)
                 if reply is None:
@@ -173,6 +178,7 @@ class PhysicsServer:
                     physics.hold(self.substeps)
                 else:
                     physics.advance(throttle if armed else _STOPPED, self.substeps, _GROUND_Z_M)
+                pack.draw(physics.shaft_power_w(), self.frame_dt_s)
                 frame += 1
                 stats.frames = frame
                 if math.isfinite(cfg.speed):

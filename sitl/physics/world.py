@@ -25,6 +25,7 @@ __all__ = [
     "ActuatorParams",
     "AeroParams",
     "BaroParams",
+    "BatteryParams",
     "GpsParams",
     "ImuParams",
     "MagParams",
@@ -146,6 +147,19 @@ class ActuatorParams:
 
 
 @dataclass(frozen=True)
+class BatteryParams:
+    """The LiPo pack and what draws on it: cells in series, capacity (0: an ideal source that
+    never drains), internal resistance, motor-and-ESC efficiency, the avionics' current."""
+
+    cells: float  # a whole number of cells in series
+    capacity_mah: float  # 0: ideal, the voltage stays at the initial charge's
+    internal_resistance_ohm: float  # the whole pack's, wiring and connectors included
+    drive_efficiency_frac: float  # shaft power / electrical power of motor and ESC, in (0, 1]
+    avionics_current_a: float  # FC, receivers, sensors: drawn armed or not
+    initial_charge_frac: float  # state of charge at the start of a run, in (0, 1]
+
+
+@dataclass(frozen=True)
 class World:
     """Everything about a flight that is not the vehicle; `estimator` is the FC's EKF_TYPE."""
 
@@ -161,6 +175,7 @@ class World:
     wind: WindParams
     aero: AeroParams
     actuators: ActuatorParams
+    battery: BatteryParams
     fc_params: dict[str, float] = dataclasses.field(default_factory=dict)
     """FC parameters an operator would set for this world's sensors ([fc_params]), e.g. an RTK
     receiver's EKF2_GPS_P_NOISE; the FC checks them at startup."""
@@ -175,6 +190,7 @@ _SECTIONS: dict[str, type[Any]] = {
     "wind": WindParams,
     "aero": AeroParams,
     "actuators": ActuatorParams,
+    "battery": BatteryParams,
 }
 _POSITIVE = {
     "gyro_bias_tau_s",
@@ -192,6 +208,8 @@ _POSITIVE = {
     "time_constant_down_s",
 }
 _BELOW_ONE = {"thrust_map_error_max_frac", "spread_frac"}
+_FRACTION = {"drive_efficiency_frac", "initial_charge_frac"}
+_WHOLE_POSITIVE = {"cells"}
 _SIGNED = {"field_ned_gauss"}
 
 
@@ -299,4 +317,8 @@ def _rule(key: str) -> tuple[Callable[[float], bool], str]:
         return (lambda v: v > 0.0), "positive and finite"
     if key in _BELOW_ONE:
         return (lambda v: 0.0 <= v < 1.0), "in [0, 1)"
+    if key in _FRACTION:
+        return (lambda v: 0.0 < v <= 1.0), "in (0, 1]"
+    if key in _WHOLE_POSITIVE:
+        return (lambda v: v >= 1.0 and v == math.floor(v)), "a whole number >= 1"
     return (lambda v: v >= 0.0), "finite and not negative"
