@@ -68,6 +68,9 @@ class FcBattery:
             return
         if pilot.landed:
             return
-        self.report.say(SEV_WARNING, f"Failsafe: battery {level.name.lower()}: landing")
-        if pilot.mode is not FlightMode.LAND:
-            pilot.land()
+        name = level.name.lower()
+        if pilot.mode is FlightMode.LAND:
+            self.report.say(SEV_WARNING, f"Failsafe: battery {name}: already landing")
+            return
+        self.report.say(SEV_WARNING, f"Failsafe: battery {name}: landing")
+        pilot.land()

@@ -7,43 +7,20 @@ import math
 import time
 
 import pytest
-from mavsdk import ComponentType, Configuration, ConnectionResult, Mavsdk
 from mavsdk.plugins.action import Action
 from mavsdk.plugins.offboard import Attitude, Offboard
 from mavsdk.plugins.telemetry import Telemetry
 
-from sitl.processes.launcher import SitlProcesses, free_udp_port
+from .mavsdk_helpers import mavsdk_system as _mavsdk_system
+from .mavsdk_helpers import until as _until
 
 pytestmark = pytest.mark.timeout(120)
 
 
-def _until(predicate, timeout_s: float, what: str):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
 @pytest.fixture
 def mavsdk_system():
-    port = free_udp_port()
-    processes = SitlProcesses(["--speed", "2"], ["--udp-out", f"127.0.0.1:{port}"])
-    mavsdk = None
-    try:
-        processes.__enter__()
-        config = Configuration.create_with_component_type(ComponentType.GROUND_STATION)
-        mavsdk = Mavsdk(config)
-        assert mavsdk.add_any_connection(f"udpin://127.0.0.1:{port}") == ConnectionResult.SUCCESS
-        system = mavsdk.first_autopilot(15.0)
-        assert system is not None, "MAVSDK found no autopilot"
+    with _mavsdk_system() as system:
         yield system
-    finally:
-        if mavsdk is not None:
-            mavsdk.destroy()
-        processes.stop()
 
 
 def test_mavsdk_arms_takes_off_and_follows_offboard_20deg_pitch(mavsdk_system):
