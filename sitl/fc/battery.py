@@ -7,7 +7,7 @@ from typing import Any
 
 from firmware_model.battery import BatteryEstimate, BatteryEstimator, BatteryWarning, warning_for
 
-from .battery_params import LOW_BAT_LAND, battery_config
+from .battery_params import LOW_BAT_LAND, LOW_BAT_RETURN, battery_config
 from .failsafes import Pilot
 from .modes import FlightMode
 from .params import ParamStore
@@ -62,9 +62,11 @@ class FcBattery:
             self._act(level, pilot)
 
     def _act(self, level: BatteryWarning, pilot: Pilot) -> None:
-        """PX4's words first; then at critical or worse with COM_LOW_BAT_ACT 2, land."""
+        """PX4's words first; then at critical, COM_LOW_BAT_ACT 2 lands and 3 returns (and
+        lands at emergency); RTL that cannot fly (no home) lands instead."""
         self.report.say(SEV_EMERGENCY, "Low battery level")
-        if level < BatteryWarning.CRITICAL or int(self.params["COM_LOW_BAT_ACT"]) != LOW_BAT_LAND:
+        action = int(self.params["COM_LOW_BAT_ACT"])
+        if level < BatteryWarning.CRITICAL or action not in (LOW_BAT_LAND, LOW_BAT_RETURN):
             return
         if pilot.landed:
             return
@@ -72,5 +74,11 @@ class FcBattery:
         if pilot.mode is FlightMode.LAND:
             self.report.say(SEV_WARNING, f"Failsafe: battery {name}: already landing")
             return
+        if action == LOW_BAT_RETURN and level is BatteryWarning.CRITICAL:
+            if pilot.mode is FlightMode.RTL:
+                return
+            self.report.say(SEV_WARNING, f"Failsafe: battery {name}: returning")
+            if pilot.return_to_launch() is None:
+                return
         self.report.say(SEV_WARNING, f"Failsafe: battery {name}: landing")
         pilot.land()

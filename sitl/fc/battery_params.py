@@ -7,9 +7,9 @@ from firmware_model.battery import BatteryConfig
 
 from .params import INT32, REAL32, ParamSpec, ParamStore
 
-__all__ = ["LOW_BAT_LAND", "LOW_BAT_WARN", "battery_config", "battery_specs"]
+__all__ = ["LOW_BAT_LAND", "LOW_BAT_RETURN", "LOW_BAT_WARN", "battery_config", "battery_specs"]
 
-LOW_BAT_WARN, LOW_BAT_LAND = 0, 2  # COM_LOW_BAT_ACT, PX4's values (1, Return, was removed)
+LOW_BAT_WARN, LOW_BAT_LAND, LOW_BAT_RETURN = 0, 2, 3  # COM_LOW_BAT_ACT, PX4's values (1 unused)
 
 
 def battery_specs() -> list[ParamSpec]:
@@ -44,9 +44,9 @@ def battery_specs() -> list[ParamSpec]:
             INT32,
             LOW_BAT_WARN,
             0,
-            2,
+            3,
             "",
-            "low-battery action: 0 warn only, 2 land at critical (1 unused, as in PX4)",
+            "low-battery action: 0 warn, 2 land at critical, 3 RTL at critical, land at emergency",
         ),
     ]
 

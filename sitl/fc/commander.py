@@ -23,7 +23,7 @@ from firmware_model import (
     Vehicle,
     VehicleEstimate,
 )
-from firmware_model.rotation import quat_to_rot
+from firmware_model.rotation import quat_to_rot, rot_to_euler
 
 from ..link import mavlink
 from .clock import FlightClock
@@ -35,6 +35,7 @@ from .offboard import OffboardTargets
 from .params import ParamStore
 from .profile_run import ProfileRun
 from .reporter import SEV_CRITICAL, SEV_INFO, SEV_WARNING, Reporter
+from .rtl import ReturnToLaunch
 from .setpoints import Setpoints
 from .snapshot import ControlSnapshot
 
@@ -56,6 +57,7 @@ class Commander:
         self.clock = FlightClock()
         self.offboard = OffboardTargets(params)
         self.setpoints = Setpoints(params, self.offboard)
+        self.rtl = ReturnToLaunch(params, self.setpoints)
         self.profile = ProfileRun(reporter)
         self.failsafes = LinkFailsafes(params, self.offboard, reporter)
         self.failures = FailureInjection(reporter)
@@ -64,6 +66,7 @@ class Commander:
         self._mode = FlightMode.POSCTL
         self._failsafe: str | None = None  # why the simulator is lost
         self._home_set = False
+        self._home_ned_m = np.zeros(3)  # home in the local frame
         self._estimate: VehicleEstimate | None = None  # the last finite one
         self._bad_estimates = 0  # non-finite estimates in a row, held over
         self._setpoint: Setpoint | None = None
@@ -166,6 +169,9 @@ class Commander:
                 self.report.say(SEV_INFO, "Takeoff complete: holding")
             elif self.setpoints.lifting_off(est):
                 self._landed = False
+        elif self._mode is FlightMode.RTL and self.rtl.over_home(est):
+            self.report.say(SEV_INFO, "RTL: landing at home")
+            self.land()
         elif self._mode is FlightMode.LAND:
             if abs(float(est.vel_ned_mps[2])) < _TOUCHDOWN_SPEED_MPS:
                 if self.clock.time_s - self._touchdown_s >= _TOUCHDOWN_HOLD_S:
@@ -253,6 +259,8 @@ class Commander:
             return self.takeoff(None)
         if mode is FlightMode.LAND:
             return self.land()
+        if mode is FlightMode.RTL:
+            return self.return_to_launch()
         self.setpoints.hold_here(self._estimate)
         self._mode = mode
         return None
@@ -288,6 +296,57 @@ class Commander:
         """Hold where the vehicle is, in LOITER (a failsafe's first action)."""
         self.setpoints.hold_here(self._estimate)
         self._mode = FlightMode.LOITER
+
+    def _flying(self) -> str | None:
+        """Why guided commands cannot fly now (None: they can)."""
+        if not self._armed or self._landed or self._estimate is None:
+            return "not flying"
+        if self._mode in (FlightMode.TAKEOFF, FlightMode.LAND):
+            return f"not while in {self._mode.name}"
+        return None
+
+    def return_to_launch(self) -> str | None:
+        """AUTO.RTL: climb to RTL_RETURN_ALT above home, return above it, land."""
+        reason = self._flying()
+        if reason is not None or self._estimate is None:
+            return reason
+        if not self._home_set:
+            return "no home position"
+        self.failsafes.cancel_landing()
+        height_m = self.rtl.start(self._estimate, self._home_ned_m)
+        self._mode = FlightMode.RTL
+        self.report.say(SEV_INFO, f"RTL: return at {height_m:.1f} m above home")
+        return None
+
+    def reposition(self, target_ned_m: np.ndarray, speed_mps: float | None) -> str | None:
+        """DO_REPOSITION: glide to the target in LOITER and hold there (PX4's "go to")."""
+        reason = self._flying()
+        if reason is not None or self._estimate is None:
+            return reason
+        self.failsafes.cancel_landing()
+        self.setpoints.hold_here(self._estimate)
+        self.setpoints.glide_to(target_ned_m, speed_mps or self.setpoints.cruise_mps)
+        self._mode = FlightMode.LOITER
+        return None
+
+    def change_speed(self, speed_mps: float | None) -> None:
+        """DO_CHANGE_SPEED: the speed of guided moves from now on (None: MPC_XY_CRUISE)."""
+        self.setpoints.speed_mps = speed_mps
+        self.setpoints.set_glide_speed(self.setpoints.cruise_mps)
+
+    def face(self, yaw_rad: float) -> str | None:
+        """CONDITION_YAW: turn to a heading (not in OFFBOARD, where the client sets it)."""
+        reason = self._flying()
+        if reason is None and self._mode is FlightMode.OFFBOARD:
+            reason = "the offboard client sets the heading"
+        if reason is None:
+            self.setpoints.hold_yaw_rad = yaw_rad
+        return reason
+
+    def heading_rad(self) -> float | None:
+        """The estimate's heading (None without one)."""
+        est = self._estimate
+        return None if est is None else float(rot_to_euler(est.R_wb)[2])
 
     # -- offboard, profile, failsafes, failures ------------------------------------------------
     def offboard_position(self, pos_ned_m: np.ndarray, yaw_rad: float | None, wall: float) -> None:
@@ -328,9 +387,10 @@ class Commander:
         return self.failures.take_outbox()
 
     # -- the simulator's lifecycle --------------------------------------------------------------
-    def home_found(self) -> None:
-        """The run's first GPS fix set home: a pre-arm check passes."""
+    def home_found(self, home_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        """Home is set (at `home_ned_m` in the local frame): a pre-arm check passes."""
         self._home_set = True
+        self._home_ned_m = np.array(home_ned_m, dtype=float)
 
     def simulator_lost(self, why: str) -> None:
         """The physics link is gone: nothing left to fly; disarm and wait for a new run."""

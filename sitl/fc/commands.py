@@ -17,6 +17,7 @@ from firmware_model import AXES, ROTOR_COUNT, TrapezoidProfile
 from ..errors import SitlError
 from ..link import mavlink
 from .commander import Commander
+from .guided import GuidedCommandError, change_speed, condition_yaw, reposition_target
 from .modes import mode_from_custom
 from .streams import OFF, LinkStreams
 from .telemetry import Telemetry
@@ -225,11 +226,49 @@ def _home(
     return CommandResult(M.MAV_RESULT_ACCEPTED, reply=(msg,))
 
 
+def _return_to_launch(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    return _from(cmd.return_to_launch())
+
+
+def _reposition(
+    cmd: Commander,
+    p: list[float],
+    wall: float,
+    tel: Telemetry,
+    link: LinkStreams,
+    frame: int | None = None,
+) -> CommandResult:
+    target, speed, yaw = reposition_target(cmd, p, frame, tel)
+    reason = cmd.reposition(target, speed)
+    if reason is None and yaw is not None:
+        reason = cmd.face(yaw)
+    return _from(reason)
+
+
+def _change_speed(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    change_speed(cmd, p)
+    return CommandResult(M.MAV_RESULT_ACCEPTED)
+
+
+def _condition_yaw(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    return _from(condition_yaw(cmd, p))
+
+
 Handler = Callable[[Commander, list[float], float, Telemetry, LinkStreams], CommandResult]
 _HANDLERS: dict[int, Handler] = {
     M.MAV_CMD_COMPONENT_ARM_DISARM: _arm,
     M.MAV_CMD_NAV_TAKEOFF: _takeoff,
     M.MAV_CMD_NAV_LAND: _land,
+    M.MAV_CMD_NAV_RETURN_TO_LAUNCH: _return_to_launch,
+    M.MAV_CMD_DO_REPOSITION: _reposition,
+    M.MAV_CMD_DO_CHANGE_SPEED: _change_speed,
+    M.MAV_CMD_CONDITION_YAW: _condition_yaw,
     M.MAV_CMD_DO_SET_MODE: _set_mode,
     M.MAV_CMD_REQUEST_MESSAGE: _request_message,
     M.MAV_CMD_SET_MESSAGE_INTERVAL: _message_interval,
@@ -248,8 +287,10 @@ def handle_command(
     wall: float,
     tel: Telemetry,
     link: LinkStreams,
+    frame: int | None = None,
 ) -> CommandResult:
     """Run one command; unknown ones are UNSUPPORTED, as every COMMAND_LONG needs an ACK.
+    `frame` is COMMAND_INT's (None: a COMMAND_LONG); only DO_REPOSITION reads it.
 
     A parameter a handler cannot convert (NaN or inf where an integer is meant) is DENIED
     here too, so no command goes unanswered.
@@ -258,8 +299,10 @@ def handle_command(
     if handler is None:
         return CommandResult(M.MAV_RESULT_UNSUPPORTED)
     try:
+        if command == M.MAV_CMD_DO_REPOSITION:
+            return _reposition(cmd, params, wall, tel, link, frame)
         return handler(cmd, params, wall, tel, link)
-    except _ParamError as exc:
+    except (_ParamError, GuidedCommandError) as exc:
         return _denied(str(exc))
     except (ValueError, OverflowError) as exc:
         return _denied(f"command {command} refused: unusable parameter ({exc})")

@@ -11,7 +11,7 @@ from .reporter import SEV_INFO, SEV_WARNING, Reporter
 
 __all__ = ["LinkFailsafes", "Pilot"]
 
-_DLL_NONE, _DLL_HOLD, _DLL_LAND = 0, 1, 2  # NAV_DLL_ACT
+_DLL_NONE, _DLL_HOLD, _DLL_RETURN, _DLL_LAND = 0, 1, 2, 3  # NAV_DLL_ACT, PX4's values
 
 
 class Pilot(Protocol):
@@ -31,6 +31,9 @@ class Pilot(Protocol):
 
     def land(self) -> str | None:
         """Descend where the vehicle is (returns why not, or None)."""
+
+    def return_to_launch(self) -> str | None:
+        """Fly home and land there, in RTL (returns why not, or None)."""
 
 
 class LinkFailsafes:
@@ -84,10 +87,19 @@ class LinkFailsafes:
         action = int(self.params["NAV_DLL_ACT"])
         if action == _DLL_NONE or not pilot.armed or pilot.landed:
             self.report.say(SEV_WARNING, "GCS link lost (no action: NAV_DLL_ACT 0 or landed)")
-        elif pilot.mode is FlightMode.LAND:
-            self.report.say(SEV_WARNING, "Failsafe: GCS link lost: already landing")
+        elif pilot.mode in (FlightMode.LAND, FlightMode.RTL):
+            self.report.say(SEV_WARNING, f"Failsafe: GCS link lost: already in {pilot.mode.name}")
+        elif action == _DLL_RETURN:
+            self.return_or_land("GCS link lost", wall_now, pilot)
         else:
             self._hold("GCS link lost", action == _DLL_LAND, wall_now, pilot)
+
+    def return_or_land(self, why: str, wall_now: float, pilot: Pilot) -> None:
+        """RTL; where it cannot fly (no home), hold and then land, as PX4 falls back."""
+        self.report.say(SEV_WARNING, f"Failsafe: {why}: returning")
+        refused = pilot.return_to_launch()
+        if refused is not None:
+            self._hold(f"{why} (RTL: {refused})", True, wall_now, pilot)
 
     def _hold(self, why: str, land: bool, wall_now: float, pilot: Pilot) -> None:
         """Hold position now; with `land`, land COM_FAIL_ACT_T (wall seconds) later."""

@@ -251,10 +251,17 @@ class GcsHandler:
 
     def _command_int(self, msg: Any, wall: float, origin: Origin) -> None:
         params = [msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z]
-        self._command(msg.command, [float(p) for p in params], wall, origin)
+        self._command(msg.command, [float(p) for p in params], wall, origin, msg.frame)
 
-    def _command(self, command: int, params: list[float], wall: float, origin: Origin) -> None:
-        result = handle_command(self.cmd, command, params, wall, self.tel, origin.streams)
+    def _command(
+        self,
+        command: int,
+        params: list[float],
+        wall: float,
+        origin: Origin,
+        frame: int | None = None,
+    ) -> None:
+        result = handle_command(self.cmd, command, params, wall, self.tel, origin.streams, frame)
         self.ack(command, result.result)
         if result.reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, result.reason)

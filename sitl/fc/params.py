@@ -125,7 +125,8 @@ def _gain_specs(vehicle: Vehicle) -> list[ParamSpec]:
 
 def param_table(vehicle: Vehicle) -> list[ParamSpec]:
     """Every FC parameter, in PARAM_VALUE index order."""
-    from .battery_params import battery_specs  # it builds on ParamSpec, defined here
+    from .battery_params import battery_specs  # these build on ParamSpec, defined here
+    from .nav_params import nav_specs
 
     hover_kgf = vehicle.body.mass_kg * vehicle.body.gravity_mps2 / ROTOR_COUNT / KGF_N
     control_hz = vehicle.rates.control_hz
@@ -188,9 +189,9 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             INT32,
             0,
             0,
-            2,
+            3,
             "",
-            "GCS link loss action: 0 none, 1 hold, 2 hold then land after COM_FAIL_ACT_T",
+            "GCS link loss action (PX4's): 0 none, 1 hold, 2 return (RTL), 3 hold then land",
         ),
         ParamSpec(
             "COM_FAIL_ACT_T",
@@ -210,6 +211,7 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             "s",
             "simulator silence timeout (wall time); then failsafe: disarm and wait",
         ),
+        *nav_specs(),
         *battery_specs(),
         *_estimator_specs(),
         *_gain_specs(vehicle),

@@ -173,7 +173,7 @@ class FlightController:
         if spec.name == "EKF_TYPE" and value not in EKF_TYPES.values():
             return "EKF_TYPE must be " + " or ".join(f"{v} ({n})" for n, v in EKF_TYPES.items())
         if spec.name == "COM_LOW_BAT_ACT" and value == 1:
-            return "COM_LOW_BAT_ACT 1 is not used (as in PX4): 0 warn, 2 land"
+            return "COM_LOW_BAT_ACT 1 is not used (as in PX4): 0 warn, 2 land, 3 return"
         if spec.name == "CTRL_RATE_HZ" and self.config.vehicle.rates.control_hz % value:
             return f"CTRL_RATE_HZ must divide {self.config.vehicle.rates.control_hz:g} Hz"
         return None
@@ -358,7 +358,7 @@ class FlightController:
                 gps.lat / 1e7, gps.lon / 1e7, gps.alt / 1000.0, north, east, down
             )
         self.status.home_local_m = (north, east, down)
-        self.commander.home_found()
+        self.commander.home_found(self.status.home_local_m)
         self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
         origin = self.telemetry.gps_global_origin()
         if origin is not None:  # as PX4 when its EKF sets the origin

@@ -14,13 +14,14 @@ from .profile_run import ProfileRun
 
 __all__ = ["Setpoints"]
 
-_ARRIVED_M = 0.1
+_ARRIVED_M = 0.1  # takeoff height reached
 _LIFTOFF_M = 0.05  # the climb setpoint this far above the vehicle: it is lifting off
 
 
 class Setpoints:
     """The position and heading held, and the takeoff climb and landing descent, whose
-    setpoint moves at MPC_TKO_SPEED or MPC_LAND_SPEED each control step."""
+    setpoint moves at MPC_TKO_SPEED or MPC_LAND_SPEED each control step; in LOITER and RTL
+    the held point glides in a straight line to a guided target (DO_REPOSITION, RTL)."""
 
     def __init__(self, params: ParamStore, offboard: OffboardTargets) -> None:
         self.params = params
@@ -29,9 +30,48 @@ class Setpoints:
         self.hold_yaw_rad = 0.0
         self.takeoff_z_m = 0.0
         self._ramp_m = np.zeros(3)  # the takeoff or landing setpoint
+        self._glide_to_m: np.ndarray | None = None  # where the held point is gliding
+        self._glide_mps = 0.0
+        self.speed_mps: float | None = None  # DO_CHANGE_SPEED's (None: MPC_XY_CRUISE)
+
+    @property
+    def cruise_mps(self) -> float:
+        """The speed of guided moves: DO_CHANGE_SPEED's, else MPC_XY_CRUISE."""
+        return self.params["MPC_XY_CRUISE"] if self.speed_mps is None else self.speed_mps
+
+    def glide_to(self, target_ned_m: np.ndarray, speed_mps: float) -> None:
+        """Move the held point to `target_ned_m` in a straight line at `speed_mps`."""
+        self._glide_to_m = np.array(target_ned_m, dtype=float)
+        self._glide_mps = speed_mps
+
+    def set_glide_speed(self, speed_mps: float) -> None:
+        """A new speed for the glide under way (DO_CHANGE_SPEED)."""
+        self._glide_mps = speed_mps
+
+    def glide_done(self, est: VehicleEstimate) -> bool:
+        """The held point is at its target and the vehicle within NAV_ACC_RAD of it."""
+        target = self._glide_to_m
+        if target is None:
+            return True
+        at_target = np.array_equal(self.hold_pos_m, target)
+        distance_m = float(np.linalg.norm(np.asarray(est.pos_ned_m) - target))
+        return bool(at_target and distance_m < self.params["NAV_ACC_RAD"])
+
+    def _glide(self, dt_s: float) -> None:
+        target = self._glide_to_m
+        if target is None:
+            return
+        offset = target - self.hold_pos_m
+        distance_m = float(np.linalg.norm(offset))
+        step_m = self._glide_mps * dt_s
+        if distance_m <= step_m:
+            self.hold_pos_m = target.copy()
+        else:
+            self.hold_pos_m = self.hold_pos_m + offset * (step_m / distance_m)
 
     def hold_here(self, est: VehicleEstimate | None) -> None:
         """Hold the estimate's position and heading (none yet: keep the last)."""
+        self._glide_to_m = None
         if est is not None:
             self.hold_pos_m = np.array(est.pos_ned_m, dtype=float)
             self.hold_yaw_rad = float(rot_to_euler(est.R_wb)[2])
@@ -79,6 +119,8 @@ class Setpoints:
             if offboard.yaw_rad is not None:
                 yaw = offboard.yaw_rad
         else:
+            if mode in (FlightMode.LOITER, FlightMode.RTL):
+                self._glide(dt_s)
             pos = self.hold_pos_m
         R = offboard.R_wb if mode is FlightMode.OFFBOARD else None
         if R is None:

@@ -24,7 +24,7 @@ def flying(vehicle):
     cmd.on_estimate(0.004, level_at(0.1))  # below the climb setpoint: lifting off
     cmd.on_estimate(0.008, level_at(-2.0))  # at the takeoff height
     assert (cmd.armed, cmd.landed, cmd.mode) == (True, False, FlightMode.LOITER)
-    cmd.params.values.update(NAV_DLL_ACT=2.0, COM_DL_LOSS_T=10.0, COM_FAIL_ACT_T=5.0)
+    cmd.params.values.update(NAV_DLL_ACT=3.0, COM_DL_LOSS_T=10.0, COM_FAIL_ACT_T=5.0)
     said.texts.clear()
     return cmd, said
 

@@ -95,7 +95,7 @@ def _take_off(client: MavClient, gcs: _Gcs) -> None:
 
 def test_gcs_loss_holds_then_lands_after_wall_seconds_not_sim_seconds(flying):
     client, gcs = flying
-    _set_int(client, "NAV_DLL_ACT", 2)
+    _set_int(client, "NAV_DLL_ACT", 3)
     _take_off(client, gcs)
     gcs.wait(lambda m: m.get_type() == "ATTITUDE", 5, "ATTITUDE")
     gcs.beating = False
@@ -115,7 +115,7 @@ def test_gcs_loss_holds_then_lands_after_wall_seconds_not_sim_seconds(flying):
 
 def test_gcs_back_before_the_landing_cancels_it_and_keeps_holding(flying):
     client, gcs = flying
-    _set_int(client, "NAV_DLL_ACT", 2)
+    _set_int(client, "NAV_DLL_ACT", 3)
     assert client.set_param("COM_FAIL_ACT_T", 5.0, REAL32).param_value == pytest.approx(5.0)
     _take_off(client, gcs)
     gcs.beating = False
