@@ -2,7 +2,8 @@
 
 DO_REPOSITION comes as COMMAND_INT (QGC's "go to location" and "change altitude", MAVSDK's
 goto_location) in a global frame, or as COMMAND_LONG with degrees and an AMSL altitude; a
-coordinate left unset (NaN, or INT32_MAX in COMMAND_INT) keeps the vehicle's own.
+coordinate left unset (NaN, or INT32_MAX in COMMAND_INT) keeps the vehicle's own. Its yaw
+(param4) is in radians, as PX4 reads it and MAVSDK sends it (the spec says degrees).
 """
 
 from __future__ import annotations
@@ -55,7 +56,7 @@ def reposition_target(
         raise GuidedCommandError(f"DO_REPOSITION speed {speed:g} m/s is above {_MAX_SPEED_MPS:g}")
     if math.isinf(p[3]):
         raise GuidedCommandError("DO_REPOSITION yaw (param4) must be finite or NaN")
-    yaw = None if math.isnan(p[3]) else math.radians(p[3])
+    yaw = None if math.isnan(p[3]) else p[3]
     scale = 1.0 if frame is None else 1e7
     lat = _coordinate(p[4], scale, "latitude", 90.0)
     lon = _coordinate(p[5], scale, "longitude", 180.0)

@@ -36,10 +36,11 @@ def _run(cmd, tel, command, params, frame=None):
 def test_reposition_global_int_glides_to_the_point_in_loiter(guided):
     cmd, tel = guided
     lat, lon, alt = DEFAULT_HOME.to_global(5.0, -3.0, -4.0)
-    params = [-1, M.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE, 0, NAN, lat * 1e7, lon * 1e7, alt]
+    params = [-1, M.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE, 0, 1.0, lat * 1e7, lon * 1e7, alt]
     result = _run(cmd, tel, M.MAV_CMD_DO_REPOSITION, params, M.MAV_FRAME_GLOBAL_INT)
     assert result.result == M.MAV_RESULT_ACCEPTED and cmd.mode is FlightMode.LOITER
     assert np.allclose(cmd.setpoints._glide_to_m, [5.0, -3.0, -4.0], atol=0.02)
+    assert cmd.setpoints.hold_yaw_rad == 1.0  # radians, as PX4 reads param4
 
 
 def test_reposition_relative_altitude_only_keeps_the_place(guided):

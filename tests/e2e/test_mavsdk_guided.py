@@ -1,0 +1,49 @@
+"""MAVSDK's Action.goto_location flies to a point and holds it; Action.return_to_launch
+climbs to the return altitude, flies home and lands near it."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+from mavsdk.plugins.action import Action
+from mavsdk.plugins.telemetry import Telemetry
+
+from sitl.geo import DEFAULT_HOME
+
+from .mavsdk_helpers import mavsdk_system, until
+
+pytestmark = pytest.mark.timeout(150)
+
+
+def _ned(telemetry: Telemetry) -> tuple[float, float, float]:
+    pos = telemetry.position_velocity_ned().position
+    return pos.north_m, pos.east_m, pos.down_m
+
+
+def test_goto_location_then_return_to_launch_lands_near_home():
+    with mavsdk_system() as system:
+        telemetry, action = Telemetry(system), Action(system)
+        until(lambda: telemetry.health().is_armable, 30, "armable")
+        home = telemetry.home()
+        action.set_return_to_launch_altitude(4.0)
+        assert action.get_return_to_launch_altitude() == pytest.approx(4.0)
+        action.arm()
+        action.takeoff()
+        until(lambda: _ned(telemetry)[2] < -2.3, 30, "takeoff")
+        time.sleep(1.0)
+        lat, lon, _ = DEFAULT_HOME.to_global(6.0, 4.0, 0.0)
+        action.goto_location(lat, lon, home.absolute_altitude_m + 3.0, 90.0)
+        until(
+            lambda: math.dist(_ned(telemetry), (6.0, 4.0, -3.0)) < 0.3,
+            40,
+            "arrival at the goto point",
+        )
+        until(lambda: abs(telemetry.attitude_euler().yaw_deg - 90.0) < 5.0, 15, "heading 90")
+        action.return_to_launch()
+        highest = until(lambda: _ned(telemetry)[2] < -3.9 and _ned(telemetry), 20, "climb")
+        assert math.dist(highest[:2], (6.0, 4.0)) < 0.5  # climbed before returning
+        until(lambda: not telemetry.armed(), 60, "RTL's landing and disarm")
+        north, east, down = _ned(telemetry)
+        assert math.hypot(north, east) < 0.5 and abs(down) < 0.2
