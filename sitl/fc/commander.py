@@ -30,6 +30,7 @@ from .clock import FlightClock
 from .core_params import CoreParams
 from .failsafes import LinkFailsafes
 from .injection import FailureInjection
+from .manual import ManualSticks
 from .modes import FlightMode
 from .offboard import OffboardTargets
 from .params import ParamStore
@@ -56,10 +57,11 @@ class Commander:
         self.core_params = CoreParams(vehicle, params, reporter)
         self.clock = FlightClock()
         self.offboard = OffboardTargets(params)
-        self.setpoints = Setpoints(params, self.offboard)
+        self.manual = ManualSticks(params)
+        self.setpoints = Setpoints(params, self.offboard, self.manual)
         self.rtl = ReturnToLaunch(params, self.setpoints)
         self.profile = ProfileRun(reporter)
-        self.failsafes = LinkFailsafes(params, self.offboard, reporter)
+        self.failsafes = LinkFailsafes(params, self.offboard, self.manual, reporter)
         self.failures = FailureInjection(reporter)
         self._armed = False
         self._landed = True
@@ -352,6 +354,10 @@ class Commander:
     def offboard_position(self, pos_ned_m: np.ndarray, yaw_rad: float | None, wall: float) -> None:
         """SET_POSITION_TARGET_LOCAL_NED: the offboard position (and heading) target."""
         self.offboard.set_position(pos_ned_m, yaw_rad, wall)
+
+    def manual_control(self, x: float, y: float, z: float, r: float, wall: float) -> None:
+        """MANUAL_CONTROL: the sticks POSCTL flies by (see `manual`)."""
+        self.manual.on_input(x, y, z, r, wall)
 
     def offboard_attitude(self, q_wb: np.ndarray, wall: float) -> None:
         """SET_ATTITUDE_TARGET: the attitude setpoint; position keeps holding."""

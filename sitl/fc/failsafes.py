@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from typing import Protocol
 
+from .manual import ManualSticks
 from .modes import FlightMode
+from .nav_params import RCL_HOLD, RCL_LAND
 from .offboard import OffboardTargets
 from .params import ParamStore
 from .reporter import SEV_INFO, SEV_WARNING, Reporter
@@ -40,9 +42,16 @@ class LinkFailsafes:
     """Offboard loss (COM_OBL_ACT) and GCS loss (NAV_DLL_ACT): hold now, and with the land
     action land COM_FAIL_ACT_T wall seconds later (as PX4's failsafe delay)."""
 
-    def __init__(self, params: ParamStore, offboard: OffboardTargets, report: Reporter) -> None:
+    def __init__(
+        self,
+        params: ParamStore,
+        offboard: OffboardTargets,
+        manual: ManualSticks,
+        report: Reporter,
+    ) -> None:
         self.params = params
         self.offboard = offboard
+        self.manual = manual
         self.report = report
         self.gcs_lost = False
         self._land_at_wall: float | None = None  # holding, landing at this time
@@ -53,6 +62,8 @@ class LinkFailsafes:
             land = int(self.params["COM_OBL_ACT"]) == 1
             self.offboard.drop_attitude()
             self._hold("offboard setpoints lost", land, wall_now, pilot)
+        if self.manual.lost(wall_now) and pilot.armed and not pilot.landed:
+            self._manual_lost(wall_now, pilot)
         self._check_gcs(wall_now, gcs_heard_wall, pilot)
         if self._land_at_wall is not None and wall_now >= self._land_at_wall:
             self._land_at_wall = None
@@ -93,6 +104,20 @@ class LinkFailsafes:
             self.return_or_land("GCS link lost", wall_now, pilot)
         else:
             self._hold("GCS link lost", action == _DLL_LAND, wall_now, pilot)
+
+    def _manual_lost(self, wall_now: float, pilot: Pilot) -> None:
+        """MANUAL_CONTROL silent for COM_RC_LOSS_T: in POSCTL, NAV_RCL_ACT (elsewhere the
+        sticks do not fly the vehicle, so there is nothing to lose)."""
+        if pilot.mode is not FlightMode.POSCTL:
+            return
+        why = "manual control lost"
+        action = int(self.params["NAV_RCL_ACT"])
+        if action == RCL_HOLD:
+            self._hold(why, False, wall_now, pilot)
+        elif action == RCL_LAND:
+            self._hold(why, True, wall_now, pilot)
+        else:
+            self.return_or_land(why, wall_now, pilot)
 
     def return_or_land(self, why: str, wall_now: float, pilot: Pilot) -> None:
         """RTL; where it cannot fly (no home), hold and then land, as PX4 falls back."""

@@ -73,6 +73,7 @@ class GcsHandler:
             M.MAVLINK_MSG_ID_COMMAND_LONG: self._command_long,
             M.MAVLINK_MSG_ID_COMMAND_INT: self._command_int,
             M.MAVLINK_MSG_ID_SET_MODE: self._set_mode,
+            M.MAVLINK_MSG_ID_MANUAL_CONTROL: self._manual_control,
             M.MAVLINK_MSG_ID_MISSION_REQUEST_LIST: self._mission_list,
             M.MAVLINK_MSG_ID_MISSION_COUNT: self._mission_upload,
             M.MAVLINK_MSG_ID_MISSION_CLEAR_ALL: self._mission_clear,
@@ -308,6 +309,12 @@ class GcsHandler:
     def _mission_clear(self, msg: Any, wall: float, origin: Origin) -> None:
         if self._mission_type_known(msg, wall, origin):
             self._mission_ack(msg, M.MAV_MISSION_ACCEPTED, origin)
+
+    def _manual_control(self, msg: Any, wall: float, origin: Origin) -> None:
+        """MANUAL_CONTROL for this vehicle (a joystick, QGC's virtual one, MAVSDK)."""
+        if msg.target not in (0, self.system_id):
+            return
+        self.cmd.manual_control(msg.x, msg.y, msg.z, msg.r, wall)
 
     # -- offboard setpoints ------------------------------------------------------------------
     def _attitude_target(self, msg: Any, wall: float, origin: Origin) -> None:

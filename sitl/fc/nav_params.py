@@ -1,15 +1,17 @@
 """Navigation parameters, named as PX4's: the return altitude, the cruise speed of guided
-moves (DO_REPOSITION, RTL) and the acceptance radius that ends them."""
+moves (DO_REPOSITION, RTL), the acceptance radius that ends them; and POSCTL's sticks."""
 
 from __future__ import annotations
 
-from .params import REAL32, ParamSpec
+from .params import INT32, REAL32, ParamSpec
 
-__all__ = ["nav_specs"]
+__all__ = ["RCL_HOLD", "RCL_LAND", "RCL_RETURN", "nav_specs"]
+
+RCL_HOLD, RCL_RETURN, RCL_LAND = 1, 2, 3  # NAV_RCL_ACT, PX4's values
 
 
 def nav_specs() -> list[ParamSpec]:
-    """RTL_RETURN_ALT, MPC_XY_CRUISE, NAV_ACC_RAD."""
+    """RTL_RETURN_ALT, MPC_XY_CRUISE, NAV_ACC_RAD, the stick scales and manual-control loss."""
     return [
         ParamSpec(
             "RTL_RETURN_ALT",
@@ -37,5 +39,22 @@ def nav_specs() -> list[ParamSpec]:
             10.0,
             "m",
             "acceptance radius: a guided move has arrived this close to its target",
+        ),
+        ParamSpec("MPC_VEL_MANUAL", REAL32, 2.0, 0.5, 5.0, "m/s", "POSCTL full-stick speed"),
+        ParamSpec("MPC_Z_VEL_MAX_UP", REAL32, 1.0, 0.2, 3.0, "m/s", "POSCTL full-stick climb"),
+        ParamSpec("MPC_Z_VEL_MAX_DN", REAL32, 0.7, 0.2, 2.0, "m/s", "POSCTL full-stick descent"),
+        ParamSpec("MPC_MAN_Y_MAX", REAL32, 60.0, 5.0, 180.0, "deg/s", "POSCTL full-stick yaw rate"),
+        ParamSpec("MPC_HOLD_DZ", REAL32, 0.1, 0.0, 0.5, "", "stick deadzone around centre"),
+        ParamSpec(
+            "COM_RC_LOSS_T", REAL32, 0.5, 0.1, 35.0, "s", "manual control loss timeout (wall time)"
+        ),
+        ParamSpec(
+            "NAV_RCL_ACT",
+            INT32,
+            RCL_RETURN,
+            RCL_HOLD,
+            RCL_LAND,
+            "",
+            "manual control loss action (PX4's): 1 hold, 2 return (RTL), 3 land",
         ),
     ]

@@ -7,6 +7,7 @@ import numpy as np
 from firmware_model import Setpoint, VehicleEstimate
 from firmware_model.rotation import euler_to_rot, rot_to_euler
 
+from .manual import ManualSticks
 from .modes import FlightMode
 from .offboard import OffboardTargets
 from .params import ParamStore
@@ -23,9 +24,11 @@ class Setpoints:
     setpoint moves at MPC_TKO_SPEED or MPC_LAND_SPEED each control step; in LOITER and RTL
     the held point glides in a straight line to a guided target (DO_REPOSITION, RTL)."""
 
-    def __init__(self, params: ParamStore, offboard: OffboardTargets) -> None:
+    def __init__(self, params: ParamStore, offboard: OffboardTargets, manual: ManualSticks) -> None:
         self.params = params
         self.offboard = offboard
+        self.manual = manual
+        self._sticks_moving = False
         self.hold_pos_m = np.zeros(3)
         self.hold_yaw_rad = 0.0
         self.takeoff_z_m = 0.0
@@ -56,6 +59,20 @@ class Setpoints:
         at_target = np.array_equal(self.hold_pos_m, target)
         distance_m = float(np.linalg.norm(np.asarray(est.pos_ned_m) - target))
         return bool(at_target and distance_m < self.params["NAV_ACC_RAD"])
+
+    def _fly_sticks(self, est: VehicleEstimate, dt_s: float) -> None:
+        """POSCTL: the held point and heading move at the sticks' velocity and yaw rate; when
+        they return to centre the vehicle holds where it is then (PX4 brakes there)."""
+        command = self.manual.command(self.hold_yaw_rad)
+        moving = command is not None and (
+            bool(np.any(command.vel_ned_mps)) or command.yaw_rate_rps != 0.0
+        )
+        if moving and command is not None:
+            self.hold_pos_m = self.hold_pos_m + command.vel_ned_mps * dt_s
+            self.hold_yaw_rad += command.yaw_rate_rps * dt_s
+        elif self._sticks_moving:
+            self.hold_here(est)
+        self._sticks_moving = moving
 
     def _glide(self, dt_s: float) -> None:
         target = self._glide_to_m
@@ -121,6 +138,9 @@ class Setpoints:
         else:
             if mode in (FlightMode.LOITER, FlightMode.RTL):
                 self._glide(dt_s)
+            elif mode is FlightMode.POSCTL:
+                self._fly_sticks(est, dt_s)
+            yaw = self.hold_yaw_rad
             pos = self.hold_pos_m
         R = offboard.R_wb if mode is FlightMode.OFFBOARD else None
         if R is None:
