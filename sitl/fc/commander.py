@@ -23,7 +23,7 @@ from firmware_model import (
     Vehicle,
     VehicleEstimate,
 )
-from firmware_model.rotation import quat_to_rot, rot_to_euler
+from firmware_model.rotation import quat_to_rot
 
 from ..link import mavlink
 from .clock import FlightClock
@@ -344,11 +344,6 @@ class Commander:
         if reason is None:
             self.setpoints.hold_yaw_rad = yaw_rad
         return reason
-
-    def heading_rad(self) -> float | None:
-        """The estimate's heading (None without one)."""
-        est = self._estimate
-        return None if est is None else float(rot_to_euler(est.R_wb)[2])
 
     # -- offboard, profile, failsafes, failures ------------------------------------------------
     def offboard_position(self, pos_ned_m: np.ndarray, yaw_rad: float | None, wall: float) -> None:

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from firmware_model.rotation import rot_to_euler
+
 from ..errors import SitlError
 from ..link import mavlink
 from .commander import Commander
@@ -108,9 +110,10 @@ def condition_yaw(cmd: Commander, p: list[float]) -> str | None:
         raise GuidedCommandError(f"CONDITION_YAW angle must be 0..360 deg, got {angle:g}")
     if relative not in (0.0, 1.0) or direction not in (-1.0, 0.0, 1.0):
         raise GuidedCommandError("CONDITION_YAW param3 must be -1, 0 or 1 and param4 0 or 1")
-    heading = cmd.heading_rad()
-    if heading is None:
+    est = cmd.snapshot.estimate
+    if est is None:
         return "no heading yet"
+    heading = float(rot_to_euler(est.R_wb)[2])
     if relative:
         yaw = heading + math.radians(angle) * (-1.0 if direction == -1.0 else 1.0)
     else:
