@@ -1,10 +1,15 @@
-"""What the Commander tests drive it with: a reporter that keeps what is said, a level estimate."""
+"""What the Commander tests drive it with: a reporter that keeps what is said, a level
+estimate, and a vehicle that follows its setpoint exactly."""
 
 from __future__ import annotations
+
+import dataclasses
+from typing import Any
 
 import numpy as np
 
 from firmware_model import UNIT_COUNT, VehicleEstimate
+from sitl.fc.modes import FlightMode
 
 
 class Said:
@@ -26,3 +31,20 @@ def level_at(down_m: float) -> VehicleEstimate:
         np.array([0.0, 0.0, down_m]), np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3),
         np.zeros(UNIT_COUNT), np.zeros(UNIT_COUNT),
     )  # fmt: skip
+
+
+def follow_setpoints(
+    cmd: Any, seconds: float, start_s: float = 0.1
+) -> list[tuple[FlightMode, np.ndarray]]:
+    """Control steps at 250 Hz, each estimate where the last setpoint was."""
+    trace = []
+    time_s = start_s
+    for _ in range(round(seconds * 250)):
+        sp = cmd.snapshot.setpoint
+        pos = sp.pos_ned_m if sp is not None else cmd.snapshot.estimate.pos_ned_m
+        cmd.on_estimate(time_s, dataclasses.replace(level_at(0.0), pos_ned_m=np.array(pos)))
+        trace.append((cmd.mode, np.array(pos)))
+        time_s += 0.004
+        if not cmd.armed:
+            break
+    return trace

@@ -9,8 +9,8 @@ import pytest
 
 from sitl.fc.modes import FlightMode
 
+from .commander_helpers import follow_setpoints
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)
-from .test_rtl import _fly
 
 
 def test_full_pitch_stick_is_mpc_vel_manual_along_the_heading(flying):  # noqa: F811
@@ -36,11 +36,11 @@ def test_posctl_flies_the_sticks_then_holds_when_centred(flying):  # noqa: F811
     cmd, _ = flying
     assert cmd.set_mode(FlightMode.POSCTL, 0.0) is None
     cmd.manual_control(1000, 0, 500, 0, 0.0)
-    _fly(cmd, 1.0)
+    follow_setpoints(cmd, 1.0)
     moved = cmd.snapshot.setpoint.pos_ned_m.copy()
     assert moved[0] == pytest.approx(2.0, abs=0.02) and abs(moved[1]) < 1e-9
     cmd.manual_control(0, 0, 500, 0, 0.1)
-    _fly(cmd, 1.0, 1.2)
+    follow_setpoints(cmd, 1.0, 1.2)
     assert np.allclose(cmd.snapshot.setpoint.pos_ned_m, moved, atol=0.01)
 
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -12,35 +10,20 @@ from sitl.fc.modes import FlightMode
 from sitl.fc.params import ParamStore, param_table
 from sitl.fc.rtl import RtlPhase
 
-from .commander_helpers import Said, level_at
+from .commander_helpers import Said, follow_setpoints, level_at
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)
-
-
-def _fly(cmd, seconds: float, start_s: float = 0.1) -> list[tuple[FlightMode, np.ndarray]]:
-    """Control steps at 250 Hz, each estimate where the last setpoint was."""
-    trace = []
-    time_s = start_s
-    for _ in range(round(seconds * 250)):
-        sp = cmd.snapshot.setpoint
-        pos = sp.pos_ned_m if sp is not None else cmd.snapshot.estimate.pos_ned_m
-        cmd.on_estimate(time_s, dataclasses.replace(level_at(0.0), pos_ned_m=np.array(pos)))
-        trace.append((cmd.mode, np.array(pos)))
-        time_s += 0.004
-        if not cmd.armed:
-            break
-    return trace
 
 
 def test_rtl_climbs_then_returns_then_lands_at_home(flying):  # noqa: F811
     cmd, said = flying
     cmd.params.values.update(RTL_RETURN_ALT=4.0, MPC_XY_CRUISE=2.0, MPC_TKO_SPEED=1.0)
     assert cmd.reposition(np.array([6.0, 0.0, -2.0]), None) is None
-    _fly(cmd, 5.0)
+    follow_setpoints(cmd, 5.0)
     assert np.allclose(cmd.snapshot.estimate.pos_ned_m, [6.0, 0.0, -2.0], atol=0.01)
     assert cmd.return_to_launch() is None
     assert said.texts[-1] == "RTL: return at 4.0 m above home"
     assert cmd.rtl.phase is RtlPhase.CLIMB
-    trace = _fly(cmd, 30.0, 6.0)
+    trace = follow_setpoints(cmd, 30.0, 6.0)
     rtl = [pos for mode, pos in trace if mode is FlightMode.RTL]
     climbing = [pos for pos in rtl if pos[2] > -4.0 + 1e-9]
     assert all(abs(pos[0] - 6.0) < 1e-9 for pos in climbing)  # straight up first
