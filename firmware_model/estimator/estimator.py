@@ -138,6 +138,11 @@ class Estimator:
             gps_reset_count=t.gps_resets,
             pos_horiz_accuracy_m=math.sqrt(float(P[POS, POS] + P[POS + 1, POS + 1])),
             pos_vert_accuracy_m=math.sqrt(float(P[POS + 2, POS + 2])),
+            att_accuracy_rad=(
+                math.sqrt(float(P[ANGLE, ANGLE])),
+                math.sqrt(float(P[ANGLE + 1, ANGLE + 1])),
+                math.sqrt(float(P[ANGLE + 2, ANGLE + 2])),
+            ),
             imu_rejected_count=t.imu_rejected,
             unit_rejected_count=t.unit_rejected,
             mag_rejected_count=t.mag_rejected,

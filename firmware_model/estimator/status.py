@@ -21,6 +21,7 @@ class EstimatorStatus:
     gps_reset_count: int  # position and velocity reset to GPS after EKF2_GPS_RST_T gated
     pos_horiz_accuracy_m: float  # √(P_xx + P_yy), as EKF2's eph
     pos_vert_accuracy_m: float  # √P_zz, as EKF2's epv
+    att_accuracy_rad: tuple[float, float, float]  # √diag P_δθ: 1σ of rotation about N, E, D
     imu_rejected_count: int
     unit_rejected_count: int
     mag_rejected_count: int

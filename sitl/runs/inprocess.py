@@ -115,8 +115,11 @@ def run(
             break
         physics.advance(output.motors.throttle, substeps)
     wall_time_s = time.perf_counter() - wall_start
-    dead_reckoning_s = None if sensing is None else dead_reckoning_steps * control_dt
-    return metrics.report(allocator, seed, wall_time_s, dead_reckoning_s)
+    if sensing is None:
+        return metrics.report(allocator, seed, wall_time_s)
+    status = sensing[1].status
+    dead_reckoning_s = dead_reckoning_steps * control_dt
+    return metrics.report(allocator, seed, wall_time_s, dead_reckoning_s, status.att_accuracy_rad)
 
 
 def _align(

@@ -118,10 +118,12 @@ class FlightMetrics:
         seed: int,
         wall_time_s: float,
         dead_reckoning_s: float | None = None,
+        est_att_sigma_rad: tuple[float, float, float] | None = None,
     ) -> dict[str, Any]:
         """The whole `octo scenario --json` object: what was flown, then `result()`; MN's
-        fallbacks (over the whole flight, null for the other allocators) after the scores, and
-        how long the estimator dead-reckoned (null where it is not known)."""
+        fallbacks (over the whole flight, null for the other allocators) after the scores, then
+        how long the estimator dead-reckoned and its own attitude 1σ at the end (null where
+        they are not known)."""
         is_mn = allocator == "mn"
         vehicle = self.vehicle
         return {
@@ -135,6 +137,9 @@ class FlightMetrics:
             "mn_fallback_steps": self.fallback_steps if is_mn else None,
             "mn_fallback_s": round(self.fallback_steps * self.dt_s, 3) if is_mn else None,
             "dead_reckoning_s": _round(dead_reckoning_s),
+            "est_att_sigma_ned_deg": (
+                None if est_att_sigma_rad is None else _list(np.degrees(est_att_sigma_rad), 3)
+            ),
             "vehicle": vehicle.source,
             "vehicle_sha256": vehicle.sha256,
             "motor_cap_kgf": round(vehicle.motor_limit_n / KGF_N, 4),

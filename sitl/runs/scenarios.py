@@ -52,6 +52,16 @@ SCENARIOS: dict[str, Scenario] = {
             score_from_s=2.0,
         ),
         Scenario(
+            name="hoveryaw",
+            description=(
+                "hold 2 m for 60 s, turning to 180° heading from 3 s to 13 s, holding it 5 s and "
+                "back by 28 s: the turn lets the estimator tell accelerometer bias from tilt"
+            ),
+            duration_s=60.0,
+            score_from_s=2.0,
+            profile=TrapezoidProfile("yaw", math.radians(180.0), 10.0, 5.0, 10.0, start_s=3.0),
+        ),
+        Scenario(
             name="gpsloss",
             description=(
                 "hold 2 m for 30 s with no GPS fix from 10 s to 15 s: dead reckoning on the IMU, "
