@@ -22,6 +22,7 @@ from .effectiveness import (
 from .errors import FirmwareModelError
 from .estimator import Estimator, EstimatorParams, EstimatorStatus
 from .flight_core import FlightCore, FlightOutput
+from .options import ControlOptions, MixerPolicy
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
 from .unit_controller import MotorCommands, UnitControllers
@@ -38,6 +39,7 @@ __all__ = [
     "AllocationFlags",
     "AllocationInput",
     "Allocator",
+    "ControlOptions",
     "Effectiveness",
     "Estimator",
     "EstimatorParams",
@@ -45,6 +47,7 @@ __all__ = [
     "FirmwareModelError",
     "FlightCore",
     "FlightOutput",
+    "MixerPolicy",
     "MotorCommands",
     "NominalController",
     "ProfilePhase",

@@ -10,6 +10,7 @@ import numpy as np
 from .allocators import ALL_HEALTHY, Allocation, AllocationInput, Allocator, make_allocator
 from .controller import NominalController, WrenchCommand
 from .effectiveness import UNIT_COUNT, Effectiveness
+from .options import ControlOptions
 from .state import Setpoint, VehicleEstimate
 from .unit_controller import MotorCommands, UnitControllers
 from .vehicle import Vehicle
@@ -28,13 +29,21 @@ class FlightOutput:
 
 
 class FlightCore:
-    """What runs on the flight-control board each control period; the allocator is swappable."""
+    """What runs on the flight-control board each control period; the allocator is swappable.
 
-    def __init__(self, vehicle: Vehicle, allocator: str = "fd") -> None:
+    `control` defaults to the paper's printed equations; the FC's parameters choose what flies."""
+
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        allocator: str = "fd",
+        control: ControlOptions = ControlOptions.PAPER,
+    ) -> None:
         self.vehicle = vehicle
+        self.control = control
         self.eff = Effectiveness.from_geometry(vehicle.geometry)
-        self.controller = NominalController(vehicle)
-        self.units = UnitControllers(vehicle, self.eff)
+        self.controller = NominalController(vehicle, control.rate_ff_gain)
+        self.units = UnitControllers(vehicle, self.eff, control.mixer)
         self.allocator: Allocator = make_allocator(allocator, self.eff, vehicle)
         self._last_thrust_n = self._hover_unit_thrust_n()
         self.unit_healthy: tuple[bool, ...] = ALL_HEALTHY

@@ -91,6 +91,22 @@ class TrapezoidProfile:
             return self.amplitude_rad
         return self.amplitude_rad * (self.end_s - time_s) / self.ramp_down_s
 
+    def angle_rate_rps(self, time_s: float) -> float:
+        """d/dt of `angle_rad`; at a corner, the rate of the phase the corner starts."""
+        phase = self.phase(time_s)
+        if phase is ProfilePhase.RAMP_UP:
+            return self.amplitude_rad / self.ramp_up_s
+        if phase is ProfilePhase.RAMP_DOWN:
+            return -self.amplitude_rad / self.ramp_down_s
+        return 0.0
+
+    def body_rates(self, time_s: float) -> Vec:
+        """Ω_d of `attitude` in R_d's frame: with the other two Euler angles zero below the
+        heading (ZYX), the Euler rate maps to the body rate about the profile's own axis."""
+        rates = np.zeros(3)
+        rates[AXES.index(self.axis)] = self.angle_rate_rps(time_s)
+        return rates
+
     def attitude(self, time_s: float, yaw_rad: float = 0.0) -> Vec:
         """R_d: the profile angle on its axis, about the given heading (ZYX Euler)."""
         angles = np.array([0.0, 0.0, yaw_rad])

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -47,10 +47,14 @@ class VehicleEstimate:
 
 @dataclass(frozen=True)
 class Setpoint:
-    """Desired position P_d and attitude R_d (eq. 10); attitude and position are decoupled."""
+    """Desired position P_d and attitude R_d (eq. 10); attitude and position are decoupled.
+
+    `rates_d_rps` is Ω_d, R_d's own angular rate in R_d's frame (Ṙ_d = R_d [Ω_d]×): what a
+    profile commands, fed forward when the controller's rate feed-forward is on."""
 
     pos_ned_m: Vec
     R_wb: Vec
+    rates_d_rps: Vec = field(default_factory=lambda: np.zeros(3))
 
     @classmethod
     def level(cls, pos_ned_m: Vec) -> Setpoint:

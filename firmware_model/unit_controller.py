@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from ._pid import VectorPID
 from .effectiveness import UNIT_COUNT, Effectiveness
+from .options import MixerPolicy
 from .rotation import Vec, rodrigues_align, rot_y
 from .vehicle import Vehicle
 
@@ -20,7 +21,7 @@ __all__ = ["MotorCommands", "UnitControllers"]
 class MotorCommands:
     """Eight rotor commands, unit-major (unit 1's rotors first)."""
 
-    thrust_n: Vec  # after clipping to [0, limit]
+    thrust_n: Vec  # after the mixer's saturation policy, within [0, limit]
     throttle: Vec  # 0..1, through the inverse thrust curve
     saturated: NDArray[np.bool_]  # the demanded thrust reached the limit
     unit_torque_nm: Vec  # τ_iy of eq. 16, before clipping
@@ -29,8 +30,11 @@ class MotorCommands:
 class UnitControllers:
     """The four sub-controllers: each tilts its unit to f_i^B and splits T_i over two rotors."""
 
-    def __init__(self, vehicle: Vehicle, effectiveness: Effectiveness) -> None:
+    def __init__(
+        self, vehicle: Vehicle, effectiveness: Effectiveness, mixer: MixerPolicy = MixerPolicy.CLIP
+    ) -> None:
         gains = vehicle.gains.unit
+        self.mixer = mixer
         self.eff = effectiveness
         self.lever_m = vehicle.geometry.lever_half_length_m
         self.att_kp = gains.att_kp
@@ -80,10 +84,11 @@ class UnitControllers:
             unit_thrust[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
         torque = self.rate_pid.update(rate_d - unit_rate_rps, unit_rate_rps, dt_s)  # eq. 16
         split = torque / self.lever_m
-        demanded = np.empty(2 * UNIT_COUNT)
-        demanded[0::2] = 0.5 * (unit_thrust + split)  # eq. 17
-        demanded[1::2] = 0.5 * (unit_thrust - split)
-        thrust = np.minimum(np.maximum(demanded, 0.0), self.motor_limit_n)
+        demanded = _split(unit_thrust, split)  # eq. 17
+        if self.mixer is MixerPolicy.TILT:
+            thrust = _tilt_first(unit_thrust, split, self.motor_limit_n)
+        else:
+            thrust = np.minimum(np.maximum(demanded, 0.0), self.motor_limit_n)
         throttle = np.sqrt(thrust / self.max_design_thrust_n)  # eq. 18: t = t_max · throttle²
         return MotorCommands(
             thrust_n=thrust,
@@ -123,3 +128,24 @@ class UnitControllers:
     def reset(self) -> None:
         """Zero the tilt-rate integrators."""
         self.rate_pid.reset()
+
+
+def _split(unit_thrust_n: Vec, difference_n: Vec) -> Vec:
+    """Eq. 17, rotor-major within each unit: t_i1, t_i2 = (T_i ± d_i) / 2, d_i = τ_i / l."""
+    rotors = np.empty(2 * UNIT_COUNT)
+    rotors[0::2] = 0.5 * (unit_thrust_n + difference_n)
+    rotors[1::2] = 0.5 * (unit_thrust_n - difference_n)
+    return rotors
+
+
+def _tilt_first(unit_thrust_n: Vec, difference_n: Vec, cap_n: float) -> Vec:
+    """Tilt-priority saturation: keep d_i = t_i1 − t_i2, move the collective into range.
+
+    Both rotors fit in [0, cap] iff |d| ≤ T ≤ 2 cap − |d|, so d' = clamp(d, ±cap) and
+    T' = clamp(T, |d'|, 2 cap − |d'|). If even |d| > cap, one rotor runs at the cap and the
+    other off (T' = cap): the most hinge torque, l·cap, the right way. The final clip only
+    absorbs rounding."""
+    difference = np.clip(difference_n, -cap_n, cap_n)
+    margin = np.abs(difference)
+    collective = np.minimum(np.maximum(unit_thrust_n, margin), 2.0 * cap_n - margin)
+    return np.minimum(np.maximum(_split(collective, difference), 0.0), cap_n)

@@ -10,6 +10,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from firmware_model import ControlOptions
+
+from ..fc.params import control_from, control_params
 from ..runs import inprocess
 from ..runs.live import LiveView
 from ..runs.lockstep import run_mavlink
@@ -21,6 +24,7 @@ from ._args import (
     add_speed,
     add_world,
     finite,
+    param_assignment,
     positive,
     speed_factor,
 )
@@ -56,6 +60,15 @@ def add_scenario(sub: Any) -> None:
         help="per-motor thrust cap in kgf (replaces the scenario's)",
     )
     parser.add_argument(
+        "--param",
+        type=param_assignment,
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="a control choice of the FC (repeatable): AC_RATE_FF (0..1, 0 = eq. 10 as printed) "
+        "or UC_MIX_SAT (0 clip, as the paper; 1 tilt priority); default: the FC's, 1 and 1",
+    )
+    parser.add_argument(
         "--mavlink",
         action="store_true",
         help="fly it through the physics and FC processes over MAVLink (lockstep)",
@@ -84,22 +97,42 @@ def _scenario_from_args(args: argparse.Namespace) -> Scenario:
     return scenario
 
 
+def _control_from_args(args: argparse.Namespace) -> ControlOptions:
+    """The control options the --param flags choose, each checked as the FC checks it."""
+    store = control_params()
+    for name, value in args.param:
+        reason = store.assign(name, value)
+        if reason is not None:
+            known = ", ".join(spec.name for spec in store.specs)
+            raise CliError(f"--param {name}={value:g}: {reason} (octo scenario takes {known})")
+    return control_from(store)
+
+
 def _cmd_scenario(args: argparse.Namespace) -> int:
     scenario = _scenario_from_args(args)
+    control = _control_from_args(args)
     if args.live:
         if args.mavlink or args.json:
             raise CliError("--live flies in one process and prints as it goes: no --mavlink/--json")
-        return _watch_in_process(args, scenario)
+        return _watch_in_process(args, scenario, control)
     vehicle = load_vehicle(args.vehicle)
     if args.log is not None and not args.mavlink:
         raise CliError("--log records what the ground station sees: it needs --mavlink")
     if args.mavlink:
         log_file = None if args.log is None else Path(args.log)
         result = run_mavlink(
-            scenario, vehicle, args.allocator, args.seed, log_file=log_file, world=args.world
+            scenario,
+            vehicle,
+            args.allocator,
+            args.seed,
+            log_file=log_file,
+            world=args.world,
+            params=args.param,
         )
     else:
-        result = inprocess.run(scenario, vehicle, args.allocator, args.seed, world=args.world)
+        result = inprocess.run(
+            scenario, vehicle, args.allocator, args.seed, world=args.world, control=control
+        )
     if args.json:
         print(json.dumps(result))
     else:
@@ -107,7 +140,7 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
     return 0
 
 
-def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
+def _watch_in_process(args: argparse.Namespace, scenario: Scenario, control: ControlOptions) -> int:
     vehicle = load_vehicle(args.vehicle)
     print(
         f"octo scenario: in-process {scenario.name} with {args.allocator} in the "
@@ -115,7 +148,9 @@ def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
         flush=True,
     )
     observer = LiveView(sys.stdout, speed_factor(args.speed))
-    result = inprocess.run(scenario, vehicle, args.allocator, args.seed, observer, args.world)
+    result = inprocess.run(
+        scenario, vehicle, args.allocator, args.seed, observer, args.world, control=control
+    )
     print(_summary(result))
     return 0
 

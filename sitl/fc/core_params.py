@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from firmware_model import FlightCore, Vehicle
 
-from .params import ALLOCATOR_NAMES, ParamStore, vehicle_from
+from .params import ALLOCATOR_NAMES, ParamStore, control_from, vehicle_from
 from .reporter import SEV_WARNING, Reporter
 
 __all__ = ["LINK_PARAMS", "CoreParams"]
@@ -26,14 +26,14 @@ LINK_PARAMS = frozenset(
 
 
 class CoreParams:
-    """Keeps `core` as the parameters say: the allocator switches at once, gains, the motor cap
-    and the control rate rebuild the controller at the next arming."""
+    """Keeps `core` as the parameters say: the allocator switches at once; gains, the motor cap,
+    the control rate, feed-forward and mixer policy rebuild the controller at the next arming."""
 
     def __init__(self, vehicle: Vehicle, params: ParamStore, report: Reporter) -> None:
         self.base_vehicle = vehicle
         self.params = params
         self.report = report
-        self.core = FlightCore(vehicle_from(vehicle, params), self.allocator_name)
+        self.core = self._build()
         self._stale = False
 
     @property
@@ -63,13 +63,19 @@ class CoreParams:
     def for_flight(self, unit_healthy: tuple[bool, ...]) -> None:
         """Before a flight: rebuild the controller if a parameter changed, else reset it."""
         if self._stale:
-            self.core = FlightCore(
-                vehicle_from(self.base_vehicle, self.params), self.allocator_name
-            )
+            self.core = self._build()
             self.core.set_unit_health(unit_healthy)
             self._stale = False
         else:
             self.core.reset()
+
+    def _build(self) -> FlightCore:
+        """The FlightCore of the current parameters."""
+        return FlightCore(
+            vehicle_from(self.base_vehicle, self.params),
+            self.allocator_name,
+            control_from(self.params),
+        )
 
     def say_notice(self) -> None:
         """Say once why the allocator cannot run as designed (MN weights of another vehicle or

@@ -15,7 +15,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, KGF_N, ROTOR_COUNT, EstimatorParams, Vehicle
+from firmware_model import (
+    ALLOCATORS,
+    KGF_N,
+    ROTOR_COUNT,
+    ControlOptions,
+    EstimatorParams,
+    MixerPolicy,
+    Vehicle,
+)
 from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
 
 from ..link import mavlink
@@ -27,8 +35,11 @@ __all__ = [
     "GPS_REQUIRED_S",
     "ParamSpec",
     "ParamStore",
+    "control_from",
+    "control_params",
     "decode_value",
     "default_allocator",
+    "default_control",
     "encode_value",
     "param_table",
     "vehicle_from",
@@ -209,7 +220,33 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
             "simulator silence timeout (wall time); then failsafe: disarm and wait",
         ),
         *_estimator_specs(),
+        *_control_specs(),
         *_gain_specs(vehicle),
+    ]
+
+
+def _control_specs() -> list[ParamSpec]:
+    """The control choices the paper leaves open (firmware_model.options); 0 is the paper's."""
+    policies = ", ".join(f"{p.value} {p.name.lower()}" for p in MixerPolicy)
+    return [
+        ParamSpec(
+            "AC_RATE_FF",
+            REAL32,
+            1.0,  # a ramp otherwise lags by rate/K_R (2.3° on roll35): docs/vehicle.md
+            0.0,
+            1.0,
+            "",
+            "share of the profile's body rate fed forward to the rate loop (0: eq. 10, paper)",
+        ),
+        ParamSpec(
+            "UC_MIX_SAT",
+            INT32,
+            MixerPolicy.TILT,  # clipping both rotors of a unit zeroes its hinge torque
+            min(MixerPolicy),
+            max(MixerPolicy),
+            "",
+            f"unit mixer saturation policy: {policies} (clip: paper)",
+        ),
     ]
 
 
@@ -315,6 +352,21 @@ class ParamStore:
 
 def _type_name(param_type: int) -> str:
     return {REAL32: "REAL32", INT32: "INT32"}.get(param_type, f"type {param_type}")
+
+
+def control_from(store: ParamStore) -> ControlOptions:
+    """The feed-forward and mixer choices the store's AC_RATE_FF and UC_MIX_SAT make."""
+    return ControlOptions(store["AC_RATE_FF"], MixerPolicy(int(store["UC_MIX_SAT"])))
+
+
+def control_params() -> ParamStore:
+    """A store of AC_RATE_FF and UC_MIX_SAT alone, at their defaults, for in-process runs."""
+    return ParamStore(_control_specs(), lambda _spec, _value: None)
+
+
+def default_control() -> ControlOptions:
+    """What the FC flies with AC_RATE_FF and UC_MIX_SAT at their defaults."""
+    return control_from(control_params())
 
 
 def vehicle_from(base: Vehicle, store: ParamStore) -> Vehicle:

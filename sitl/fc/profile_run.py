@@ -56,12 +56,13 @@ class ProfileRun:
         )
         run.started = True
 
-    def attitude(self, flight_s: float, yaw_rad: float) -> np.ndarray | None:
-        """R_wb the running profile asks for at `flight_s` (None: no profile running)."""
+    def target(self, flight_s: float, yaw_rad: float) -> tuple[np.ndarray, np.ndarray] | None:
+        """R_wb and its rate Ω_d (R_d's frame) the running profile asks for at `flight_s`
+        (None: no profile running)."""
         run = self._run
         if run is None or not run.started:
             return None
-        return run.profile.attitude(flight_s, yaw_rad)
+        return run.profile.attitude(flight_s, yaw_rad), run.profile.body_rates(flight_s)
 
     def track(self, flight_s: float) -> None:
         """After a control step: say a new phase, ACK progress, end the profile when done."""

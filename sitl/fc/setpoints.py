@@ -61,8 +61,8 @@ class Setpoints:
     def next(
         self, mode: FlightMode, est: VehicleEstimate, profile: ProfileRun, flight_s: float
     ) -> Setpoint:
-        """The setpoint of one control step in `mode`; a running profile sets the attitude
-        (unless an offboard attitude target does)."""
+        """The setpoint of one control step in `mode`; a running profile sets the attitude and
+        its rate (unless an offboard attitude target does)."""
         dt_s = 1.0 / self.params["CTRL_RATE_HZ"]
         yaw = self.hold_yaw_rad
         offboard = self.offboard
@@ -81,8 +81,11 @@ class Setpoints:
         else:
             pos = self.hold_pos_m
         R = offboard.R_wb if mode is FlightMode.OFFBOARD else None
+        rates = np.zeros(3)
         if R is None:
-            R = profile.attitude(flight_s, yaw)
+            target = profile.target(flight_s, yaw)
+            if target is not None:
+                R, rates = target
         if R is None:
             R = euler_to_rot(0.0, 0.0, yaw)
-        return Setpoint(np.array(pos, dtype=float), R)
+        return Setpoint(np.array(pos, dtype=float), R, rates)

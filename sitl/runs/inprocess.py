@@ -10,11 +10,18 @@ from typing import Any
 
 import numpy as np
 
-from firmware_model import Estimator, FlightCore, Setpoint, Vehicle, VehicleEstimate
+from firmware_model import (
+    ControlOptions,
+    Estimator,
+    FlightCore,
+    Setpoint,
+    Vehicle,
+    VehicleEstimate,
+)
 from firmware_model.sensing import SensorFrame
 
 from ..fc.estimation import Readiness, estimator_params
-from ..fc.params import GPS_REQUIRED_S
+from ..fc.params import GPS_REQUIRED_S, default_control
 from ..physics import OctoPhysics, PhysicsTruth
 from ..physics.sensors import SensorModel
 from ..physics.world import World, ideal_world
@@ -58,10 +65,12 @@ def run(
     observer: Callable[[StepSample], None] | None = None,
     world: World | None = None,
     sensed: Callable[[SensorFrame], None] | None = None,
+    control: ControlOptions | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
     scenario --json`; `observer` sees each step as the FC would send it, `sensed` each
-    sensor frame the estimator flies on (none with the world's truth estimator).
+    sensor frame the estimator flies on (none with the world's truth estimator); `control`
+    None flies the FC's default feed-forward and mixer policy.
 
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
@@ -69,7 +78,7 @@ def run(
     world = world or ideal_world()
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
-    core = FlightCore(vehicle, allocator)
+    core = FlightCore(vehicle, allocator, control or default_control())
     if core.allocator.notice is not None:
         print(f"octo: warning: {core.allocator.notice}", file=sys.stderr)
     physics = OctoPhysics(vehicle, seed, world)
@@ -92,8 +101,10 @@ def run(
     for k in range(steps):
         time_s = k * control_dt
         truth = physics.truth()
-        R_d = profile.attitude(time_s) if profile is not None else np.eye(3)
-        setpoint = Setpoint(hold_pos, R_d)
+        if profile is None:
+            setpoint = Setpoint(hold_pos, np.eye(3))
+        else:
+            setpoint = Setpoint(hold_pos, profile.attitude(time_s), profile.body_rates(time_s))
         if sensing is None:
             estimate = ideal_estimate(truth)
         else:

@@ -15,6 +15,7 @@ import math
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -48,9 +49,10 @@ def run_mavlink(
     log_dir: Path | None = None,
     log_file: Path | None = None,
     world: World | None = None,
+    params: Sequence[tuple[str, float]] = (),
 ) -> dict[str, Any]:
-    """Fly `scenario` in `world` through `octo physics` + `octo fc`; returns the `octo
-    scenario` JSON.
+    """Fly `scenario` in `world` through `octo physics` + `octo fc` (with `params` as its
+    `--param`s); returns the `octo scenario` JSON.
 
     With `log_file`, `octogcs profile` flies it and records it there (pitch45/roll35 presets
     or the scenario's own profile). No world: the ideal one."""
@@ -61,6 +63,8 @@ def run_mavlink(
     physics_args, fc_args = airborne_args(
         vehicle, allocator, seed, scenario.hold_pos_ned_m, client.port
     )
+    for name, value in params:
+        fc_args += ["--param", f"{name}={value:.17g}"]
     gcs_port = free_udp_port()
     if log_file is not None:
         fc_args += ["--udp-out", f"127.0.0.1:{gcs_port}"]

@@ -28,6 +28,7 @@ from firmware_model import (
 )
 from firmware_model.rotation import quat_to_rot
 
+from ..fc.params import default_control
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
 from ..processes.launcher import SitlProcesses
@@ -136,7 +137,7 @@ def fly_inprocess(
     vehicle: Vehicle, allocator: str, motor: int | None, seed: int = 0
 ) -> MotorOutResult:
     """The flight with physics and FlightCore in this process; `motor` 1..8 fails at FAIL_AT_S."""
-    core = FlightCore(vehicle, allocator)
+    core = FlightCore(vehicle, allocator, default_control())  # as the FC process flies
     physics = OctoPhysics(vehicle, seed)
     hold = np.array(HOLD_POS_NED_M)
     physics.reset_hover(hold, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
@@ -149,7 +150,8 @@ def fly_inprocess(
             physics.fail_rotor(motor - 1)
             core.set_unit_health(_health_without(motor))
         truth = physics.truth()
-        estimate, setpoint = ideal_estimate(truth), Setpoint(hold, _PROFILE.attitude(time_s))
+        setpoint = Setpoint(hold, _PROFILE.attitude(time_s), _PROFILE.body_rates(time_s))
+        estimate = ideal_estimate(truth)
         output = core.step(time_s, estimate, setpoint)
         phase = _PROFILE.phase(time_s)
         score.add(
