@@ -227,7 +227,6 @@ def param_table(vehicle: Vehicle) -> list[ParamSpec]:
 
 def _control_specs() -> list[ParamSpec]:
     """The control choices the paper leaves open (firmware_model.options); 0 is the paper's."""
-    policies = ", ".join(f"{p.value} {p.name.lower()}" for p in MixerPolicy)
     return [
         ParamSpec(
             "AC_RATE_FF",
@@ -245,7 +244,8 @@ def _control_specs() -> list[ParamSpec]:
             min(MixerPolicy),
             max(MixerPolicy),
             "",
-            f"unit mixer saturation policy: {policies} (clip: paper)",
+            "unit mixer at the motor cap: 0 clip each rotor (paper), 1 tilt priority (keep "
+            "t1-t2, move t1+t2)",
         ),
     ]
 

@@ -7,6 +7,9 @@ import subprocess
 import sys
 from functools import cache
 
+PAPER_CONTROL = ("--param", "AC_RATE_FF=0", "--param", "UC_MIX_SAT=0")
+"""`octo scenario` flags that fly eq. 10 and eq. 17 as printed (the FC's defaults are not)."""
+
 
 def octo(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from .octo_cli import octo, scenario
+from .octo_cli import PAPER_CONTROL, octo, scenario
 
 REQUIRED_KEYS = {
     "scenario": str,
@@ -48,7 +48,7 @@ def test_hover_holds_to_a_centimetre_and_half_a_degree():
 
 
 def test_fd_fails_at_45deg_pitch_as_the_paper_says():
-    result = scenario("pitch45", "--allocator", "fd")
+    result = scenario("pitch45", "--allocator", "fd", *PAPER_CONTROL)
     unit_max = result["max_unit_thrust_kgf"]
     saturated = result["motor_saturated_s"]
     limit = result["motor_limit_kgf"]
@@ -71,7 +71,7 @@ def test_fd_holds_the_same_profile_at_20deg():
 
 
 def test_fd_saturates_units_2_and_4_at_35deg_roll_under_the_1_4kgf_cap():
-    result = scenario("roll35", "--allocator", "fd")
+    result = scenario("roll35", "--allocator", "fd", *PAPER_CONTROL)
     saturated = result["motor_saturated_s"]
     first = result["motor_first_saturated_at_s"]
     assert result["motor_limit_kgf"] == 1.4
@@ -104,6 +104,10 @@ def test_same_seed_gives_the_same_flight():
         (["sim", "--speed", "fast"], "--speed"),
         (["scenario", "hover", "--live", "--speed", "0"], "--speed"),
         (["scenario", "hover", "--live", "--json"], "--live"),
+        (["scenario", "hover", "--param", "AC_RATE_FF=2"], "AC_RATE_FF=2 outside [0, 1]"),
+        (["scenario", "hover", "--param", "UC_MIX_SAT=3"], "UC_MIX_SAT=3 outside [0, 1]"),
+        (["scenario", "hover", "--param", "AC_ATT_P_R=1"], "takes AC_RATE_FF, UC_MIX_SAT"),
+        (["scenario", "hover", "--param", "AC_RATE_FF"], "NAME=VALUE"),
     ],
 )
 def test_bad_flags_get_one_readable_line(args, message):
