@@ -35,6 +35,7 @@ __all__ = [
     "GPS_REQUIRED_S",
     "ParamSpec",
     "ParamStore",
+    "control_assignments",
     "control_from",
     "control_params",
     "decode_value",
@@ -357,6 +358,11 @@ def _type_name(param_type: int) -> str:
 def control_from(store: ParamStore) -> ControlOptions:
     """The feed-forward and mixer choices the store's AC_RATE_FF and UC_MIX_SAT make."""
     return ControlOptions(store["AC_RATE_FF"], MixerPolicy(int(store["UC_MIX_SAT"])))
+
+
+def control_assignments(options: ControlOptions) -> list[tuple[str, float]]:
+    """The AC_RATE_FF and UC_MIX_SAT values that fly `options` (as `--param`s)."""
+    return [("AC_RATE_FF", options.rate_ff_gain), ("UC_MIX_SAT", float(options.mixer))]
 
 
 def control_params() -> ParamStore:

@@ -14,12 +14,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from firmware_model import ALLOCATORS, KGF_N, UNIT_COUNT, Vehicle, least_peak_unit_thrust_n
+from firmware_model import (
+    ALLOCATORS,
+    KGF_N,
+    UNIT_COUNT,
+    ControlOptions,
+    Vehicle,
+    least_peak_unit_thrust_n,
+)
 from octogcs.analysis import LogScores, load_series, score_log
 from octogcs.analysis.plots import plot_log
 from octogcs.analysis.series import LogError
 
 from ..bench.alloc import PAPER_MS, bench_alloc, record
+from ..fc.params import control_assignments
 from ..physics.world import World, ideal_world
 from .lockstep import run_mavlink
 from .motor_failure import (
@@ -36,6 +44,7 @@ from .scenarios import get_scenario
 __all__ = ["PaperRun", "run_paper"]
 
 PAPER_ALLOCATORS = ("fd", "ns", "mm", "mmx", "mn")
+_PAPER_CONTROL = control_assignments(ControlOptions.PAPER)  # §6 as printed: no rate FF, clip
 MOTORS_OUT = (1, 3)  # a rotor of unit 1 (tilted by the 20° pitch) and one of unit 2
 PROCESS_MOTOR_OUT = 3  # through the processes: one motor per allocator keeps the run short
 STRONGER_ROTORS = 1.5  # hypothetical rotors: this times the least per-motor thrust to hover
@@ -89,7 +98,14 @@ def run_paper(
             log = out_dir / f"{scenario_name}-{allocator}.mcap"
             say(f"octo paper: {scenario_name} with {allocator} → {log}")
             run_mavlink(
-                scenario, vehicle, allocator, seed, log_dir=out_dir, log_file=log, world=world
+                scenario,
+                vehicle,
+                allocator,
+                seed,
+                log_dir=out_dir,
+                log_file=log,
+                world=world,
+                params=_PAPER_CONTROL,
             )
             try:
                 series = load_series(log)
