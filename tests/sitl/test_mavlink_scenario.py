@@ -8,6 +8,8 @@ import sys
 
 import pytest
 
+from .octo_cli import PAPER_CONTROL
+
 pytestmark = pytest.mark.timeout(240)
 
 
@@ -39,8 +41,8 @@ def test_mavlink_run_agrees_with_the_in_process_run(args):
 
 
 def test_mavlink_fd_pitch45_fails_like_the_in_process_run():
-    paper = ("--param", "AC_RATE_FF=0", "--param", "UC_MIX_SAT=0")  # the FC's --params
-    local, remote = _scenario("pitch45", *paper), _scenario("pitch45", *paper, "--mavlink")
+    local = _scenario("pitch45", *PAPER_CONTROL)
+    remote = _scenario("pitch45", *PAPER_CONTROL, "--mavlink")  # as the FC's --params
     assert local["diverged"] and remote["diverged"]
     assert remote["diverged_at_s"] == pytest.approx(local["diverged_at_s"], abs=0.1)
     saturated = remote["motor_saturated_s"]
