@@ -40,7 +40,6 @@ class FlightCore:
         control: ControlOptions = ControlOptions.PAPER,
     ) -> None:
         self.vehicle = vehicle
-        self.control = control
         self.eff = Effectiveness.from_geometry(vehicle.geometry)
         self.controller = NominalController(vehicle, control.rate_ff_gain)
         self.units = UnitControllers(vehicle, self.eff, control.mixer)
