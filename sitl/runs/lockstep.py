@@ -65,6 +65,9 @@ def run_mavlink(
     )
     for name, value in params:
         fc_args += ["--param", f"{name}={value:.17g}"]
+    if scenario.gps_outage is not None:
+        outage = scenario.gps_outage
+        physics_args += ["--gps-outage", f"{outage.start_s:g},{outage.length_s:g}"]
     gcs_port = free_udp_port()
     if log_file is not None:
         fc_args += ["--udp-out", f"127.0.0.1:{gcs_port}"]
