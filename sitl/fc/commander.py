@@ -64,6 +64,7 @@ class Commander:
         self._mode = FlightMode.POSCTL
         self._failsafe: str | None = None  # why the simulator is lost
         self._home_set = False
+        self._estimator_fit = True  # the estimate is fit to fly on (EKF2_REQ_GPS_H met)
         self._estimate: VehicleEstimate | None = None  # the last finite one
         self._bad_estimates = 0  # non-finite estimates in a row, held over
         self._setpoint: Setpoint | None = None
@@ -198,6 +199,8 @@ class Commander:
             return "no simulator data"
         if not self._home_set:
             return "no GPS fix / home position yet"
+        if not self._estimator_fit:
+            return "estimator not ready (needs EKF2_REQ_GPS_H s of unbroken GPS aiding)"
         if self._failsafe is not None:
             return f"failsafe active: {self._failsafe}"
         tilt = math.acos(max(-1.0, min(1.0, float(quat_to_rot(est.q_wb)[2, 2]))))
@@ -328,6 +331,11 @@ class Commander:
         return self.failures.take_outbox()
 
     # -- the simulator's lifecycle --------------------------------------------------------------
+    def estimator_fit(self, fit: bool) -> None:
+        """Whether the estimate may be armed on, re-checked every frame as PX4's pre-arm checks
+        do: a rebuilt estimator (new EKF2_* parameters) or a GPS outage fails it until aided."""
+        self._estimator_fit = fit
+
     def home_found(self) -> None:
         """The run's first GPS fix set home: a pre-arm check passes."""
         self._home_set = True

@@ -383,9 +383,11 @@ class FlightController:
         if self.estimation.active:
             est = self.estimation.update(sensor)
             self.status.estimator = self.estimation.status
+            self.commander.estimator_fit(self.estimation.ready)
         else:
             est = self.truth.estimate(time_us)
             self.status.estimator = None
+            self.commander.estimator_fit(True)
         if est is None:
             throttle = self.commander.snapshot.throttle  # no state for this frame: hold, reply
         else:
