@@ -27,6 +27,7 @@ __all__ = [
     "add_allow_remote",
     "add_flight_options",
     "add_link_options",
+    "add_param",
     "add_seed",
     "add_speed",
     "add_vehicle",
@@ -157,6 +158,18 @@ def param_assignment(text: str) -> tuple[str, float]:
     if not sep or not name or number is None:
         raise argparse.ArgumentTypeError(f"must be NAME=VALUE with a number, got {text!r}")
     return name.strip().upper(), number
+
+
+def add_param(parser: argparse.ArgumentParser, help: str) -> None:
+    """`--param NAME=VALUE`, repeatable, into `args.param` as (name, value) pairs."""
+    parser.add_argument(
+        "--param",
+        type=param_assignment,
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help=help,
+    )
 
 
 def world(text: str) -> World:

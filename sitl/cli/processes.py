@@ -23,6 +23,7 @@ from ._args import (
     add_allow_remote,
     add_flight_options,
     add_link_options,
+    add_param,
     add_seed,
     add_speed,
     add_vehicle,
@@ -31,7 +32,6 @@ from ._args import (
     links,
     ned,
     non_negative,
-    param_assignment,
     positive,
     positive_int,
     signing_key,
@@ -180,13 +180,9 @@ def _add_fc(sub: Any) -> None:
         help="initial EKF_TYPE: ekf (the FC's own, on its sensors; the default) or truth "
         "(the simulator's state, for the ideal world and debugging)",
     )
-    parser.add_argument(
-        "--param",
-        type=param_assignment,
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="an initial parameter value, as a startup script's `param set` (repeatable)",
+    add_param(
+        parser,
+        "an initial parameter value, as a startup script's `param set` (repeatable)",
     )
     add_vehicle(parser)
     parser.add_argument(

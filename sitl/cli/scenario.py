@@ -21,10 +21,10 @@ from ..vehicle_file import load_vehicle
 from ._args import (
     CliError,
     add_flight_options,
+    add_param,
     add_speed,
     add_world,
     finite,
-    param_assignment,
     positive,
     speed_factor,
 )
@@ -59,13 +59,9 @@ def add_scenario(sub: Any) -> None:
         metavar="KGF",
         help="per-motor thrust cap in kgf (replaces the scenario's)",
     )
-    parser.add_argument(
-        "--param",
-        type=param_assignment,
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="a control choice of the FC (repeatable): AC_RATE_FF (0..1, 0 = eq. 10 as printed) "
+    add_param(
+        parser,
+        "a control choice of the FC (repeatable): AC_RATE_FF (0..1, 0 = eq. 10 as printed) "
         "or UC_MIX_SAT (0 clip, as the paper; 1 tilt priority); default: the FC's, 1 and 1",
     )
     parser.add_argument(
