@@ -10,6 +10,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from firmware_model import ControlOptions
+
+from ..fc.params import control_from, control_params
 from ..runs import inprocess
 from ..runs.live import LiveView
 from ..runs.lockstep import run_mavlink
@@ -18,6 +21,7 @@ from ..vehicle_file import load_vehicle
 from ._args import (
     CliError,
     add_flight_options,
+    add_param,
     add_speed,
     add_world,
     finite,
@@ -55,6 +59,11 @@ def add_scenario(sub: Any) -> None:
         metavar="KGF",
         help="per-motor thrust cap in kgf (replaces the scenario's)",
     )
+    add_param(
+        parser,
+        "a control choice of the FC (repeatable): AC_RATE_FF (0..1, 0 = eq. 10 as printed) "
+        "or UC_MIX_SAT (0 clip, as the paper; 1 tilt priority); default: the FC's, 1 and 1",
+    )
     parser.add_argument(
         "--mavlink",
         action="store_true",
@@ -84,22 +93,42 @@ def _scenario_from_args(args: argparse.Namespace) -> Scenario:
     return scenario
 
 
+def _control_from_args(args: argparse.Namespace) -> ControlOptions:
+    """The control options the --param flags choose, each checked as the FC checks it."""
+    store = control_params()
+    for name, value in args.param:
+        reason = store.assign(name, value)
+        if reason is not None:
+            known = ", ".join(spec.name for spec in store.specs)
+            raise CliError(f"--param {name}={value:g}: {reason} (octo scenario takes {known})")
+    return control_from(store)
+
+
 def _cmd_scenario(args: argparse.Namespace) -> int:
     scenario = _scenario_from_args(args)
+    control = _control_from_args(args)
     if args.live:
         if args.mavlink or args.json:
             raise CliError("--live flies in one process and prints as it goes: no --mavlink/--json")
-        return _watch_in_process(args, scenario)
+        return _watch_in_process(args, scenario, control)
     vehicle = load_vehicle(args.vehicle)
     if args.log is not None and not args.mavlink:
         raise CliError("--log records what the ground station sees: it needs --mavlink")
     if args.mavlink:
         log_file = None if args.log is None else Path(args.log)
         result = run_mavlink(
-            scenario, vehicle, args.allocator, args.seed, log_file=log_file, world=args.world
+            scenario,
+            vehicle,
+            args.allocator,
+            args.seed,
+            log_file=log_file,
+            world=args.world,
+            params=args.param,
         )
     else:
-        result = inprocess.run(scenario, vehicle, args.allocator, args.seed, world=args.world)
+        result = inprocess.run(
+            scenario, vehicle, args.allocator, args.seed, world=args.world, control=control
+        )
     if args.json:
         print(json.dumps(result))
     else:
@@ -107,7 +136,7 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
     return 0
 
 
-def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
+def _watch_in_process(args: argparse.Namespace, scenario: Scenario, control: ControlOptions) -> int:
     vehicle = load_vehicle(args.vehicle)
     print(
         f"octo scenario: in-process {scenario.name} with {args.allocator} in the "
@@ -115,7 +144,9 @@ def _watch_in_process(args: argparse.Namespace, scenario: Scenario) -> int:
         flush=True,
     )
     observer = LiveView(sys.stdout, speed_factor(args.speed))
-    result = inprocess.run(scenario, vehicle, args.allocator, args.seed, observer, args.world)
+    result = inprocess.run(
+        scenario, vehicle, args.allocator, args.seed, observer, args.world, control=control
+    )
     print(_summary(result))
     return 0
 
