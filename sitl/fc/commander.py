@@ -174,7 +174,7 @@ class Commander:
                 self._landed = False
         elif self._mode is FlightMode.RTL and self.rtl.over_home(est):
             self.report.say(SEV_INFO, "RTL: landing at home")
-            self.land()
+            self.land(self._home_ned_m)
         elif self._mode is FlightMode.LAND:
             if abs(float(est.vel_ned_mps[2])) < _TOUCHDOWN_SPEED_MPS:
                 if self.clock.time_s - self._touchdown_s >= _TOUCHDOWN_HOLD_S:
@@ -287,11 +287,11 @@ class Commander:
         self.report.say(SEV_INFO, f"Taking off to {height:.1f} m")
         return None
 
-    def land(self) -> str | None:
-        """Descend where the vehicle is and disarm on touchdown."""
+    def land(self, above_ned_m: np.ndarray | None = None) -> str | None:
+        """Descend where the vehicle is (or onto `above_ned_m`) and disarm on touchdown."""
         if not self._armed or self._landed:
             return "not flying"
-        self.setpoints.start_landing(self._estimate)
+        self.setpoints.start_landing(self._estimate, above_ned_m)
         self._touchdown_s = self.clock.time_s
         self._mode = FlightMode.LAND
         self.report.say(SEV_INFO, "Landing")

@@ -99,9 +99,13 @@ class Setpoints:
         self._ramp_m = self.hold_pos_m.copy()
         self.takeoff_z_m = float(est.pos_ned_m[2]) - height_m
 
-    def start_landing(self, est: VehicleEstimate | None) -> None:
-        """Descend from here."""
+    def start_landing(
+        self, est: VehicleEstimate | None, above_ned_m: np.ndarray | None = None
+    ) -> None:
+        """Descend from here, or from here's height onto the point `above_ned_m` (RTL's home)."""
         self.hold_here(est)
+        if above_ned_m is not None:
+            self.hold_pos_m[:2] = above_ned_m[:2]
         self._ramp_m = self.hold_pos_m.copy()
 
     def lifting_off(self, est: VehicleEstimate) -> bool:

@@ -46,4 +46,4 @@ def test_goto_location_then_return_to_launch_lands_near_home():
         assert math.dist(highest[:2], (6.0, 4.0)) < 0.5  # climbed before returning
         until(lambda: not telemetry.armed(), 60, "RTL's landing and disarm")
         north, east, down = _ned(telemetry)
-        assert math.hypot(north, east) < 0.5 and abs(down) < 0.2
+        assert math.hypot(north, east) < 0.2 and abs(down) < 0.2

@@ -30,7 +30,7 @@ def test_rtl_climbs_then_returns_then_lands_at_home(flying):  # noqa: F811
     assert min(pos[2] for pos in rtl) == pytest.approx(-4.0)  # then at the return height
     assert "RTL: landing at home" in said.texts and "Landed: disarming" in said.texts
     assert not cmd.armed
-    assert np.linalg.norm(trace[-1][1][:2]) < cmd.params["NAV_ACC_RAD"]
+    assert np.linalg.norm(trace[-1][1][:2]) < 1e-9  # lands onto home, not where it arrived
 
 
 def test_rtl_above_the_return_altitude_keeps_its_height(flying):  # noqa: F811
