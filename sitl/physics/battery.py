@@ -3,10 +3,9 @@ resistance, drain by the current the rotors' shaft power asks for (docs/physics.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
-
-import numpy as np
 
 from .world import BatteryParams
 
@@ -20,8 +19,13 @@ _S_PER_H = 3600.0
 
 
 def cell_ocv_v(charge_frac: float) -> float:
-    """Open-circuit voltage of one cell at a state of charge in [0, 1] (linear between points)."""
-    return float(np.interp(charge_frac, _SOC_POINTS, _CELL_OCV_V))
+    """Open-circuit voltage of one cell at a state of charge in [0, 1] (linear between points;
+    plain floats: it runs every frame, where numpy's per-call cost would dominate)."""
+    soc = min(1.0, max(0.0, charge_frac))
+    right = min(len(_SOC_POINTS) - 1, max(1, bisect.bisect_right(_SOC_POINTS, soc)))
+    s0, s1 = _SOC_POINTS[right - 1], _SOC_POINTS[right]
+    v0, v1 = _CELL_OCV_V[right - 1], _CELL_OCV_V[right]
+    return v0 + (v1 - v0) * (soc - s0) / (s1 - s0)
 
 
 @dataclass(frozen=True)

@@ -98,7 +98,7 @@ class OctoPhysics:
         # Plain floats for the derivative's inner loop: numpy's per-call cost dominates there.
         self._k_thrust = self.k_thrust.tolist()
         self._k_drag = (rotor.drag_coefficient_nm_s2 * spread[1] * np.array(rotor.spin)).tolist()
-        self._k_drag_abs = np.abs(np.array(self._k_drag))
+        self._k_drag_abs = [abs(k) for k in self._k_drag]
         self._lateral = [tuple(v) for v in eff.lateral_axis.tolist()]
         self._arm = [tuple(v) for v in self.arm.tolist()]
         self._r_cross_s = [tuple(v) for v in np.cross(eff.joint_pos_m, eff.lateral_axis).tolist()]
@@ -273,7 +273,8 @@ class OctoPhysics:
 
     def shaft_power_w(self) -> float:
         """Σ k_Q Ω³: the mechanical power the eight motors deliver (drag torque k_Q Ω² at Ω)."""
-        return float(self._k_drag_abs @ self.state[_OM] ** 3)
+        omega = self.state[_OM].tolist()
+        return sum(k * w * w * w for k, w in zip(self._k_drag_abs, omega, strict=True))
 
     def truth(self) -> PhysicsTruth:
         """The current true state."""
