@@ -66,10 +66,11 @@ def _mode(mode: FlightMode) -> Callable[[Any], bool]:
 
 @pytest.fixture
 def flying():
-    """Physics at --speed max + FC, a heartbeating GCS, the vehicle hovering at 2 m."""
+    """Physics at --speed 0.5 + FC, a heartbeating GCS, the vehicle hovering at 2 m. Half speed
+    is a ratio any host keeps (a slow one only lowers it), so sim and wall time stay apart."""
     client = MavClient()
     processes = SitlProcesses(
-        ["--speed", "max"], ["--allocator", "fd", "--udp-out", f"127.0.0.1:{client.port}"]
+        ["--speed", "0.5"], ["--allocator", "fd", "--udp-out", f"127.0.0.1:{client.port}"]
     )
     processes.__enter__()
     try:
@@ -103,12 +104,12 @@ def test_gcs_loss_holds_then_lands_after_wall_seconds_not_sim_seconds(flying):
     gcs.wait(_text("GCS link lost: holding, landing in 1 s"), 10, "the GCS-loss failsafe")
     lost_wall, lost_sim = time.monotonic() - quiet_wall, gcs.sim_time_s - quiet_sim
     assert _LOSS_S <= lost_wall < _LOSS_S + 0.5
-    # At --speed max the sim clock runs ahead of the wall: a sim-time timeout fires early.
-    assert lost_sim > 1.5 * lost_wall
+    # At --speed 0.5 the sim clock lags the wall: a sim-time timeout would not have fired yet.
+    assert lost_sim < 0.75 * lost_wall
     gcs.wait(_mode(FlightMode.LOITER), 2, "LOITER")
     gcs.wait(_text("Landing"), 3, "the landing")
     assert time.monotonic() - quiet_wall == pytest.approx(_LOSS_S + _FAIL_ACT_S, abs=0.5)
-    gcs.wait(_text("Landed"), 10, "the touchdown")  # at --speed max faster than a HEARTBEAT
+    gcs.wait(_text("Landed"), 20, "the touchdown")
     gcs.beating = True
     gcs.wait(_text("GCS link regained"), 3, "the link regained")
 
