@@ -70,12 +70,13 @@ def test_a_stalled_fc_makes_physics_resend_and_the_run_continues(tmp_path):
     assert after > before  # sim time moves again: no deadlock
 
 
+@pytest.mark.timeout(300)  # four pitch45 flights: a bound on a loaded host, not a speed target
 def test_bench_sitl_reports_both_real_time_factors_from_one_run():
     done = subprocess.run(
         [sys.executable, "-m", "sitl", "bench", "sitl", "--json", "--rounds", "2"],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=280,
     )
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
