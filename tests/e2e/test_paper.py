@@ -1,4 +1,4 @@
-"""`octo paper`: every claim of §6 reproduced through the whole system (about two minutes)."""
+"""`octo paper --mavlink`: every claim of §6 reproduced through the whole system (minutes)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,11 @@ import sys
 
 
 def test_octo_paper_reproduces_every_claim(tmp_path):
-    out = tmp_path / "paper"
-    done = subprocess.run([sys.executable, "-m", "sitl", "paper", "--out", str(out)],
+    command = ["paper", "--mavlink", "--world", "ideal", "--out", str(tmp_path)]
+    done = subprocess.run([sys.executable, "-m", "sitl", *command],
                           capture_output=True, text=True, timeout=900)  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]
+    out = tmp_path / "mavlink-ideal"
     report = (out / "report.md").read_text()
     claims = [line for line in report.splitlines() if line.startswith("| §6")]
     assert len(claims) == 13
