@@ -87,7 +87,7 @@ def _position_first(flight: SeededFlight) -> bool:
     att_at = np.flatnonzero(att_err > DIVERGED_ATT_DEG)
     if not flight.scores["diverged"] or not len(pos_at):
         return False
-    return not len(att_at) or pos_at[0] < att_at[0]
+    return not len(att_at) or bool(pos_at[0] < att_at[0])
 
 
 def _max_tilt_13_deg(flight: SeededFlight) -> float:
@@ -308,6 +308,6 @@ def judge(claim: Claim, world: str, flights: Sequence[SeededFlight]) -> ClaimRes
         complete = [s for _, s in sorted(seeds.items()) if set(claim.allocators) <= set(s)]
         if not complete:
             continue
-        rates[control] = Rate(sum(claim.holds(s) for s in complete), len(complete))
+        rates[control] = Rate(sum(bool(claim.holds(s)) for s in complete), len(complete))
         evidence[control] = claim.evidence(complete)
     return ClaimResult(claim, world, rates, evidence) if rates else None
