@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable, Iterable
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any
 
@@ -135,12 +135,11 @@ def fly_all(
     worlds: dict[str, World],
     workers: int | None = None,
     say: Callable[[str], None] = print,
-    executor: Executor | None = None,
 ) -> list[SeededFlight]:
-    """Fly every key on `executor` (default: a process pool of `workers`, os.cpu_count() when
-    None) and return the flights sorted by key, so nothing depends on who finished first."""
+    """Fly every key on a process pool of `workers` (os.cpu_count() when None) and return the
+    flights sorted by key, so nothing depends on who finished first."""
     todo = sorted(set(keys))
-    pool = executor or ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+    pool = ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
     done: list[SeededFlight] = []
     try:
         futures = {pool.submit(_fly, key, vehicle, worlds[key.world]): key for key in todo}
@@ -150,6 +149,5 @@ def fly_all(
             progress = f"[{len(done)}/{len(todo)}] {flight.key.describe()}"
             say(f"octo paper: {progress}, {flight.cpu_s:.1f} CPU-s")
     finally:
-        if executor is None:
-            pool.shutdown(cancel_futures=True)
+        pool.shutdown(cancel_futures=True)
     return sorted(done, key=lambda flight: flight.key)
