@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from firmware_model import ControlOptions, MixerPolicy, TrapezoidProfile
+from sitl.fc.manual import ManualSticks
 from sitl.fc.modes import FlightMode
 from sitl.fc.offboard import OffboardTargets
 from sitl.fc.params import (
@@ -54,7 +55,7 @@ def test_out_of_range_control_choices_are_refused_with_the_range(name, value, re
 
 def test_a_running_profile_hands_its_body_rate_to_the_setpoint(vehicle):
     store = _store(vehicle)
-    setpoints = Setpoints(store, OffboardTargets(store))
+    setpoints = Setpoints(store, OffboardTargets(store), ManualSticks(store))
     run = ProfileRun(Said())
     profile = TrapezoidProfile("roll", math.radians(35.0), 5.0, 10.0, 5.0)
     est = level_at(-2.0)
