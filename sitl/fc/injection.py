@@ -78,6 +78,6 @@ class FailureInjection:
         return outbox
 
     def clear(self) -> None:
-        """A new physics run starts with every rotor turning and the GPS receiving."""
+        """A new physics run starts with every rotor turning (and, its own, a working GPS)."""
         self._off.clear()
         self._outbox.clear()
