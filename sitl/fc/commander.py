@@ -25,12 +25,15 @@ from firmware_model import (
 )
 from firmware_model.rotation import quat_to_rot
 
+from ..geo import GeoOrigin
 from ..link import mavlink
 from .clock import FlightClock
 from .core_params import CoreParams
 from .failsafes import LinkFailsafes
 from .injection import FailureInjection
 from .manual import ManualSticks
+from .mission import MissionEnd, MissionRun
+from .mission_items import MissionItem
 from .modes import FlightMode
 from .offboard import OffboardTargets
 from .params import ParamStore
@@ -61,6 +64,7 @@ class Commander:
         self.setpoints = Setpoints(params, self.offboard, self.manual)
         self.rtl = ReturnToLaunch(params, self.setpoints)
         self.profile = ProfileRun(reporter)
+        self.mission = MissionRun(params, self.setpoints, self.profile)
         self.failsafes = LinkFailsafes(params, self.offboard, self.manual, reporter)
         self.failures = FailureInjection(reporter)
         self._armed = False
@@ -69,6 +73,7 @@ class Commander:
         self._failsafe: str | None = None  # why the simulator is lost
         self._home_set = False
         self._home_ned_m = np.zeros(3)  # home in the local frame
+        self._home_origin: GeoOrigin | None = None  # home's geodetic frame, for mission items
         self._estimator_fit = True  # the estimate is fit to fly on (EKF2_REQ_GPS_H met)
         self._estimate: VehicleEstimate | None = None  # the last finite one
         self._bad_estimates = 0  # non-finite estimates in a row, held over
@@ -147,14 +152,21 @@ class Commander:
         if not self._armed:
             self._idle(np.zeros(ROTOR_COUNT))
             return False
-        if self._landed and self._mode is not FlightMode.TAKEOFF:
+        if self._landed and self._mode not in (FlightMode.TAKEOFF, FlightMode.MISSION):
             # A unit that is out stays still on the ground too: its lone rotor would turn it.
             self._idle(IDLE_THROTTLE * self.failures.rotors_running())
             return False
         if self.clock.start_flight():
             self.profile.start(self.clock.flight_s())
         flight_s = self.clock.flight_s()
-        self._setpoint = self.setpoints.next(self._mode, est, self.profile, flight_s)
+        flies_as = self._mode
+        if flies_as is FlightMode.MISSION:
+            self._fly_mission(est, flight_s)
+            if self._mode is FlightMode.MISSION:
+                flies_as = FlightMode.TAKEOFF if self.mission.taking_off else FlightMode.LOITER
+            else:
+                flies_as = self._mode
+        self._setpoint = self.setpoints.next(flies_as, est, self.profile, flight_s)
         self._output = self.core.step(flight_s, est, self._setpoint)
         self._throttle = self._output.motors.throttle
         self._after_step(est)
@@ -164,9 +176,25 @@ class Commander:
         self._throttle = throttle
         self._setpoint, self._output = None, None
 
+    def _fly_mission(self, est: VehicleEstimate, flight_s: float) -> None:
+        """The mission's step before the control step: where it stands, and how it ends."""
+        end = self.mission.step(est, flight_s, self._landed)
+        if end is MissionEnd.HOLD:
+            self.report.say(SEV_INFO, "Mission finished: holding")
+            self.hold()
+        elif end is MissionEnd.LAND:
+            self.report.say(SEV_INFO, "Mission: landing")
+            self.land()
+        elif end is MissionEnd.RETURN:
+            self.return_to_launch()
+
     def _after_step(self, est: VehicleEstimate) -> None:
         """Mode transitions the step's estimate brings: lift-off, takeoff height, touchdown."""
-        if self._mode is FlightMode.TAKEOFF:
+        if self._mode is FlightMode.MISSION:
+            climbing = self.mission.taking_off
+            if self._landed and (not climbing or self.setpoints.lifting_off(est)):
+                self._landed = False
+        elif self._mode is FlightMode.TAKEOFF:
             if self.setpoints.takeoff_reached(est):
                 self._mode = FlightMode.LOITER
                 self.report.say(SEV_INFO, "Takeoff complete: holding")
@@ -227,6 +255,10 @@ class Commander:
         reason = self.prearm_failure()
         if reason is not None:
             return reason
+        if self._mode is FlightMode.MISSION:
+            reason = self.mission.start(self._home_origin, self._home_ned_m, landed=True)
+            if reason is not None:
+                return f"mission: {reason}"
         self.core_params.for_flight(self.failures.unit_health())
         self._armed = True
         self.clock.arm()
@@ -266,6 +298,8 @@ class Commander:
             return self.land()
         if mode is FlightMode.RTL:
             return self.return_to_launch()
+        if mode is FlightMode.MISSION:
+            return self.start_mission()
         self.setpoints.hold_here(self._estimate)
         self._mode = mode
         return None
@@ -322,6 +356,42 @@ class Commander:
         self._mode = FlightMode.RTL
         self.report.say(SEV_INFO, f"RTL: return at {height_m:.1f} m above home")
         return None
+
+    def start_mission(self) -> str | None:
+        """AUTO.MISSION: fly the uploaded mission from its current item (disarmed: from arming)."""
+        if not self.mission.items:
+            return "no mission uploaded"
+        if self._armed:
+            if self._mode in (FlightMode.TAKEOFF, FlightMode.LAND):
+                return f"not while in {self._mode.name}"
+            reason = self.mission.start(self._home_origin, self._home_ned_m, self._landed)
+            if reason is not None:
+                return reason
+            self.failsafes.cancel_landing()
+            self.setpoints.hold_here(self._estimate)
+            self.report.say(SEV_INFO, f"Mission started at item {self.mission.current}")
+        self._mode = FlightMode.MISSION
+        return None
+
+    def mission_upload_refusal(self) -> str | None:
+        """Why the stored mission cannot be replaced now (None: it can)."""
+        if self._armed and self._mode is FlightMode.MISSION:
+            return "the mission is being flown: switch to HOLD first"
+        return None
+
+    def replace_mission(self, items: tuple[MissionItem, ...]) -> None:
+        """A new (or cleared) mission, flown from its first item."""
+        self.mission.replace(items)
+
+    def take_gcs_messages(self) -> list[Any]:
+        """MISSION_ITEM_REACHED and, when it changed, MISSION_CURRENT, for every GCS link."""
+        mission = self.mission
+        msgs: list[Any] = [mavlink.MAVLink_mission_item_reached_message(s) for s in mission.reached]
+        mission.reached.clear()
+        if mission.changed:
+            mission.changed = False
+            msgs.append(mission.current_message(self._mode is FlightMode.MISSION))
+        return msgs
 
     def reposition(self, target_ned_m: np.ndarray, speed_mps: float | None) -> str | None:
         """DO_REPOSITION: glide to the target in LOITER and hold there (PX4's "go to")."""
@@ -396,10 +466,16 @@ class Commander:
         do: a rebuilt estimator (new EKF2_* parameters) or a GPS outage fails it until aided."""
         self._estimator_fit = fit
 
-    def home_found(self, home_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
-        """Home is set (at `home_ned_m` in the local frame): a pre-arm check passes."""
+    def home_found(
+        self,
+        home_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        origin: GeoOrigin | None = None,
+    ) -> None:
+        """Home is set (at `home_ned_m` in the local frame, `origin` its geodetic frame): a
+        pre-arm check passes."""
         self._home_set = True
         self._home_ned_m = np.array(home_ned_m, dtype=float)
+        self._home_origin = origin
 
     def simulator_lost(self, why: str) -> None:
         """The physics link is gone: nothing left to fly; disarm and wait for a new run."""

@@ -260,6 +260,29 @@ def _condition_yaw(
     return _from(condition_yaw(cmd, p))
 
 
+def _mission_start(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    """MISSION_START: AUTO.MISSION from item param1 (0 or NaN: the current item)."""
+    if math.isfinite(p[0]) and p[0] != 0.0:
+        reason = cmd.mission.set_current(_whole(p, 0, "first item"))
+        if reason is not None:
+            return _denied(f"MISSION_START: {reason}")
+    return _from(cmd.start_mission())
+
+
+def _set_mission_current(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    """DO_SET_MISSION_CURRENT: param1 the item to fly next (-1: keep); MISSION_CURRENT follows."""
+    seq = _whole(p, 0, "mission item")
+    if seq != -1:
+        reason = cmd.mission.set_current(seq)
+        if reason is not None:
+            return _denied(f"DO_SET_MISSION_CURRENT: {reason}")
+    return CommandResult(M.MAV_RESULT_ACCEPTED)
+
+
 Handler = Callable[[Commander, list[float], float, Telemetry, LinkStreams], CommandResult]
 _HANDLERS: dict[int, Handler] = {
     M.MAV_CMD_COMPONENT_ARM_DISARM: _arm,
@@ -270,6 +293,8 @@ _HANDLERS: dict[int, Handler] = {
     M.MAV_CMD_DO_CHANGE_SPEED: _change_speed,
     M.MAV_CMD_CONDITION_YAW: _condition_yaw,
     M.MAV_CMD_DO_SET_MODE: _set_mode,
+    M.MAV_CMD_MISSION_START: _mission_start,
+    M.MAV_CMD_DO_SET_MISSION_CURRENT: _set_mission_current,
     M.MAV_CMD_REQUEST_MESSAGE: _request_message,
     M.MAV_CMD_SET_MESSAGE_INTERVAL: _message_interval,
     M.MAV_CMD_GET_MESSAGE_INTERVAL: _get_interval,

@@ -19,6 +19,7 @@ from ..link import mavlink
 from .commander import Commander
 from .commands import handle_command
 from .links import Origin
+from .mission_transfer import MissionTransfer
 from .modes import mode_from_custom
 from .params import ParamStore, encode_value
 from .telemetry import Telemetry
@@ -34,14 +35,6 @@ _STATUSTEXT_BYTES = 50
 NOTE_S = 10.0  # at most one STATUSTEXT per kind of dropped message in this much wall time
 _MAX_TARGET_M = 10_000.0  # no offboard position target is farther from home than this
 PARAM_LIST_S = 0.5  # one PARAM_REQUEST_LIST answered per this much wall time (its reply is ~60x)
-_MISSION_TYPES = frozenset(
-    {
-        M.MAV_MISSION_TYPE_MISSION,
-        M.MAV_MISSION_TYPE_FENCE,
-        M.MAV_MISSION_TYPE_RALLY,
-        M.MAV_MISSION_TYPE_ALL,
-    }
-)
 
 
 class GcsHandler:
@@ -74,14 +67,12 @@ class GcsHandler:
             M.MAVLINK_MSG_ID_COMMAND_INT: self._command_int,
             M.MAVLINK_MSG_ID_SET_MODE: self._set_mode,
             M.MAVLINK_MSG_ID_MANUAL_CONTROL: self._manual_control,
-            M.MAVLINK_MSG_ID_MISSION_REQUEST_LIST: self._mission_list,
-            M.MAVLINK_MSG_ID_MISSION_COUNT: self._mission_upload,
-            M.MAVLINK_MSG_ID_MISSION_CLEAR_ALL: self._mission_clear,
             M.MAVLINK_MSG_ID_TIMESYNC: self._timesync,
             M.MAVLINK_MSG_ID_PING: self._ping,
             M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET: self._attitude_target,
             M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED: self._position_target,
             M.MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL: self._ftp,
+            **MissionTransfer(commander, self.say, self._drop).handlers(),
         }
 
     @property
@@ -274,41 +265,6 @@ class GcsHandler:
         reason = "unknown mode" if mode is None else self.cmd.set_mode(mode, wall)
         if reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, f"Mode change refused: {reason}")
-
-    # -- missions: none stored, uploads refused --------------------------------------------
-    def _mission_type_known(self, msg: Any, wall: float, origin: Origin) -> bool:
-        """An unknown mission type is answered MISSION_ACK UNSUPPORTED and counted."""
-        if msg.mission_type in _MISSION_TYPES:
-            return True
-        self._drop(msg, wall, f"unknown mission type {msg.mission_type}")
-        self._mission_ack(msg, M.MAV_MISSION_UNSUPPORTED, origin)
-        return False
-
-    def _mission_ack(self, msg: Any, result: int, origin: Origin) -> None:
-        origin.send(
-            M.MAVLink_mission_ack_message(
-                msg.get_srcSystem(), msg.get_srcComponent(), result, msg.mission_type
-            )
-        )
-
-    def _mission_list(self, msg: Any, wall: float, origin: Origin) -> None:
-        if not self._mission_type_known(msg, wall, origin):
-            return
-        origin.send(
-            M.MAVLink_mission_count_message(
-                msg.get_srcSystem(), msg.get_srcComponent(), 0, msg.mission_type
-            )
-        )
-
-    def _mission_upload(self, msg: Any, wall: float, origin: Origin) -> None:
-        if not self._mission_type_known(msg, wall, origin):
-            return
-        self.say(M.MAV_SEVERITY_WARNING, "Missions are not supported by this FC")
-        self._mission_ack(msg, M.MAV_MISSION_UNSUPPORTED, origin)
-
-    def _mission_clear(self, msg: Any, wall: float, origin: Origin) -> None:
-        if self._mission_type_known(msg, wall, origin):
-            self._mission_ack(msg, M.MAV_MISSION_ACCEPTED, origin)
 
     def _manual_control(self, msg: Any, wall: float, origin: Origin) -> None:
         """MANUAL_CONTROL for this vehicle (a joystick, QGC's virtual one, MAVSDK)."""

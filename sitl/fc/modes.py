@@ -15,6 +15,7 @@ class FlightMode(enum.Enum):
     POSCTL = (3, 0)  # hold the position where the mode was entered
     TAKEOFF = (4, 2)  # AUTO.TAKEOFF: climb to MIS_TAKEOFF_ALT, then LOITER
     LOITER = (4, 3)  # AUTO.LOITER: hold
+    MISSION = (4, 4)  # AUTO.MISSION: fly the uploaded mission (mission.py)
     RTL = (4, 5)  # AUTO.RTL: climb to RTL_RETURN_ALT, return above home, land
     LAND = (4, 6)  # AUTO.LAND: descend at MPC_LAND_SPEED, disarm on touchdown
     OFFBOARD = (6, 0)  # follow SET_POSITION_TARGET_LOCAL_NED / SET_ATTITUDE_TARGET
@@ -40,7 +41,7 @@ def base_mode_flags(mode: FlightMode, armed: bool) -> int:
     """HEARTBEAT.base_mode as PX4 fills it."""
     flags = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | mavlink.MAV_MODE_FLAG_STABILIZE_ENABLED
     flags |= mavlink.MAV_MODE_FLAG_GUIDED_ENABLED
-    if mode in (FlightMode.TAKEOFF, FlightMode.LOITER, FlightMode.RTL, FlightMode.LAND):
+    if mode.value[0] == 4:  # the AUTO modes
         flags |= mavlink.MAV_MODE_FLAG_AUTO_ENABLED
     if mode is FlightMode.POSCTL:
         flags |= mavlink.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED

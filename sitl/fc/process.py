@@ -238,6 +238,8 @@ class FlightController:
         summary = self.telemetry.drop_summary(wall)
         if summary is not None:
             self.links.broadcast(summary)
+        for msg in self.commander.take_gcs_messages():  # mission progress, as it happens
+            self.links.broadcast(msg)
         self.links.send_due(wall, self.telemetry.builders)
         self._flush(wall)
 
@@ -358,7 +360,7 @@ class FlightController:
                 gps.lat / 1e7, gps.lon / 1e7, gps.alt / 1000.0, north, east, down
             )
         self.status.home_local_m = (north, east, down)
-        self.commander.home_found(self.status.home_local_m)
+        self.commander.home_found(self.status.home_local_m, self.status.home)
         self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
         origin = self.telemetry.gps_global_origin()
         if origin is not None:  # as PX4 when its EKF sets the origin

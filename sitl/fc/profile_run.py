@@ -56,6 +56,11 @@ class ProfileRun:
         )
         run.started = True
 
+    @property
+    def running(self) -> bool:
+        """A profile is queued or under way."""
+        return self._run is not None
+
     def target(self, flight_s: float, yaw_rad: float) -> tuple[np.ndarray, np.ndarray] | None:
         """R_wb and its rate Ω_d (R_d's frame) the running profile asks for at `flight_s`
         (None: no profile running)."""

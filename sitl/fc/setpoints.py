@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from firmware_model import Setpoint, VehicleEstimate
@@ -51,14 +53,16 @@ class Setpoints:
         """A new speed for the glide under way (DO_CHANGE_SPEED)."""
         self._glide_mps = speed_mps
 
-    def glide_done(self, est: VehicleEstimate) -> bool:
-        """The held point is at its target and the vehicle within NAV_ACC_RAD of it."""
+    def glide_done(self, est: VehicleEstimate, radius_m: float = math.nan) -> bool:
+        """The held point is at its target and the vehicle within `radius_m` of it (NaN: of
+        NAV_ACC_RAD)."""
         target = self._glide_to_m
         if target is None:
             return True
         at_target = np.array_equal(self.hold_pos_m, target)
         distance_m = float(np.linalg.norm(np.asarray(est.pos_ned_m) - target))
-        return bool(at_target and distance_m < self.params["NAV_ACC_RAD"])
+        radius_m = self.params["NAV_ACC_RAD"] if math.isnan(radius_m) else radius_m
+        return bool(at_target and distance_m < radius_m)
 
     def _fly_sticks(self, est: VehicleEstimate, dt_s: float) -> None:
         """POSCTL: the held point and heading move at the sticks' velocity and yaw rate; when

@@ -1,5 +1,5 @@
 """Streams of the FC's estimate and its frame: VFR_HUD, ALTITUDE, ODOMETRY, GPS_GLOBAL_ORIGIN,
-and the plain facts SYSTEM_TIME and MISSION_CURRENT (no missions: none stored, total 0)."""
+and the plain fact SYSTEM_TIME."""
 
 from __future__ import annotations
 
@@ -20,7 +20,6 @@ __all__ = [
     "altitude",
     "gps_global_origin",
     "heading_deg",
-    "mission_current",
     "odometry",
     "system_time",
     "vfr_hud",
@@ -102,8 +101,3 @@ def gps_global_origin(origin: GeoOrigin, time_us: int) -> Any | None:
 def system_time(time_boot_ms: int) -> Any:
     """SYSTEM_TIME: the host's Unix time (the simulated GPS gives none) and sim time."""
     return M.MAVLink_system_time_message(time.time_ns() // 1000, time_boot_ms)
-
-
-def mission_current() -> Any:
-    """MISSION_CURRENT as it is: no mission stored (total 0), never in mission mode."""
-    return M.MAVLink_mission_current_message(0, 0, M.MISSION_STATE_NO_MISSION, 2)

@@ -23,13 +23,12 @@ from .battery_streams import battery_status, sys_status_battery
 from .commander import Commander
 from .drops import DropWindow
 from .identity import autopilot_version
-from .modes import base_mode_flags
+from .modes import FlightMode, base_mode_flags
 from .sensor_streams import gps_raw_int, highres_imu, scaled_pressure
 from .state_streams import (
     altitude,
     gps_global_origin,
     heading_deg,
-    mission_current,
     odometry,
     system_time,
     vfr_hud,
@@ -96,7 +95,9 @@ class Telemetry:
             M.MAVLINK_MSG_ID_HIGHRES_IMU: self.highres_imu,
             M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
             M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: system_time(self._time_boot_ms),
-            M.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
+            M.MAVLINK_MSG_ID_MISSION_CURRENT: lambda: self.cmd.mission.current_message(
+                self.cmd.mode is FlightMode.MISSION
+            ),
             M.MAVLINK_MSG_ID_BATTERY_STATUS: lambda: battery_status(
                 battery.estimate, battery.warning
             ),

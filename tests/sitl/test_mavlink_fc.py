@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 import time
 
 import pytest
 
 from sitl.fc.params import INT32, REAL32, encode_value, param_table
+from sitl.geo import DEFAULT_HOME
 from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 
@@ -133,14 +135,56 @@ def test_message_interval_changes_a_stream_rate(vehicle_link):
     assert unknown.result == M.MAV_RESULT_DENIED
 
 
-def test_missions_are_empty_and_uploads_refused(vehicle_link):
+def _waypoint(seq: int, north_m: float, height_m: float) -> object:
+    lat, lon, _ = DEFAULT_HOME.to_global(north_m, 0.0, 0.0)
+    return M.MAVLink_mission_item_int_message(
+        1, 1, seq, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, M.MAV_CMD_NAV_WAYPOINT, 0, 1,
+        0.5, 0.3, 0.0, math.nan, round(lat * 1e7), round(lon * 1e7), height_m,
+    )  # fmt: skip
+
+
+def test_a_mission_uploads_downloads_and_clears(vehicle_link):
     client, _ = vehicle_link
     client.send(M.MAVLink_mission_request_list_message(1, 1, M.MAV_MISSION_TYPE_FENCE))
     count = client.wait(_is("MISSION_COUNT"), 2, "MISSION_COUNT")
     assert count.count == 0 and count.mission_type == M.MAV_MISSION_TYPE_FENCE
-    client.send(M.MAVLink_mission_count_message(1, 1, 3, M.MAV_MISSION_TYPE_MISSION))
+    items = [_waypoint(0, 2.0, 3.0), _waypoint(1, 4.0, 3.5)]
+    client.send(M.MAVLink_mission_count_message(1, 1, len(items), M.MAV_MISSION_TYPE_MISSION))
+    for item in items:
+        request = client.wait(_is("MISSION_REQUEST_INT"), 2, "MISSION_REQUEST_INT")
+        assert request.seq == item.seq
+        client.send(item)
+    ack = client.wait(_is("MISSION_ACK"), 2, "MISSION_ACK")
+    assert ack.type == M.MAV_MISSION_ACCEPTED
+    current = client.wait(lambda m: _is("MISSION_CURRENT")(m) and m.total == 2, 3, "current")
+    assert (current.seq, current.mission_state) == (0, M.MISSION_STATE_NOT_STARTED)
+    client.send(M.MAVLink_mission_request_list_message(1, 1, M.MAV_MISSION_TYPE_MISSION))
+    assert client.wait(_is("MISSION_COUNT"), 2, "MISSION_COUNT").count == 2
+    for sent in items:
+        client.send(M.MAVLink_mission_request_int_message(1, 1, sent.seq, 0))
+        got = client.wait(_is("MISSION_ITEM_INT"), 2, "MISSION_ITEM_INT")
+        assert (got.seq, got.command, got.x, got.y, got.z) == (
+            sent.seq, sent.command, sent.x, sent.y, pytest.approx(sent.z)
+        )  # fmt: skip
+    client.send(M.MAVLink_mission_clear_all_message(1, 1, M.MAV_MISSION_TYPE_MISSION))
+    assert client.wait(_is("MISSION_ACK"), 2, "MISSION_ACK").type == M.MAV_MISSION_ACCEPTED
+    client.send(M.MAVLink_mission_request_list_message(1, 1, M.MAV_MISSION_TYPE_MISSION))
+    assert client.wait(_is("MISSION_COUNT"), 2, "MISSION_COUNT").count == 0
+
+
+def test_a_mission_item_the_fc_cannot_fly_is_refused_with_why(vehicle_link):
+    client, _ = vehicle_link
+    client.statustext.clear()
+    client.send(M.MAVLink_mission_count_message(1, 1, 1, M.MAV_MISSION_TYPE_MISSION))
+    client.wait(_is("MISSION_REQUEST_INT"), 2, "MISSION_REQUEST_INT")
+    orbit = M.MAVLink_mission_item_int_message(
+        1, 1, 0, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, M.MAV_CMD_DO_ORBIT, 0, 1,
+        5.0, 1.0, 0.0, 0.0, 0, 0, 3.0,
+    )  # fmt: skip
+    client.send(orbit)
     ack = client.wait(_is("MISSION_ACK"), 2, "MISSION_ACK")
     assert ack.type == M.MAV_MISSION_UNSUPPORTED
+    assert any("command 34 unsupported" in text for text in client.statustext)  # ahead of the ACK
 
 
 def test_timesync_request_is_answered(vehicle_link):
