@@ -1,7 +1,7 @@
 """Two pymavlink peers on their own links to the real processes, as a QGC user's tools see them:
 intervals are per link, GET_MESSAGE_INTERVAL answers, VFR_HUD streams at PX4's rate, and over a
 hovering minute of sim time pymavlink counts (almost) no lost packets, with the dialect's
-control steps going to the one peer that asked for them."""
+control steps going to the one peer that asked for them; MANUAL_CONTROL flies POSCTL."""
 
 from __future__ import annotations
 
@@ -212,3 +212,37 @@ def test_a_plain_pymavlink_tool_gets_pings_param_errors_and_the_messages_it_requ
     assert imu.fields_updated & 0b111_111  # accel and gyro fresh
     assert origin.latitude == pytest.approx(home.latitude, abs=100)  # home sits at the origin
     assert all(m.get_type() != "HIGHRES_IMU" for _, m in gcs.received)  # asked on the other
+
+
+def test_manual_control_from_a_plain_pymavlink_tool_moves_the_vehicle_in_posctl(peers):
+    gcs, sdk = peers
+    both = [gcs, sdk]
+    _until(both, _on(sdk, "HOME_POSITION"), 30, "home")
+    assert _ack(sdk, both, M.MAV_CMD_COMPONENT_ARM_DISARM, 1) == M.MAV_RESULT_ACCEPTED
+    assert _ack(sdk, both, M.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, math.nan, math.nan, math.nan, 2.0) == 0
+    _until(
+        both,
+        lambda p, m: p is sdk and m.get_type() == "STATUSTEXT" and "Takeoff complete" in m.text,
+        60,
+        "takeoff",
+    )
+    posctl = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+    assert _ack(sdk, both, M.MAV_CMD_DO_SET_MODE, posctl, 3, 0) == M.MAV_RESULT_ACCEPTED
+    before = _until(both, _on(sdk, "LOCAL_POSITION_NED"), 5, "position")
+    deadline = time.monotonic() + 30.0
+    moved = None
+    while moved is None and time.monotonic() < deadline:  # half stick forward, at 20 Hz
+        sdk.conn.mav.manual_control_send(1, 500, 0, 500, 0, 0)  # throttle centred: hold height
+        time.sleep(0.05)
+        sdk.pump()
+        moved = next(
+            (
+                m
+                for _, m in sdk.received[-20:]
+                if m.get_type() == "LOCAL_POSITION_NED" and m.x - before.x > 1.5
+            ),
+            None,
+        )
+    assert moved is not None, "the vehicle did not fly forward on the stick"
+    assert abs(moved.z - before.z) < 0.5
+    assert moved.vx > 0.3  # flying forward, not drifting
