@@ -1,5 +1,6 @@
-"""MAVSDK's Action.goto_location flies to a point and holds it; Action.return_to_launch
-climbs to the return altitude, flies home and lands near it."""
+"""MAVSDK's Action.goto_location flies to a point and holds it, Telemetry.raw_gps says so with
+a speed and accuracies; Action.return_to_launch climbs to the return altitude, flies home and
+lands near it."""
 
 from __future__ import annotations
 
@@ -41,6 +42,11 @@ def test_goto_location_then_return_to_launch_lands_near_home():
             "arrival at the goto point",
         )
         until(lambda: abs(telemetry.attitude_euler().yaw_deg - 90.0) < 5.0, 15, "heading 90")
+        gps, info = telemetry.raw_gps(), telemetry.gps_info()
+        assert gps.latitude_deg == pytest.approx(lat, abs=1e-5)  # ≈ 1 m: the receiver's noise
+        assert gps.velocity_m_s < 3.0  # a real speed (it read 655.35 m/s, "unknown", before)
+        assert gps.horizontal_uncertainty_m > 0 and gps.vertical_uncertainty_m > 0
+        assert info.num_satellites > 0 and info.fix_type.value >= 3
         action.return_to_launch()
         highest = until(lambda: _ned(telemetry)[2] < -3.9 and _ned(telemetry), 20, "climb")
         assert math.dist(highest[:2], (6.0, 4.0)) < 0.5  # climbed before returning
