@@ -473,6 +473,21 @@ enums["OCTO_PROFILE_PHASE"][255] = EnumEntry("OCTO_PROFILE_NONE", """No profile 
 OCTO_PROFILE_PHASE_ENUM_END = 256
 enums["OCTO_PROFILE_PHASE"][256] = EnumEntry("OCTO_PROFILE_PHASE_ENUM_END", """""")
 
+# MAV_MODE_PROPERTY
+enums["MAV_MODE_PROPERTY"] = Enum()
+enums["MAV_MODE_PROPERTY"].bitmask = True
+MAV_MODE_PROPERTY_ADVANCED = 1
+enums["MAV_MODE_PROPERTY"][1] = EnumEntry(
+    "MAV_MODE_PROPERTY_ADVANCED", """An advanced mode (a GCS may hide it from beginners)."""
+)
+MAV_MODE_PROPERTY_NOT_USER_SELECTABLE = 2
+enums["MAV_MODE_PROPERTY"][2] = EnumEntry(
+    "MAV_MODE_PROPERTY_NOT_USER_SELECTABLE",
+    """Not to be offered for selection (the FC may still enter it, e.g. in a failsafe).""",
+)
+MAV_MODE_PROPERTY_ENUM_END = 3
+enums["MAV_MODE_PROPERTY"][3] = EnumEntry("MAV_MODE_PROPERTY_ENUM_END", """""")
+
 # HL_FAILURE_FLAG
 enums["HL_FAILURE_FLAG"] = Enum()
 enums["HL_FAILURE_FLAG"].bitmask = True
@@ -9427,6 +9442,9 @@ enums["MAV_COMPONENT"][251] = EnumEntry("MAV_COMPONENT_ENUM_END", """""")
 # message IDs
 MAVLINK_MSG_ID_BAD_DATA = -1
 MAVLINK_MSG_ID_UNKNOWN = -2
+MAVLINK_MSG_ID_AVAILABLE_MODES = 435
+MAVLINK_MSG_ID_CURRENT_MODE = 436
+MAVLINK_MSG_ID_AVAILABLE_MODES_MONITOR = 437
 MAVLINK_MSG_ID_OCTO_UNIT_STATE = 52500
 MAVLINK_MSG_ID_OCTO_CONTROL_STEP = 52501
 MAVLINK_MSG_ID_OCTO_UNIT_SENSOR = 52502
@@ -9641,6 +9659,184 @@ MAVLINK_MSG_ID_HYGROMETER_SENSOR = 12920
 MAVLINK_MSG_ID_GLOBAL_POSITION_INT = 33
 MAVLINK_MSG_ID_AUTOPILOT_VERSION = 148
 MAVLINK_MSG_ID_HEARTBEAT = 0
+
+
+class MAVLink_available_modes_message(MAVLink_message):
+    """
+    One flight mode the vehicle can fly (development.xml);
+    MAV_CMD_REQUEST_MESSAGE param2 0 asks for every mode, N for the
+    N-th.
+    """
+
+    id = MAVLINK_MSG_ID_AVAILABLE_MODES
+    msgname = "AVAILABLE_MODES"
+    fieldnames = [
+        "number_modes",
+        "mode_index",
+        "standard_mode",
+        "custom_mode",
+        "properties",
+        "mode_name",
+    ]
+    ordered_fieldnames = [
+        "custom_mode",
+        "properties",
+        "number_modes",
+        "mode_index",
+        "standard_mode",
+        "mode_name",
+    ]
+    fieldtypes = ["uint8_t", "uint8_t", "uint8_t", "uint32_t", "uint32_t", "char"]
+    fielddisplays_by_name: Dict[str, str] = {"properties": "bitmask"}
+    fieldenums_by_name: Dict[str, str] = {
+        "standard_mode": "MAV_STANDARD_MODE",
+        "properties": "MAV_MODE_PROPERTY",
+    }
+    fieldunits_by_name: Dict[str, str] = {}
+    native_format = bytearray(b"<IIBBBc")
+    orders = [2, 3, 4, 0, 1, 5]
+    lengths = [1, 1, 1, 1, 1, 1]
+    array_lengths = [0, 0, 0, 0, 0, 35]
+    crc_extra = 134
+    unpacker = struct.Struct("<IIBBB35s")
+    instance_field = None
+    instance_offset = -1
+
+    def __init__(
+        self,
+        number_modes: int,
+        mode_index: int,
+        standard_mode: int,
+        custom_mode: int,
+        properties: int,
+        mode_name: bytes,
+    ):
+        MAVLink_message.__init__(
+            self, MAVLink_available_modes_message.id, MAVLink_available_modes_message.msgname
+        )
+        self._fieldnames = MAVLink_available_modes_message.fieldnames
+        self._instance_field = MAVLink_available_modes_message.instance_field
+        self._instance_offset = MAVLink_available_modes_message.instance_offset
+        self.number_modes = number_modes
+        self.mode_index = mode_index
+        self.standard_mode = standard_mode
+        self.custom_mode = custom_mode
+        self.properties = properties
+        self._mode_name_raw = mode_name
+        self.mode_name = mode_name.split(b"\x00", 1)[0].decode("ascii", errors="replace")
+
+    def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
+        return self._pack(
+            mav,
+            self.crc_extra,
+            self.unpacker.pack(
+                self.custom_mode,
+                self.properties,
+                self.number_modes,
+                self.mode_index,
+                self.standard_mode,
+                self._mode_name_raw,
+            ),
+            force_mavlink1=force_mavlink1,
+        )
+
+
+# Define name on the class for backwards compatibility (it is now msgname).
+# Done with setattr to hide the class variable from mypy.
+setattr(MAVLink_available_modes_message, "name", mavlink_msg_deprecated_name_property())
+
+
+class MAVLink_current_mode_message(MAVLink_message):
+    """
+    The mode flown now (development.xml): on every change and at 0.5
+    Hz.
+    """
+
+    id = MAVLINK_MSG_ID_CURRENT_MODE
+    msgname = "CURRENT_MODE"
+    fieldnames = ["standard_mode", "custom_mode", "intended_custom_mode"]
+    ordered_fieldnames = ["custom_mode", "intended_custom_mode", "standard_mode"]
+    fieldtypes = ["uint8_t", "uint32_t", "uint32_t"]
+    fielddisplays_by_name: Dict[str, str] = {}
+    fieldenums_by_name: Dict[str, str] = {"standard_mode": "MAV_STANDARD_MODE"}
+    fieldunits_by_name: Dict[str, str] = {}
+    native_format = bytearray(b"<IIB")
+    orders = [2, 0, 1]
+    lengths = [1, 1, 1]
+    array_lengths = [0, 0, 0]
+    crc_extra = 193
+    unpacker = struct.Struct("<IIB")
+    instance_field = None
+    instance_offset = -1
+
+    def __init__(self, standard_mode: int, custom_mode: int, intended_custom_mode: int):
+        MAVLink_message.__init__(
+            self, MAVLink_current_mode_message.id, MAVLink_current_mode_message.msgname
+        )
+        self._fieldnames = MAVLink_current_mode_message.fieldnames
+        self._instance_field = MAVLink_current_mode_message.instance_field
+        self._instance_offset = MAVLink_current_mode_message.instance_offset
+        self.standard_mode = standard_mode
+        self.custom_mode = custom_mode
+        self.intended_custom_mode = intended_custom_mode
+
+    def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
+        return self._pack(
+            mav,
+            self.crc_extra,
+            self.unpacker.pack(self.custom_mode, self.intended_custom_mode, self.standard_mode),
+            force_mavlink1=force_mavlink1,
+        )
+
+
+# Define name on the class for backwards compatibility (it is now msgname).
+# Done with setattr to hide the class variable from mypy.
+setattr(MAVLink_current_mode_message, "name", mavlink_msg_deprecated_name_property())
+
+
+class MAVLink_available_modes_monitor_message(MAVLink_message):
+    """
+    A new seq means the set of AVAILABLE_MODES changed
+    (development.xml).
+    """
+
+    id = MAVLINK_MSG_ID_AVAILABLE_MODES_MONITOR
+    msgname = "AVAILABLE_MODES_MONITOR"
+    fieldnames = ["seq"]
+    ordered_fieldnames = ["seq"]
+    fieldtypes = ["uint8_t"]
+    fielddisplays_by_name: Dict[str, str] = {}
+    fieldenums_by_name: Dict[str, str] = {}
+    fieldunits_by_name: Dict[str, str] = {}
+    native_format = bytearray(b"<B")
+    orders = [0]
+    lengths = [1]
+    array_lengths = [0]
+    crc_extra = 30
+    unpacker = struct.Struct("<B")
+    instance_field = None
+    instance_offset = -1
+
+    def __init__(self, seq: int):
+        MAVLink_message.__init__(
+            self,
+            MAVLink_available_modes_monitor_message.id,
+            MAVLink_available_modes_monitor_message.msgname,
+        )
+        self._fieldnames = MAVLink_available_modes_monitor_message.fieldnames
+        self._instance_field = MAVLink_available_modes_monitor_message.instance_field
+        self._instance_offset = MAVLink_available_modes_monitor_message.instance_offset
+        self.seq = seq
+
+    def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
+        return self._pack(
+            mav, self.crc_extra, self.unpacker.pack(self.seq), force_mavlink1=force_mavlink1
+        )
+
+
+# Define name on the class for backwards compatibility (it is now msgname).
+# Done with setattr to hide the class variable from mypy.
+setattr(MAVLink_available_modes_monitor_message, "name", mavlink_msg_deprecated_name_property())
 
 
 class MAVLink_octo_unit_state_message(MAVLink_message):
@@ -34449,6 +34645,9 @@ setattr(MAVLink_heartbeat_message, "name", mavlink_msg_deprecated_name_property(
 
 
 mavlink_map: Dict[int, Type[MAVLink_message]] = {
+    MAVLINK_MSG_ID_AVAILABLE_MODES: MAVLink_available_modes_message,
+    MAVLINK_MSG_ID_CURRENT_MODE: MAVLink_current_mode_message,
+    MAVLINK_MSG_ID_AVAILABLE_MODES_MONITOR: MAVLink_available_modes_monitor_message,
     MAVLINK_MSG_ID_OCTO_UNIT_STATE: MAVLink_octo_unit_state_message,
     MAVLINK_MSG_ID_OCTO_CONTROL_STEP: MAVLink_octo_control_step_message,
     MAVLINK_MSG_ID_OCTO_UNIT_SENSOR: MAVLink_octo_unit_sensor_message,
@@ -35114,6 +35313,113 @@ class MAVLink(object):
             msgId, incompat_flags, compat_flags, mlen, seq, srcSystem, srcComponent
         )
         return m
+
+    def available_modes_encode(
+        self,
+        number_modes: int,
+        mode_index: int,
+        standard_mode: int,
+        custom_mode: int,
+        properties: int,
+        mode_name: bytes,
+    ) -> MAVLink_available_modes_message:
+        """
+        One flight mode the vehicle can fly (development.xml);
+        MAV_CMD_REQUEST_MESSAGE param2 0 asks for every mode, N for
+        the N-th.
+
+        number_modes              : How many modes there are. (type:uint8_t)
+        mode_index                : This mode's index, from 1. (type:uint8_t)
+        standard_mode             : Its standard mode (NON_STANDARD if none). (type:uint8_t, values:MAV_STANDARD_MODE)
+        custom_mode               : Its HEARTBEAT custom_mode. (type:uint32_t)
+        properties                : Its properties. (type:uint32_t, values:MAV_MODE_PROPERTY)
+        mode_name                 : Its name, null-terminated. (type:char)
+
+        """
+        return MAVLink_available_modes_message(
+            number_modes, mode_index, standard_mode, custom_mode, properties, mode_name
+        )
+
+    def available_modes_send(
+        self,
+        number_modes: int,
+        mode_index: int,
+        standard_mode: int,
+        custom_mode: int,
+        properties: int,
+        mode_name: bytes,
+        force_mavlink1: bool = False,
+    ) -> None:
+        """
+        One flight mode the vehicle can fly (development.xml);
+        MAV_CMD_REQUEST_MESSAGE param2 0 asks for every mode, N for
+        the N-th.
+
+        number_modes              : How many modes there are. (type:uint8_t)
+        mode_index                : This mode's index, from 1. (type:uint8_t)
+        standard_mode             : Its standard mode (NON_STANDARD if none). (type:uint8_t, values:MAV_STANDARD_MODE)
+        custom_mode               : Its HEARTBEAT custom_mode. (type:uint32_t)
+        properties                : Its properties. (type:uint32_t, values:MAV_MODE_PROPERTY)
+        mode_name                 : Its name, null-terminated. (type:char)
+
+        """
+        self.send(
+            self.available_modes_encode(
+                number_modes, mode_index, standard_mode, custom_mode, properties, mode_name
+            ),
+            force_mavlink1=force_mavlink1,
+        )
+
+    def current_mode_encode(
+        self, standard_mode: int, custom_mode: int, intended_custom_mode: int
+    ) -> MAVLink_current_mode_message:
+        """
+        The mode flown now (development.xml): on every change and at 0.5 Hz.
+
+        standard_mode             : Its standard mode (NON_STANDARD if none). (type:uint8_t, values:MAV_STANDARD_MODE)
+        custom_mode               : Its HEARTBEAT custom_mode. (type:uint32_t)
+        intended_custom_mode        : The custom_mode the user last asked for (different while a failsafe flies another); 0 unknown. (type:uint32_t)
+
+        """
+        return MAVLink_current_mode_message(standard_mode, custom_mode, intended_custom_mode)
+
+    def current_mode_send(
+        self,
+        standard_mode: int,
+        custom_mode: int,
+        intended_custom_mode: int,
+        force_mavlink1: bool = False,
+    ) -> None:
+        """
+        The mode flown now (development.xml): on every change and at 0.5 Hz.
+
+        standard_mode             : Its standard mode (NON_STANDARD if none). (type:uint8_t, values:MAV_STANDARD_MODE)
+        custom_mode               : Its HEARTBEAT custom_mode. (type:uint32_t)
+        intended_custom_mode        : The custom_mode the user last asked for (different while a failsafe flies another); 0 unknown. (type:uint32_t)
+
+        """
+        self.send(
+            self.current_mode_encode(standard_mode, custom_mode, intended_custom_mode),
+            force_mavlink1=force_mavlink1,
+        )
+
+    def available_modes_monitor_encode(self, seq: int) -> MAVLink_available_modes_monitor_message:
+        """
+        A new seq means the set of AVAILABLE_MODES changed (development.xml).
+
+        seq                       : Incremented whenever the available modes change. (type:uint8_t)
+
+        """
+        return MAVLink_available_modes_monitor_message(seq)
+
+    def available_modes_monitor_send(self, seq: int, force_mavlink1: bool = False) -> None:
+        """
+        A new seq means the set of AVAILABLE_MODES changed (development.xml).
+
+        seq                       : Incremented whenever the available modes change. (type:uint8_t)
+
+        """
+        self.send(self.available_modes_monitor_encode(seq), force_mavlink1=force_mavlink1)
 
     def octo_unit_state_encode(
         self,

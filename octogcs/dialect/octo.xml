@@ -36,8 +36,36 @@
       <entry value="4" name="OCTO_PROFILE_DONE"><description>Finished.</description></entry>
       <entry value="255" name="OCTO_PROFILE_NONE"><description>No profile running.</description></entry>
     </enum>
+    <!-- The standard-modes protocol (https://mavlink.io/en/services/standard_modes.html) is in
+         development.xml of pymavlink 2.4.50, not yet in its common.xml: its enum and three
+         messages are declared here field for field as there, so their ids and CRCs are the
+         standard ones and QGC decodes them. Drop them once common.xml carries them. -->
+    <enum name="MAV_MODE_PROPERTY" bitmask="true">
+      <description>Mode properties (development.xml).</description>
+      <entry value="1" name="MAV_MODE_PROPERTY_ADVANCED"><description>An advanced mode (a GCS may hide it from beginners).</description></entry>
+      <entry value="2" name="MAV_MODE_PROPERTY_NOT_USER_SELECTABLE"><description>Not to be offered for selection (the FC may still enter it, e.g. in a failsafe).</description></entry>
+    </enum>
   </enums>
   <messages>
+    <message id="435" name="AVAILABLE_MODES">
+      <description>One flight mode the vehicle can fly (development.xml); MAV_CMD_REQUEST_MESSAGE param2 0 asks for every mode, N for the N-th.</description>
+      <field type="uint8_t" name="number_modes">How many modes there are.</field>
+      <field type="uint8_t" name="mode_index">This mode's index, from 1.</field>
+      <field type="uint8_t" name="standard_mode" enum="MAV_STANDARD_MODE">Its standard mode (NON_STANDARD if none).</field>
+      <field type="uint32_t" name="custom_mode">Its HEARTBEAT custom_mode.</field>
+      <field type="uint32_t" name="properties" enum="MAV_MODE_PROPERTY">Its properties.</field>
+      <field type="char[35]" name="mode_name">Its name, null-terminated.</field>
+    </message>
+    <message id="436" name="CURRENT_MODE">
+      <description>The mode flown now (development.xml): on every change and at 0.5 Hz.</description>
+      <field type="uint8_t" name="standard_mode" enum="MAV_STANDARD_MODE">Its standard mode (NON_STANDARD if none).</field>
+      <field type="uint32_t" name="custom_mode">Its HEARTBEAT custom_mode.</field>
+      <field type="uint32_t" name="intended_custom_mode" invalid="0">The custom_mode the user last asked for (different while a failsafe flies another); 0 unknown.</field>
+    </message>
+    <message id="437" name="AVAILABLE_MODES_MONITOR">
+      <description>A new seq means the set of AVAILABLE_MODES changed (development.xml).</description>
+      <field type="uint8_t" name="seq">Incremented whenever the available modes change.</field>
+    </message>
     <message id="52500" name="OCTO_UNIT_STATE">
       <description>Simulator to FC, with every HIL_SENSOR id 0: the four hinged units (what their IMUs measure), the eight rotor thrusts (ESC telemetry stand-in), the local position and velocity at float precision (HIL_STATE_QUATERNION quantises them to 1e-7 deg and 1 cm/s), and the wind. With HIL_STATE_QUATERNION it is the truth: the FC flies on it only with EKF_TYPE truth.</description>
       <field type="uint64_t" name="time_usec" units="us">Simulation time, equal to the HIL_SENSOR it goes with.</field>

@@ -34,7 +34,7 @@ from .injection import FailureInjection
 from .manual import ManualSticks
 from .mission import MissionEnd, MissionRun
 from .mission_items import MissionItem
-from .modes import FlightMode
+from .modes import FlightMode, current_mode
 from .offboard import OffboardTargets
 from .params import ParamStore
 from .profile_run import ProfileRun
@@ -70,6 +70,8 @@ class Commander:
         self._armed = False
         self._landed = True
         self._mode = FlightMode.POSCTL
+        self._intended = FlightMode.POSCTL  # the mode a user last asked for (CURRENT_MODE)
+        self._reported: tuple[FlightMode, FlightMode] | None = None  # in the last CURRENT_MODE
         self._failsafe: str | None = None  # why the simulator is lost
         self._home_set = False
         self._home_ned_m = np.zeros(3)  # home in the local frame
@@ -280,6 +282,7 @@ class Commander:
         self.failsafes.cancel_landing()
         self.profile.end(mavlink.MAV_RESULT_FAILED, "disarmed")
         self._mode = FlightMode.POSCTL
+        self._intended = FlightMode.POSCTL
         self.report.say(SEV_INFO, "Disarmed")
         self.snapshot = self._snapshot(stepped=False)
         return None
@@ -287,6 +290,12 @@ class Commander:
     def set_mode(self, mode: FlightMode, wall_now: float) -> str | None:
         """Switch flight mode; returns why not, or None. A pilot's mode change ends a
         failsafe's pending landing (the pilot has taken over)."""
+        reason = self._switch(mode, wall_now)
+        if reason is None:
+            self._intended = mode
+        return reason
+
+    def _switch(self, mode: FlightMode, wall_now: float) -> str | None:
         if mode is self._mode:
             return None
         self.failsafes.cancel_landing()
@@ -383,14 +392,22 @@ class Commander:
         """A new (or cleared) mission, flown from its first item."""
         self.mission.replace(items)
 
+    def current_mode(self) -> Any:
+        """CURRENT_MODE: the mode flown and the one the user last asked for."""
+        self._reported = (self._mode, self._intended)
+        return current_mode(self._mode, self._intended)
+
     def take_gcs_messages(self) -> list[Any]:
-        """MISSION_ITEM_REACHED and, when it changed, MISSION_CURRENT, for every GCS link."""
+        """For every GCS link, as they happen: MISSION_ITEM_REACHED, and MISSION_CURRENT and
+        CURRENT_MODE when they changed."""
         mission = self.mission
         msgs: list[Any] = [mavlink.MAVLink_mission_item_reached_message(s) for s in mission.reached]
         mission.reached.clear()
         if mission.changed:
             mission.changed = False
             msgs.append(mission.current_message(self._mode is FlightMode.MISSION))
+        if self._reported != (self._mode, self._intended):
+            msgs.append(self.current_mode())
         return msgs
 
     def reposition(self, target_ned_m: np.ndarray, speed_mps: float | None) -> str | None:
@@ -499,6 +516,7 @@ class Commander:
         self._armed = False
         self._landed = True
         self._mode = FlightMode.POSCTL
+        self._intended = FlightMode.POSCTL
         self.failures.clear()
         self.core.set_unit_health(self.failures.unit_health())
         self.failsafes.restart()

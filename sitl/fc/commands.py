@@ -18,7 +18,7 @@ from ..errors import SitlError
 from ..link import mavlink
 from .commander import Commander
 from .guided import GuidedCommandError, change_speed, condition_yaw, reposition_target
-from .modes import mode_from_custom
+from .modes import available_modes, mode_from_custom, mode_from_standard
 from .streams import OFF, LinkStreams
 from .telemetry import Telemetry
 
@@ -120,10 +120,26 @@ def _set_mode(
     return _from(cmd.set_mode(mode, wall))
 
 
+def _set_standard_mode(
+    cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
+) -> CommandResult:
+    """DO_SET_STANDARD_MODE: p1 a MAV_STANDARD_MODE (AVAILABLE_MODES lists the ones flown)."""
+    standard = _whole(p, 0, "standard mode")
+    mode = mode_from_standard(standard)
+    if mode is None:
+        return _denied(f"standard mode {standard} is not flown by this FC")
+    return _from(cmd.set_mode(mode, wall))
+
+
 def _request_message(
     cmd: Commander, p: list[float], wall: float, tel: Telemetry, link: LinkStreams
 ) -> CommandResult:
     msg_id = _whole(p, 0, "message id")
+    if msg_id == M.MAVLINK_MSG_ID_AVAILABLE_MODES:  # param2: the mode's index, 0 every mode
+        modes = available_modes(0 if math.isnan(p[1]) else _whole(p, 1, "mode index"))
+        if not modes:
+            return _denied(f"no mode {p[1]:g} (modes are 1..{len(available_modes(0))})")
+        return CommandResult(M.MAV_RESULT_ACCEPTED, reply=tuple(modes))
     builder = tel.builders.get(msg_id)
     if builder is None:
         return _denied(f"message {msg_id} is not available")
@@ -293,6 +309,7 @@ _HANDLERS: dict[int, Handler] = {
     M.MAV_CMD_DO_CHANGE_SPEED: _change_speed,
     M.MAV_CMD_CONDITION_YAW: _condition_yaw,
     M.MAV_CMD_DO_SET_MODE: _set_mode,
+    M.MAV_CMD_DO_SET_STANDARD_MODE: _set_standard_mode,
     M.MAV_CMD_MISSION_START: _mission_start,
     M.MAV_CMD_DO_SET_MISSION_CURRENT: _set_mission_current,
     M.MAV_CMD_REQUEST_MESSAGE: _request_message,

@@ -6,7 +6,14 @@ import enum
 
 from ..link import mavlink
 
-__all__ = ["FlightMode", "base_mode_flags", "mode_from_custom"]
+__all__ = [
+    "FlightMode",
+    "available_modes",
+    "base_mode_flags",
+    "current_mode",
+    "mode_from_custom",
+    "mode_from_standard",
+]
 
 
 class FlightMode(enum.Enum):
@@ -25,6 +32,53 @@ class FlightMode(enum.Enum):
         """HEARTBEAT.custom_mode."""
         main, sub = self.value
         return main << 16 | sub << 24
+
+
+_STANDARD = {  # as PX4 maps its modes (the rest are NON_STANDARD)
+    FlightMode.POSCTL: mavlink.MAV_STANDARD_MODE_POSITION_HOLD,
+    FlightMode.TAKEOFF: mavlink.MAV_STANDARD_MODE_TAKEOFF,
+    FlightMode.MISSION: mavlink.MAV_STANDARD_MODE_MISSION,
+    FlightMode.RTL: mavlink.MAV_STANDARD_MODE_SAFE_RECOVERY,
+    FlightMode.LAND: mavlink.MAV_STANDARD_MODE_LAND,
+}
+_NAMES = {  # the names QGC's PX4 plugin shows
+    FlightMode.POSCTL: "Position",
+    FlightMode.TAKEOFF: "Takeoff",
+    FlightMode.LOITER: "Hold",
+    FlightMode.MISSION: "Mission",
+    FlightMode.RTL: "Return",
+    FlightMode.LAND: "Land",
+    FlightMode.OFFBOARD: "Offboard",
+}
+
+
+def mode_from_standard(standard_mode: int) -> FlightMode | None:
+    """The mode MAV_CMD_DO_SET_STANDARD_MODE asks for (None: not flown here)."""
+    return next((mode for mode, std in _STANDARD.items() if std == standard_mode), None)
+
+
+def available_modes(index: int) -> list[object]:
+    """AVAILABLE_MODES of mode `index` (from 1; 0: every mode), as REQUEST_MESSAGE asks;
+    empty for an index past the last."""
+    modes = list(FlightMode)
+    chosen = range(1, len(modes) + 1) if index == 0 else [index] if 1 <= index <= len(modes) else []
+    return [
+        mavlink.MAVLink_available_modes_message(
+            len(modes),
+            i,
+            _STANDARD.get(modes[i - 1], mavlink.MAV_STANDARD_MODE_NON_STANDARD),
+            modes[i - 1].custom_mode,
+            0,
+            _NAMES[modes[i - 1]].encode(),
+        )
+        for i in chosen
+    ]
+
+
+def current_mode(mode: FlightMode, intended: FlightMode) -> object:
+    """CURRENT_MODE: the mode flown and the one the user last asked for."""
+    standard = _STANDARD.get(mode, mavlink.MAV_STANDARD_MODE_NON_STANDARD)
+    return mavlink.MAVLink_current_mode_message(standard, mode.custom_mode, intended.custom_mode)
 
 
 def mode_from_custom(main: int, sub: int) -> FlightMode | None:

@@ -43,6 +43,7 @@ DEFAULT_HZ = MappingProxyType(
         M.MAVLINK_MSG_ID_BATTERY_STATUS: 0.5,  # PX4's normal mode
         M.MAVLINK_MSG_ID_SCALED_PRESSURE: 1.0,
         M.MAVLINK_MSG_ID_MISSION_CURRENT: 1.0,
+        M.MAVLINK_MSG_ID_CURRENT_MODE: 0.5,  # the standard-modes protocol's rate (and on change)
         M.MAVLINK_MSG_ID_HIGHRES_IMU: 0.0,
         M.MAVLINK_MSG_ID_ODOMETRY: 0.0,
         M.MAVLINK_MSG_ID_SYSTEM_TIME: 0.0,

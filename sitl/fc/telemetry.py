@@ -95,6 +95,7 @@ class Telemetry:
             M.MAVLINK_MSG_ID_HIGHRES_IMU: self.highres_imu,
             M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
             M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: system_time(self._time_boot_ms),
+            M.MAVLINK_MSG_ID_CURRENT_MODE: self.cmd.current_mode,
             M.MAVLINK_MSG_ID_MISSION_CURRENT: lambda: self.cmd.mission.current_message(
                 self.cmd.mode is FlightMode.MISSION
             ),

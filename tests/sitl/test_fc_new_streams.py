@@ -118,6 +118,7 @@ def test_system_time_has_unix_and_boot_time(fc):
         (M.MAVLINK_MSG_ID_ALTITUDE, 1.0),
         (M.MAVLINK_MSG_ID_SCALED_PRESSURE, 1.0),
         (M.MAVLINK_MSG_ID_MISSION_CURRENT, 1.0),
+        (M.MAVLINK_MSG_ID_CURRENT_MODE, 0.5),
     ],
 )
 def test_new_streams_run_at_px4_normal_mode_rates(msg_id, hz):

@@ -80,7 +80,7 @@ def test_a_mission_started_on_the_ground_climbs_then_flies_its_waypoints_in_orde
 def test_reached_and_current_go_out_once_each(ground):
     cmd, _ = ground
     cmd.replace_mission(_mission(_wp(0, 2.0, 0.0, 2.0), _wp(1, 2.0, 2.0, 2.0)))
-    first = cmd.take_gcs_messages()
+    first = [m for m in cmd.take_gcs_messages() if m.get_type().startswith("MISSION")]
     assert [(m.get_type(), m.seq, m.total) for m in first] == [("MISSION_CURRENT", 0, 2)]
     _fly_from_ground(cmd, 10.0)
     sent = cmd.take_gcs_messages()
@@ -88,7 +88,7 @@ def test_reached_and_current_go_out_once_each(ground):
     assert reached == [0, 1]
     current = [m for m in sent if m.get_type() == "MISSION_CURRENT"][-1]
     assert current.mission_state == M.MISSION_STATE_COMPLETE
-    assert cmd.take_gcs_messages() == []
+    assert [m for m in cmd.take_gcs_messages() if m.get_type().startswith("MISSION")] == []
 
 
 def test_a_land_item_flies_over_its_point_then_lands_and_disarms(ground):
