@@ -473,6 +473,34 @@ enums["OCTO_PROFILE_PHASE"][255] = EnumEntry("OCTO_PROFILE_NONE", """No profile 
 OCTO_PROFILE_PHASE_ENUM_END = 256
 enums["OCTO_PROFILE_PHASE"][256] = EnumEntry("OCTO_PROFILE_PHASE_ENUM_END", """""")
 
+# COMP_METADATA_TYPE
+enums["COMP_METADATA_TYPE"] = Enum()
+enums["COMP_METADATA_TYPE"].bitmask = False
+COMP_METADATA_TYPE_GENERAL = 0
+enums["COMP_METADATA_TYPE"][0] = EnumEntry(
+    "COMP_METADATA_TYPE_GENERAL", """The general file, listing the others."""
+)
+COMP_METADATA_TYPE_PARAMETER = 1
+enums["COMP_METADATA_TYPE"][1] = EnumEntry(
+    "COMP_METADATA_TYPE_PARAMETER", """Parameter metadata."""
+)
+COMP_METADATA_TYPE_COMMANDS = 2
+enums["COMP_METADATA_TYPE"][2] = EnumEntry(
+    "COMP_METADATA_TYPE_COMMANDS", """Supported commands (WIP upstream)."""
+)
+COMP_METADATA_TYPE_PERIPHERALS = 3
+enums["COMP_METADATA_TYPE"][3] = EnumEntry(
+    "COMP_METADATA_TYPE_PERIPHERALS", """Non-MAVLink peripherals."""
+)
+COMP_METADATA_TYPE_EVENTS = 4
+enums["COMP_METADATA_TYPE"][4] = EnumEntry("COMP_METADATA_TYPE_EVENTS", """The events interface.""")
+COMP_METADATA_TYPE_ACTUATORS = 5
+enums["COMP_METADATA_TYPE"][5] = EnumEntry(
+    "COMP_METADATA_TYPE_ACTUATORS", """Actuator configuration and testing."""
+)
+COMP_METADATA_TYPE_ENUM_END = 6
+enums["COMP_METADATA_TYPE"][6] = EnumEntry("COMP_METADATA_TYPE_ENUM_END", """""")
+
 # MAV_MODE_PROPERTY
 enums["MAV_MODE_PROPERTY"] = Enum()
 enums["MAV_MODE_PROPERTY"].bitmask = True
@@ -9442,6 +9470,7 @@ enums["MAV_COMPONENT"][251] = EnumEntry("MAV_COMPONENT_ENUM_END", """""")
 # message IDs
 MAVLINK_MSG_ID_BAD_DATA = -1
 MAVLINK_MSG_ID_UNKNOWN = -2
+MAVLINK_MSG_ID_COMPONENT_METADATA = 397
 MAVLINK_MSG_ID_AVAILABLE_MODES = 435
 MAVLINK_MSG_ID_CURRENT_MODE = 436
 MAVLINK_MSG_ID_AVAILABLE_MODES_MONITOR = 437
@@ -9659,6 +9688,56 @@ MAVLINK_MSG_ID_HYGROMETER_SENSOR = 12920
 MAVLINK_MSG_ID_GLOBAL_POSITION_INT = 33
 MAVLINK_MSG_ID_AUTOPILOT_VERSION = 148
 MAVLINK_MSG_ID_HEARTBEAT = 0
+
+
+class MAVLink_component_metadata_message(MAVLink_message):
+    """
+    Where the component's general metadata file is (a MAVLink FTP URI)
+    and its CRC32, for caching (common.xml upstream); asked for with
+    MAV_CMD_REQUEST_MESSAGE.
+    """
+
+    id = MAVLINK_MSG_ID_COMPONENT_METADATA
+    msgname = "COMPONENT_METADATA"
+    fieldnames = ["time_boot_ms", "file_crc", "uri"]
+    ordered_fieldnames = ["time_boot_ms", "file_crc", "uri"]
+    fieldtypes = ["uint32_t", "uint32_t", "char"]
+    fielddisplays_by_name: Dict[str, str] = {}
+    fieldenums_by_name: Dict[str, str] = {}
+    fieldunits_by_name: Dict[str, str] = {"time_boot_ms": "ms"}
+    native_format = bytearray(b"<IIc")
+    orders = [0, 1, 2]
+    lengths = [1, 1, 1]
+    array_lengths = [0, 0, 100]
+    crc_extra = 182
+    unpacker = struct.Struct("<II100s")
+    instance_field = None
+    instance_offset = -1
+
+    def __init__(self, time_boot_ms: int, file_crc: int, uri: bytes):
+        MAVLink_message.__init__(
+            self, MAVLink_component_metadata_message.id, MAVLink_component_metadata_message.msgname
+        )
+        self._fieldnames = MAVLink_component_metadata_message.fieldnames
+        self._instance_field = MAVLink_component_metadata_message.instance_field
+        self._instance_offset = MAVLink_component_metadata_message.instance_offset
+        self.time_boot_ms = time_boot_ms
+        self.file_crc = file_crc
+        self._uri_raw = uri
+        self.uri = uri.split(b"\x00", 1)[0].decode("ascii", errors="replace")
+
+    def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
+        return self._pack(
+            mav,
+            self.crc_extra,
+            self.unpacker.pack(self.time_boot_ms, self.file_crc, self._uri_raw),
+            force_mavlink1=force_mavlink1,
+        )
+
+
+# Define name on the class for backwards compatibility (it is now msgname).
+# Done with setattr to hide the class variable from mypy.
+setattr(MAVLink_component_metadata_message, "name", mavlink_msg_deprecated_name_property())
 
 
 class MAVLink_available_modes_message(MAVLink_message):
@@ -34645,6 +34724,7 @@ setattr(MAVLink_heartbeat_message, "name", mavlink_msg_deprecated_name_property(
 
 
 mavlink_map: Dict[int, Type[MAVLink_message]] = {
+    MAVLINK_MSG_ID_COMPONENT_METADATA: MAVLink_component_metadata_message,
     MAVLINK_MSG_ID_AVAILABLE_MODES: MAVLink_available_modes_message,
     MAVLINK_MSG_ID_CURRENT_MODE: MAVLink_current_mode_message,
     MAVLINK_MSG_ID_AVAILABLE_MODES_MONITOR: MAVLink_available_modes_monitor_message,
@@ -35313,6 +35393,39 @@ class MAVLink(object):
             msgId, incompat_flags, compat_flags, mlen, seq, srcSystem, srcComponent
         )
         return m
+
+    def component_metadata_encode(
+        self, time_boot_ms: int, file_crc: int, uri: bytes
+    ) -> MAVLink_component_metadata_message:
+        """
+        Where the component's general metadata file is (a MAVLink FTP URI) and
+        its CRC32, for caching (common.xml upstream); asked for with
+        MAV_CMD_REQUEST_MESSAGE.
+
+        time_boot_ms              : Time since boot. [ms] (type:uint32_t)
+        file_crc                  : CRC32 of the general metadata file. (type:uint32_t)
+        uri                       : MAVLink FTP URI of the general metadata file, null-terminated. (type:char)
+
+        """
+        return MAVLink_component_metadata_message(time_boot_ms, file_crc, uri)
+
+    def component_metadata_send(
+        self, time_boot_ms: int, file_crc: int, uri: bytes, force_mavlink1: bool = False
+    ) -> None:
+        """
+        Where the component's general metadata file is (a MAVLink FTP URI) and
+        its CRC32, for caching (common.xml upstream); asked for with
+        MAV_CMD_REQUEST_MESSAGE.
+
+        time_boot_ms              : Time since boot. [ms] (type:uint32_t)
+        file_crc                  : CRC32 of the general metadata file. (type:uint32_t)
+        uri                       : MAVLink FTP URI of the general metadata file, null-terminated. (type:char)
+
+        """
+        self.send(
+            self.component_metadata_encode(time_boot_ms, file_crc, uri),
+            force_mavlink1=force_mavlink1,
+        )
 
     def available_modes_encode(
         self,

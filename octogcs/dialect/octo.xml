@@ -40,6 +40,17 @@
          development.xml of pymavlink 2.4.50, not yet in its common.xml: its enum and three
          messages are declared here field for field as there, so their ids and CRCs are the
          standard ones and QGC decodes them. Drop them once common.xml carries them. -->
+    <!-- Component metadata (https://mavlink.io/en/services/component_information.html): in
+         upstream common.xml, absent from pymavlink 2.4.50's; declared field for field. -->
+    <enum name="COMP_METADATA_TYPE">
+      <description>Metadata types of the general metadata file (common.xml upstream).</description>
+      <entry value="0" name="COMP_METADATA_TYPE_GENERAL"><description>The general file, listing the others.</description></entry>
+      <entry value="1" name="COMP_METADATA_TYPE_PARAMETER"><description>Parameter metadata.</description></entry>
+      <entry value="2" name="COMP_METADATA_TYPE_COMMANDS"><description>Supported commands (WIP upstream).</description></entry>
+      <entry value="3" name="COMP_METADATA_TYPE_PERIPHERALS"><description>Non-MAVLink peripherals.</description></entry>
+      <entry value="4" name="COMP_METADATA_TYPE_EVENTS"><description>The events interface.</description></entry>
+      <entry value="5" name="COMP_METADATA_TYPE_ACTUATORS"><description>Actuator configuration and testing.</description></entry>
+    </enum>
     <enum name="MAV_MODE_PROPERTY" bitmask="true">
       <description>Mode properties (development.xml).</description>
       <entry value="1" name="MAV_MODE_PROPERTY_ADVANCED"><description>An advanced mode (a GCS may hide it from beginners).</description></entry>
@@ -47,6 +58,12 @@
     </enum>
   </enums>
   <messages>
+    <message id="397" name="COMPONENT_METADATA">
+      <description>Where the component's general metadata file is (a MAVLink FTP URI) and its CRC32, for caching (common.xml upstream); asked for with MAV_CMD_REQUEST_MESSAGE.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Time since boot.</field>
+      <field type="uint32_t" name="file_crc">CRC32 of the general metadata file.</field>
+      <field type="char[100]" name="uri">MAVLink FTP URI of the general metadata file, null-terminated.</field>
+    </message>
     <message id="435" name="AVAILABLE_MODES">
       <description>One flight mode the vehicle can fly (development.xml); MAV_CMD_REQUEST_MESSAGE param2 0 asks for every mode, N for the N-th.</description>
       <field type="uint8_t" name="number_modes">How many modes there are.</field>

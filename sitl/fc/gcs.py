@@ -18,6 +18,7 @@ import numpy as np
 from ..link import mavlink
 from .commander import Commander
 from .commands import handle_command
+from .ftp import FtpServer
 from .links import Origin
 from .mission_transfer import MissionTransfer
 from .modes import mode_from_custom
@@ -27,8 +28,7 @@ from .telemetry import Telemetry
 __all__ = ["GcsHandler"]
 
 M = mavlink
-_FTP_NAK = 129
-_FTP_ERR_FILE_NOT_FOUND = 10
+_FTP_PAYLOAD_BYTES = 251
 _POSITION_IGNORED = 0b111  # x, y, z ignore bits of SET_POSITION_TARGET_LOCAL_NED
 _YAW_IGNORED = 1 << 10
 _STATUSTEXT_BYTES = 50
@@ -58,6 +58,7 @@ class GcsHandler:
         self._text_id = 0
         self._noted_wall: dict[str, float] = {}
         self._param_list_wall: float | None = None
+        self.ftp = FtpServer(telemetry.metadata.files)
         self.dispatch: dict[int, Callable[[Any, float, Origin], None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
             M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST: self._param_list,
@@ -145,21 +146,14 @@ class GcsHandler:
             origin.send(M.MAVLink_timesync_message(time.monotonic_ns(), msg.ts1))
 
     def _ftp(self, msg: Any, wall: float, origin: Origin) -> None:
-        # No MAVLink FTP: a NAK makes MAVProxy fall back to PARAM_REQUEST_LIST at once.
-        request = bytes(msg.payload)
-        seq = int.from_bytes(request[0:2], "little")
-        nak = bytearray(251)
-        nak[0:2] = ((seq + 1) % 65536).to_bytes(2, "little")
-        nak[2] = request[2]
-        nak[3] = _FTP_NAK
-        nak[4] = 1
-        nak[5] = request[3]
-        nak[12] = _FTP_ERR_FILE_NOT_FOUND
-        origin.send(
-            M.MAVLink_file_transfer_protocol_message(
-                0, msg.get_srcSystem(), msg.get_srcComponent(), list(nak)
+        """MAVLink FTP, read-only: the component metadata files (sitl/fc/ftp.py)."""
+        for reply in self.ftp.handle(bytes(msg.payload)):
+            payload = list(reply.ljust(_FTP_PAYLOAD_BYTES, b"\0"))
+            origin.send(
+                M.MAVLink_file_transfer_protocol_message(
+                    0, msg.get_srcSystem(), msg.get_srcComponent(), payload
+                )
             )
-        )
 
     # -- parameters --------------------------------------------------------------------
     def param_value(self, index: int) -> Any:

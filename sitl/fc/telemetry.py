@@ -23,6 +23,7 @@ from .battery_streams import battery_status, sys_status_battery
 from .commander import Commander
 from .drops import DropWindow
 from .identity import autopilot_version
+from .metadata import ComponentMetadata
 from .modes import FlightMode, base_mode_flags
 from .sensor_streams import gps_raw_int, highres_imu, scaled_pressure
 from .state_streams import (
@@ -72,6 +73,7 @@ class Telemetry:
         self.status = status
         self.battery = battery
         self.drops = DropWindow()
+        self.metadata = ComponentMetadata(commander.params.specs)
         self.builders: dict[int, Callable[[], Any | None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
             M.MAVLINK_MSG_ID_SYS_STATUS: self.sys_status,
@@ -87,6 +89,7 @@ class Telemetry:
             M.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
             M.MAVLINK_MSG_ID_ACTUATOR_OUTPUT_STATUS: self.actuator_output_status,
             M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: lambda: autopilot_version(system_id),
+            M.MAVLINK_MSG_ID_COMPONENT_METADATA: lambda: self.metadata.message(self._time_boot_ms),
             M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: self.control_step,
             M.MAVLINK_MSG_ID_VFR_HUD: self.vfr_hud,
             M.MAVLINK_MSG_ID_ALTITUDE: self.altitude,
