@@ -80,19 +80,19 @@ class FtpServer:
         return _reply(seq, _SESSION, _ACK, _LIST, offset, entries)
 
     def _read(self, seq: int, session: int, opcode: int, offset: int, size: int) -> list[bytes]:
-        """ReadFile: one chunk of `size` at `offset`; BurstReadFile: every chunk to the end."""
+        """ReadFile: one chunk of `size` at `offset`; BurstReadFile: chunks of `size` to the end."""
         content = self._open
         if content is None or session != _SESSION:
             return [_nak(seq, session, opcode, _INVALID_SESSION)]
         if offset >= len(content):
             return [_nak(seq, session, opcode, _EOF)]
+        step = min(max(size, 1), _MAX_DATA)  # the size asked for, per packet
         if opcode == _READ:
-            chunk = content[offset : offset + min(max(size, 1), _MAX_DATA)]
-            return [_reply(seq, session, _ACK, opcode, offset, chunk)]
+            return [_reply(seq, session, _ACK, opcode, offset, content[offset : offset + step])]
         replies = []
-        for start in range(offset, len(content), _MAX_DATA):
-            chunk = content[start : start + _MAX_DATA]
-            last = start + _MAX_DATA >= len(content)
+        for start in range(offset, len(content), step):
+            chunk = content[start : start + step]
+            last = start + step >= len(content)
             replies.append(_reply(seq, session, _ACK, opcode, start, chunk, burst_complete=last))
             seq = (seq + 1) & 0xFFFF
         return replies

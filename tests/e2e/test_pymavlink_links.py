@@ -1,19 +1,22 @@
 """Two pymavlink peers on their own links to the real processes, as a QGC user's tools see them:
 intervals are per link, GET_MESSAGE_INTERVAL answers, VFR_HUD streams at PX4's rate, and over a
 hovering minute of sim time pymavlink counts (almost) no lost packets, with the dialect's
-control steps going to the one peer that asked for them; MANUAL_CONTROL flies POSCTL."""
+control steps going to the one peer that asked for them; MANUAL_CONTROL flies POSCTL, and
+pymavlink's MAVLink FTP client downloads the component metadata."""
 
 from __future__ import annotations
 
+import json
 import math
 import select
 import time
+import zlib
 from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
 import pytest
-from pymavlink import mavutil
+from pymavlink import mavftp, mavutil
 
 from octogcs.dialect import EVERY_STEP_US
 from octogcs.dialect import mavlink as octo
@@ -33,10 +36,15 @@ class Peer:
 
     def __init__(self, port: int, system_id: int, project_dialect: bool) -> None:
         self.conn = mavutil.mavlink_connection(
-            f"udpin:127.0.0.1:{port}", source_system=system_id, dialect="common"
+            f"udpin:127.0.0.1:{port}",
+            source_system=system_id,
+            source_component=M.MAV_COMP_ID_MISSIONPLANNER,
+            dialect="common",
         )
         if project_dialect:  # as octogcs does: the generated module of octo.xml
-            self.conn.mav = octo.MAVLink(self.conn, srcSystem=system_id, srcComponent=190)
+            self.conn.mav = octo.MAVLink(
+                self.conn, srcSystem=system_id, srcComponent=M.MAV_COMP_ID_MISSIONPLANNER
+            )
             self.conn.mav.robust_parsing = True
         self.received: list[tuple[float, Any]] = []
         self.looked = 0  # messages before this index have been looked at by `_until`
@@ -246,3 +254,27 @@ def test_manual_control_from_a_plain_pymavlink_tool_moves_the_vehicle_in_posctl(
     assert moved is not None, "the vehicle did not fly forward on the stick"
     assert abs(moved.z - before.z) < 0.5
     assert moved.vx > 0.3  # flying forward, not drifting
+
+
+def test_pymavlink_mavftp_downloads_the_metadata_component_metadata_points_to(peers, tmp_path):
+    gcs, sdk = peers
+    both = [gcs, sdk]
+    _until(both, _on(gcs, "HEARTBEAT"), 20, "heartbeat")
+    metadata_id = M.MAVLINK_MSG_ID_COMPONENT_METADATA
+    assert _ack(gcs, both, M.MAV_CMD_REQUEST_MESSAGE, metadata_id) == M.MAV_RESULT_ACCEPTED
+    announced = _until(both, _on(gcs, "COMPONENT_METADATA"), 5, "COMPONENT_METADATA")
+    assert announced.uri.startswith("mftp://")
+    ftp = mavftp.MAVFTP(gcs.conn, target_system=1, target_component=1)
+    files = {}
+    for name, path in (("general", announced.uri.removeprefix("mftp://")), ("params", None)):
+        if path is None:
+            (entry,) = json.loads(files["general"])["metadataTypes"]
+            path = entry["uri"].removeprefix("mftp://")
+        local = tmp_path / f"{name}.json"
+        ftp.cmd_get([path, str(local)])
+        assert ftp.process_ftp_reply("get", timeout=30).error_code == 0
+        files[name] = local.read_bytes()
+    assert zlib.crc32(files["general"]) == announced.file_crc
+    assert zlib.crc32(files["params"]) == entry["fileCrc"]
+    described = {p["name"]: p for p in json.loads(files["params"])["parameters"]}
+    assert "MMX" in described["CA_METHOD"]["shortDesc"] and described["CA_METHOD"]["max"] == 5
