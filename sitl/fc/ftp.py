@@ -16,6 +16,7 @@ __all__ = ["FtpServer"]
 
 _HEADER = struct.Struct("<HBBBBBBI")  # seq, session, opcode, size, req_opcode, burst, pad, offset
 _MAX_DATA = 239  # FILE_TRANSFER_PROTOCOL.payload is 251 bytes, the header 12
+_MIN_BURST_CHUNK = 80  # pymavlink's and MAVProxy's default burst read size
 _TERMINATE, _RESET, _LIST, _OPEN_RO, _READ = 1, 2, 3, 4, 5
 _CRC32, _BURST_READ = 14, 15
 _WRITES = frozenset({6, 7, 8, 9, 10, 11, 12, 13})  # create, write, remove, mkdir, …, rename
@@ -80,15 +81,18 @@ class FtpServer:
         return _reply(seq, _SESSION, _ACK, _LIST, offset, entries)
 
     def _read(self, seq: int, session: int, opcode: int, offset: int, size: int) -> list[bytes]:
-        """ReadFile: one chunk of `size` at `offset`; BurstReadFile: chunks of `size` to the end."""
+        """ReadFile: one chunk of `size` at `offset`; BurstReadFile: chunks of `size` (at least
+        80 bytes) from `offset` to the end."""
         content = self._open
         if content is None or session != _SESSION:
             return [_nak(seq, session, opcode, _INVALID_SESSION)]
         if offset >= len(content):
             return [_nak(seq, session, opcode, _EOF)]
-        step = min(max(size, 1), _MAX_DATA)  # the size asked for, per packet
         if opcode == _READ:
-            return [_reply(seq, session, _ACK, opcode, offset, content[offset : offset + step])]
+            chunk = content[offset : offset + min(max(size, 1), _MAX_DATA)]
+            return [_reply(seq, session, _ACK, opcode, offset, chunk)]
+        # The size asked for per packet, but not so small that one request floods the link.
+        step = min(max(size, _MIN_BURST_CHUNK), _MAX_DATA)
         replies = []
         for start in range(offset, len(content), step):
             chunk = content[start : start + step]

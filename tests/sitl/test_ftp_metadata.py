@@ -104,5 +104,11 @@ def test_what_it_cannot_do_is_naked_with_why(server, request_bytes, error):
     assert (seq, opcode, data) == (8, _NAK, bytes([error]))
 
 
+def test_a_burst_of_tiny_chunks_cannot_flood_the_link(server, metadata):
+    server.handle(_request(4, PARAMETER_PATH.encode()))
+    replies = server.handle(_request(15, size=1))
+    assert len(replies) == -(-len(metadata.files[PARAMETER_PATH]) // 80)
+
+
 def test_a_short_payload_is_ignored(server):
     assert server.handle(b"\x01\x02") == []
