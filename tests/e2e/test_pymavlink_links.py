@@ -92,6 +92,18 @@ def _ack(peer: Peer, peers: list[Peer], command: int, *params: float) -> int:
     return int(ack.result)
 
 
+def _take_off(peer: Peer, peers: list[Peer]) -> None:
+    """Arm and take off to 2 m from `peer`'s link; back once the FC says it is there."""
+    assert _ack(peer, peers, M.MAV_CMD_COMPONENT_ARM_DISARM, 1) == M.MAV_RESULT_ACCEPTED
+    assert _ack(peer, peers, M.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, math.nan, math.nan, math.nan, 2.0) == 0
+    _until(
+        peers,
+        lambda p, m: p is peer and m.get_type() == "STATUSTEXT" and "Takeoff complete" in m.text,
+        60,
+        "takeoff",
+    )
+
+
 def _interval(peer: Peer, peers: list[Peer], msg_id: int) -> int:
     assert _ack(peer, peers, M.MAV_CMD_GET_MESSAGE_INTERVAL, msg_id) == M.MAV_RESULT_ACCEPTED
     reply = _until(
@@ -137,14 +149,7 @@ def test_two_links_keep_their_own_intervals_and_lose_nothing_over_a_hovering_min
     assert _interval(sdk, both, STEP) == -1  # off: never asked for on this link
     assert _interval(gcs, both, STEP) == EVERY_STEP_US
 
-    assert _ack(gcs, both, M.MAV_CMD_COMPONENT_ARM_DISARM, 1) == M.MAV_RESULT_ACCEPTED
-    assert _ack(gcs, both, M.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, math.nan, math.nan, math.nan, 2.0) == 0
-    _until(
-        both,
-        lambda p, m: p is gcs and m.get_type() == "STATUSTEXT" and "Takeoff complete" in m.text,
-        60,
-        "takeoff",
-    )
+    _take_off(gcs, both)
 
     start = _until(both, lambda p, m: p is gcs and m.get_type() == "ATTITUDE", 5, "ATTITUDE")
     start_wall = time.monotonic()
@@ -226,14 +231,7 @@ def test_manual_control_from_a_plain_pymavlink_tool_moves_the_vehicle_in_posctl(
     gcs, sdk = peers
     both = [gcs, sdk]
     _until(both, _on(sdk, "HOME_POSITION"), 30, "home")
-    assert _ack(sdk, both, M.MAV_CMD_COMPONENT_ARM_DISARM, 1) == M.MAV_RESULT_ACCEPTED
-    assert _ack(sdk, both, M.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, math.nan, math.nan, math.nan, 2.0) == 0
-    _until(
-        both,
-        lambda p, m: p is sdk and m.get_type() == "STATUSTEXT" and "Takeoff complete" in m.text,
-        60,
-        "takeoff",
-    )
+    _take_off(sdk, both)
     posctl = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
     assert _ack(sdk, both, M.MAV_CMD_DO_SET_MODE, posctl, 3, 0) == M.MAV_RESULT_ACCEPTED
     before = _until(both, _on(sdk, "LOCAL_POSITION_NED"), 5, "position")
