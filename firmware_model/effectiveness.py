@@ -48,12 +48,12 @@ class Effectiveness:
 
     @classmethod
     def from_geometry(cls, geometry: GeometryParams) -> Effectiveness:
-        """Build every matrix from L and h."""
+        """Build every matrix from L, h and the CoG offset."""
         L, h = geometry.arm_length_m, geometry.joint_height_m
         angles = [math.pi / 2.0 * i for i in range(1, UNIT_COUNT + 1)]
         arm = np.array([[math.cos(a), math.sin(a), 0.0] for a in angles])
         arm[np.abs(arm) < 1e-15] = 0.0
-        joint_pos = L * arm + h * _E_Z
+        joint_pos = L * arm + h * _E_Z - np.array(geometry.cog_offset_m)
         lateral = np.cross(_E_Z, arm)
         joint_rot = np.stack([np.column_stack([np.cross(a, _E_Z), a, _E_Z]) for a in arm])
         Q = np.zeros((6, 3 * UNIT_COUNT))

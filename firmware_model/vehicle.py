@@ -52,11 +52,13 @@ class BodyParams:
 
 @dataclass(frozen=True)
 class GeometryParams:
-    """Arm length L, joint height h (eq. 6) and lever half-length l (eq. 3)."""
+    """Arm length L, joint height h (eq. 6) and lever half-length l (eq. 3); the CoG's offset
+    from the joints' centre is zero unless a file sets it (a perturbed plant does)."""
 
     arm_length_m: float
     joint_height_m: float
     lever_half_length_m: float
+    cog_offset_m: Vec3 = (0.0, 0.0, 0.0)  # body FRD; every r_i moves by −this
 
 
 @dataclass(frozen=True)
@@ -221,7 +223,7 @@ _POSITIVE = {
     "mm_trust_region_max_n",
     "mm_trust_region_min_n",
 }
-_SIGNED = {"joint_height_m", "spin"}
+_SIGNED = {"joint_height_m", "spin", "cog_offset_m"}
 _T = typing.TypeVar("_T")
 
 
@@ -272,13 +274,16 @@ def _table(table: dict[str, Any], name: str, where: str) -> dict[str, Any]:
 def _build(cls: type[_T], table: dict[str, Any], name: str, file: Path, prefix: str = "") -> _T:
     section = _table(table, name, str(file))
     hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]  # type: ignore[arg-type]
-    unknown = set(section) - set(names)
+    fields = dataclasses.fields(cls)  # type: ignore[arg-type]
+    unknown = set(section) - {f.name for f in fields}
     if unknown:
         raise VehicleFileError(f"{file}: [{prefix}{name}] has unknown key(s) {sorted(unknown)}")
     values: dict[str, Any] = {}
-    for key in names:
+    for field in fields:
+        key = field.name
         if key not in section:
+            if field.default is not dataclasses.MISSING:
+                continue
             raise VehicleFileError(f"{file}: [{prefix}{name}] is missing {key}")
         where = f"{file}: [{prefix}{name}] {key}"
         values[key] = _coerce(section[key], hints[key], key, where)

@@ -14,6 +14,7 @@ from .bench import add_bench
 from .paper import add_paper
 from .processes import add_processes
 from .scenario import add_scenario
+from .sweep import add_sweep
 from .train_nn import add_train_nn
 
 __all__ = ["main"]
@@ -57,4 +58,5 @@ def _parser() -> OctoParser:
     add_bench(sub)
     add_train_nn(sub)
     add_paper(sub)
+    add_sweep(sub)
     return parser

@@ -66,29 +66,33 @@ def run(
     world: World | None = None,
     sensed: Callable[[SensorFrame], None] | None = None,
     control: ControlOptions | None = None,
+    plant: Vehicle | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
     scenario --json`; `observer` sees each step as the FC would send it, `sensed` each
     sensor frame the estimator flies on (none with the world's truth estimator); `control`
-    None flies the FC's default feed-forward and mixer policy.
+    None flies the FC's default feed-forward and mixer policy; `plant` is the true vehicle the
+    physics and sensors fly (None: the FC's `vehicle`), so a perturbed airframe meets a
+    nominal controller.
 
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
     FC waits for home before arming; the flight's clock starts then."""
     world = world or ideal_world()
+    plant = plant or vehicle
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
     core = FlightCore(vehicle, allocator, control or default_control())
     if core.allocator.notice is not None:
         print(f"octo: warning: {core.allocator.notice}", file=sys.stderr)
-    physics = OctoPhysics(vehicle, seed, world)
+    physics = OctoPhysics(plant, seed, world)
     hold_pos = np.array(scenario.hold_pos_ned_m)
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
     control_dt = core.dt_s
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
     sensing: tuple[SensorModel, Estimator] | None = None
     if world.estimator != "truth":
-        sensors = SensorModel(world, vehicle, seed, control_dt)
+        sensors = SensorModel(world, plant, seed, control_dt)
         estimator = Estimator(estimator_params(world.fc_params), vehicle)
         required_s = world.fc_params.get("EKF2_REQ_GPS_H", GPS_REQUIRED_S)
         _align(physics, sensors, estimator, Readiness(required_s), substeps)

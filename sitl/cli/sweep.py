@@ -1,0 +1,72 @@
+"""`octo sweep SPEC.toml`: a Monte Carlo campaign of flights on a process pool or a Dask
+cluster; `octo sweep report DIR`: its rates, envelope and distributions."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..sweep.executors import campaign_executor
+from ..sweep.spec import load_spec, spec_path
+from ._args import positive_int
+
+__all__ = ["add_sweep"]
+
+_REPORT = "report"
+
+
+def add_sweep(sub: Any) -> None:
+    """`octo sweep SPEC [--out DIR] [--cluster URL] [--workers N] [--resume]` and
+    `octo sweep report DIR`."""
+    parser = sub.add_parser(
+        "sweep",
+        help="Monte Carlo campaign of flights from a spec (or `report DIR`)",
+        description=(
+            "Fly every task of a sweep spec (a shipped name: envelope, robustness; or a TOML "
+            "path) on a local process pool or a Dask cluster, one Parquet row per task in DIR. "
+            "`octo sweep report DIR` writes DIR/report.md and its PNGs."
+        ),
+    )
+    parser.add_argument("spec", metavar="SPEC", help="spec name or file, or `report`")
+    parser.add_argument("dir", nargs="?", metavar="DIR", help="with `report`: the results")
+    parser.add_argument("--out", type=Path, metavar="DIR", help="results (default sweep-SPEC)")
+    parser.add_argument(
+        "--cluster", metavar="tcp://HOST:PORT", help="a Dask scheduler (needs octogcs[cluster])"
+    )
+    parser.add_argument(
+        "--workers", type=positive_int, metavar="N", help="local processes (default: all cores)"
+    )
+    parser.add_argument("--resume", action="store_true", help="fly only what DIR lacks")
+    parser.set_defaults(handler=_cmd_sweep)
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    if args.spec == _REPORT:
+        return _cmd_report(args)
+    if args.dir is not None:
+        raise ValueError(f"unexpected argument {args.dir!r} (results go to --out DIR)")
+    if args.cluster is not None and args.workers is not None:
+        raise ValueError("--workers sizes the local pool; a cluster has its own workers")
+    from ..sweep.runner import run_sweep
+
+    spec = load_spec(args.spec)
+    out_dir = args.out or Path(f"sweep-{spec_path(args.spec).stem}")
+    with campaign_executor(args.cluster, args.workers) as executor:
+        outcome = run_sweep(spec, out_dir, executor, resume=args.resume)
+    print(
+        f"octo sweep: {outcome.flown} flown ({outcome.errors} failed to run), "
+        f"{outcome.skipped} already in {out_dir}, {outcome.total} in the spec",
+        file=sys.stderr,
+    )
+    return 1 if outcome.errors else 0
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    if args.dir is None:
+        raise ValueError("usage: octo sweep report DIR")
+    from ..sweep.report import write_report
+
+    print(write_report(Path(args.dir)))
+    return 0

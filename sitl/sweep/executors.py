@@ -1,0 +1,50 @@
+"""The one Executor a campaign runs on: a local process pool, or a Dask cluster's
+`Client.get_executor()` (the optional `[cluster]` extra)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from concurrent.futures import Executor, ProcessPoolExecutor
+from contextlib import contextmanager
+
+from ..errors import SitlError
+
+__all__ = ["ClusterError", "campaign_executor"]
+
+_CONNECT_TIMEOUT_S = 20.0
+
+
+class ClusterError(SitlError):
+    """No Dask, or no scheduler at the address given."""
+
+
+@contextmanager
+def campaign_executor(cluster: str | None = None, workers: int | None = None) -> Iterator[Executor]:
+    """A process pool of `workers` (all cores when None), or with `cluster` (tcp://HOST:PORT)
+    the Dask scheduler's executor; shut down on the way out, cancelling what has not run."""
+    if cluster is None:
+        pool = ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+        try:
+            yield pool
+        finally:
+            pool.shutdown(cancel_futures=True)
+        return
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ClusterError(
+            "--cluster needs Dask: pip install 'octogcs[cluster]' (dask, distributed)"
+        ) from None
+    try:
+        client = Client(cluster, timeout=_CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ClusterError(f"cannot reach the Dask scheduler at {cluster}: {exc}") from None
+    try:
+        executor = client.get_executor()
+        try:
+            yield executor
+        finally:
+            executor.shutdown(wait=False, cancel_futures=True)
+    finally:
+        client.close()
