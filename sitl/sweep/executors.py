@@ -45,6 +45,6 @@ def campaign_executor(cluster: str | None = None, workers: int | None = None) ->
         try:
             yield executor
         finally:
-            executor.shutdown(wait=False, cancel_futures=True)
+            executor.shutdown(wait=False)  # Dask's: cancels whatever has not finished
     finally:
         client.close()

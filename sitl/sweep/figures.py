@@ -22,7 +22,9 @@ def _pyplot() -> Any:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise SitlError("octo sweep report draws with matplotlib: pip install 'octogcs[plot]'") from None
+        raise SitlError(
+            "octo sweep report draws with matplotlib: pip install 'octogcs[plot]'"
+        ) from None
     return plt
 
 

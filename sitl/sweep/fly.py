@@ -89,6 +89,10 @@ def _scenario(task: SweepTask) -> Scenario:
         scenario = scenario.with_amplitude(task.amplitude_deg)
     if task.motor_cap_kgf is not None:
         scenario = dataclasses.replace(scenario, motor_cap_kgf=task.motor_cap_kgf)
+    if task.duration_s is not None:
+        if task.duration_s <= scenario.score_from_s:
+            raise ValueError(f"{task.scenario} scores from {scenario.score_from_s:g} s on")
+        scenario = dataclasses.replace(scenario, duration_s=task.duration_s)
     return scenario
 
 

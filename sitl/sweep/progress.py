@@ -14,7 +14,7 @@ _WIDTH = 24
 
 def format_duration(seconds: float) -> str:
     """`1h02m`, `3m07s`, `12s`."""
-    whole = int(round(seconds))
+    whole = round(seconds)
     hours, rest = divmod(whole, 3600)
     minutes, secs = divmod(rest, 60)
     if hours:

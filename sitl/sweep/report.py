@@ -176,7 +176,11 @@ def write_report(out_dir: Path) -> Path:
             lines += [f"### Success by {_AXIS_TITLES[axis]}", "", *_rate_table(table), ""]
             lines += [f"![success by {axis}]({png.name})", ""]
         png = plot_distributions(ok, scenario, out_dir)
-        lines += ["### Peak unit thrust and attitude error", "", *_distribution_table(rows, scenario)]
+        lines += [
+            "### Peak unit thrust and attitude error",
+            "",
+            *_distribution_table(rows, scenario),
+        ]
         lines += ["", f"![distributions]({png.name})", ""]
     if errors:
         lines += ["## Tasks that failed to run", ""]

@@ -47,7 +47,9 @@ def _check_dir(spec: SweepSpec, out_dir: Path, resume: bool) -> None:
     copy = out_dir / "spec.toml"
     if not resume:
         if ResultStore(out_dir).has_rows():
-            raise SweepResumeError(f"{out_dir} already holds results: pass --resume or another --out")
+            raise SweepResumeError(
+                f"{out_dir} already holds results: pass --resume or another --out"
+            )
     elif copy.exists() and copy.read_bytes() != Path(spec.source).read_bytes():
         raise SweepResumeError(f"{out_dir} was started with another spec ({copy})")
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -20,7 +20,7 @@ __all__ = ["MODES", "SweepSpec", "SweepSpecError", "load_spec", "spec_path"]
 MODES = ("inprocess", "mavlink")
 """How each flight runs: in the worker's own process, or through `octo physics` + `octo fc`."""
 _SPECS_DIR = Path(__file__).parent.parent / "sweeps"
-_TOP_KEYS = {"description", "mode", "world", "vehicle", "control", "axes"}
+_TOP_KEYS = {"description", "mode", "world", "vehicle", "control", "duration_s", "axes"}
 _AXES = {
     "allocators",
     "scenarios",
@@ -53,6 +53,7 @@ class SweepSpec:
     world: str  # a shipped world's name or a path
     vehicle: str | None  # a path; None: the shipped vehicle
     control: str  # a CONTROLS name
+    duration_s: float | None  # every flight cut (or stretched) to this; None: each scenario's
     allocators: tuple[str, ...]
     scenarios: tuple[str, ...]
     amplitude_deg: tuple[float | None, ...]
@@ -107,6 +108,7 @@ def _parse(table: dict[str, Any], where: str, sha256: str) -> SweepSpec:
         world=_text(table.get("world", "ideal"), f"{where}: world"),
         vehicle=None if "vehicle" not in table else _text(table["vehicle"], f"{where}: vehicle"),
         control=_choice(table.get("control", "fc"), tuple(CONTROLS), f"{where}: control"),
+        duration_s=_duration(table.get("duration_s"), f"{where}: duration_s"),
         allocators=_names(axes, "allocators", tuple(sorted(ALLOCATORS)), where),
         scenarios=_names(axes, "scenarios", tuple(SCENARIOS), where),
         amplitude_deg=_numbers(axes, "amplitude_deg", where, low=0.0, high=90.0),
@@ -130,6 +132,15 @@ def _parse(table: dict[str, Any], where: str, sha256: str) -> SweepSpec:
                 f"{', '.join(varied)} need mode inprocess"
             )
     return spec
+
+
+def _duration(value: Any, where: str) -> float | None:
+    if value is None:
+        return None
+    duration_s = _number(value, where)
+    if not 0.0 < duration_s <= 3600.0:
+        raise SweepSpecError(f"{where} must be in (0, 3600] s, got {value!r}")
+    return duration_s
 
 
 def _text(value: Any, where: str) -> str:

@@ -29,6 +29,7 @@ ROW_SCHEMA = pa.schema(
         ("motor_cap_kgf", _F64),
         ("mode", _STR),
         ("control", _STR),
+        ("duration_s", _F64),
         ("vehicle", _STR),
         ("vehicle_sha256", _STR),
         ("world_sha256", _STR),

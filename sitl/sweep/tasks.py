@@ -36,6 +36,7 @@ class SweepTask:
     motor_cap_kgf: float | None
     mode: str
     control: str
+    duration_s: float | None
     vehicle: str | None  # a vehicle file path; None: the shipped one
     vehicle_sha256: str
     world_sha256: str
@@ -91,6 +92,7 @@ def expand(spec: SweepSpec) -> list[SweepTask]:
             motor_cap_kgf=cap,
             mode=spec.mode,
             control=spec.control,
+            duration_s=spec.duration_s,
             vehicle=spec.vehicle,
             vehicle_sha256=vehicle.sha256,
             world_sha256=world.sha256,

@@ -10,6 +10,7 @@ from sitl.sweep.fly import TIMING_COLUMNS
 SMALL_SPEC = """\
 description = "12 short hovers in the ideal world, for tests"
 world = "ideal"
+duration_s = 3.0
 [axes]
 allocators = ["fd", "ns", "mm"]
 scenarios = ["hover"]

@@ -31,12 +31,16 @@ def test_the_shipped_specs_expand_to_their_documented_sizes():
         ("[axes]\nallocators = ['xx']\nscenarios = ['hover']\n", "allocators must be one of"),
         ("mode = 'fast'\n[axes]\nallocators = 'all'\nscenarios = ['hover']\n", "mode"),
         ("[axes]\nallocators = 'all'\nscenarios = ['hover']\namplitude_deg = [30]\n", "profiled"),
-        ("[axes]\nallocators='all'\nscenarios=['pitch45']\namplitude_deg={from=5,to=1,step=1}\n",
-         "to >= from"),  # fmt: skip
+        (
+            "[axes]\nallocators='all'\nscenarios=['pitch45']\namplitude_deg={from=5,to=1,step=1}\n",
+            "to >= from",
+        ),
         ("[axes]\nallocators = 'all'\nscenarios = ['hover']\nseeds = -1\n", "whole number"),
         ("[axes]\nallocators = 'all'\nscenarios = ['hover']\nwind = [1]\n", "unknown key"),
-        ("mode = 'mavlink'\n[axes]\nallocators = 'all'\nscenarios = ['hover']\nmass_pct = [5]\n",
-         "need mode inprocess"),  # fmt: skip
+        (
+            "mode = 'mavlink'\n[axes]\nallocators = 'all'\nscenarios = ['hover']\nmass_pct = [5]\n",
+            "need mode inprocess",
+        ),
         ("[axes\n", "not valid TOML"),
     ],
 )
