@@ -15,6 +15,7 @@ from ..bench.lockstep import DEFAULT_ROUNDS, bench_sitl, format_bench
 from ..bench.recorder import bench_live, bench_recorder
 from ..vehicle_file import load_vehicle
 from ._args import add_vehicle, add_world, positive, positive_int
+from .sweep import add_bench_sweep
 
 __all__ = ["add_bench"]
 
@@ -27,6 +28,7 @@ def add_bench(sub: Any) -> None:
     _add_alloc(bench_sub)
     _add_estimator(bench_sub)
     _add_recorder(bench_sub)
+    add_bench_sweep(bench_sub)
 
 
 def _add_sitl(bench_sub: Any) -> None:

@@ -4,6 +4,7 @@ cluster; `octo sweep report DIR`: its rates, envelope and distributions."""
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -12,7 +13,7 @@ from ..sweep.executors import campaign_executor
 from ..sweep.spec import load_spec, spec_path
 from ._args import positive_int
 
-__all__ = ["add_sweep"]
+__all__ = ["add_bench_sweep", "add_sweep"]
 
 _REPORT = "report"
 
@@ -40,6 +41,28 @@ def add_sweep(sub: Any) -> None:
     )
     parser.add_argument("--resume", action="store_true", help="fly only what DIR lacks")
     parser.set_defaults(handler=_cmd_sweep)
+
+
+def add_bench_sweep(bench_sub: Any) -> None:
+    """`octo bench sweep [--json]`."""
+    parser = bench_sub.add_parser(
+        "sweep",
+        help="a fixed sweep on one local worker, then two: the speed-up, in one run",
+        description="Fly the shipped bench spec on 1 then 2 local workers; compare wall times.",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--rounds", type=positive_int, default=2, metavar="N", help="alternated rounds (default 2)"
+    )
+    parser.set_defaults(handler=_cmd_bench_sweep)
+
+
+def _cmd_bench_sweep(args: argparse.Namespace) -> int:
+    from ..sweep.bench import bench_sweep, format_sweep_bench
+
+    result = bench_sweep(args.rounds)
+    print(json.dumps(result) if args.json else format_sweep_bench(result))
+    return 0
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
