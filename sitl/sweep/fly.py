@@ -14,6 +14,7 @@ from typing import Any
 
 from firmware_model import Vehicle
 
+from ..fc.params import control_assignments
 from ..physics.world import World, load_world
 from ..runs import inprocess
 from ..runs.lockstep import run_mavlink
@@ -101,8 +102,9 @@ def _scores(task: SweepTask) -> dict[str, Any]:
     if vehicle.sha256 != task.vehicle_sha256:
         raise RuntimeError(f"vehicle file {vehicle.source} changed since the sweep was planned")
     scenario, world = _scenario(task), world_of(task)
-    if task.mode == "mavlink":
-        return run_mavlink(scenario, vehicle, task.allocator, task.seed, world=world)
+    if task.mode == "mavlink":  # the processes pick free ports: tasks on one host never meet
+        params = control_assignments(CONTROLS[task.control])
+        return run_mavlink(scenario, vehicle, task.allocator, task.seed, world=world, params=params)
     return inprocess.run(
         scenario,
         vehicle,
