@@ -143,6 +143,15 @@ def address(kind: str) -> Callable[[str], Endpoint]:
     return lambda text: parse_url(f"{kind}:{text}")
 
 
+def add_cluster(parser: argparse.ArgumentParser) -> None:
+    """`--cluster tcp://HOST:PORT`: run the campaign's tasks on a Dask scheduler."""
+    parser.add_argument(
+        "--cluster",
+        metavar="tcp://HOST:PORT",
+        help="a Dask scheduler to run the tasks on (needs octogcs[cluster]; default: local)",
+    )
+
+
 def add_vehicle(parser: argparse.ArgumentParser) -> None:
     """`--vehicle FILE`: the vehicle TOML, the shipped one by default."""
     parser.add_argument("--vehicle", metavar="FILE", help="vehicle TOML (default: shipped)")

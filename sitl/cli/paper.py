@@ -11,8 +11,9 @@ from typing import Any
 from firmware_model import ALLOCATORS
 
 from ..physics.world import World
+from ..sweep.executors import campaign_executor
 from ..vehicle_file import load_vehicle
-from ._args import add_seed, add_vehicle, positive_int, world
+from ._args import add_cluster, add_seed, add_vehicle, positive_int, world
 
 __all__ = ["add_paper"]
 
@@ -66,6 +67,7 @@ def add_paper(sub: Any) -> None:
         metavar="K",
         help="processes of the pool (default: the machine's CPU count)",
     )
+    add_cluster(parser)
     parser.add_argument(
         "--allocators",
         type=allocators,
@@ -112,6 +114,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
             say(f"octo paper: wrote {path}")
         return 0
     plan = SeedPlan(flown, args.seeds, args.allocators, args.fc_allocators)
-    report = run_paper_seeds(plan, vehicle, out, args.workers, say)
+    with campaign_executor(args.cluster, args.workers) as executor:
+        report = run_paper_seeds(plan, vehicle, out, executor, say)
     say(f"octo paper: wrote {report} and {report.with_suffix('.json')}")
     return 0

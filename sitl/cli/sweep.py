@@ -11,7 +11,7 @@ from typing import Any
 
 from ..sweep.executors import campaign_executor
 from ..sweep.spec import load_spec, spec_path
-from ._args import positive_int
+from ._args import add_cluster, positive_int
 
 __all__ = ["add_bench_sweep", "add_sweep"]
 
@@ -33,9 +33,7 @@ def add_sweep(sub: Any) -> None:
     parser.add_argument("spec", metavar="SPEC", help="spec name or file, or `report`")
     parser.add_argument("dir", nargs="?", metavar="DIR", help="with `report`: the results")
     parser.add_argument("--out", type=Path, metavar="DIR", help="results (default sweep-SPEC)")
-    parser.add_argument(
-        "--cluster", metavar="tcp://HOST:PORT", help="a Dask scheduler (needs octogcs[cluster])"
-    )
+    add_cluster(parser)
     parser.add_argument(
         "--workers", type=positive_int, metavar="N", help="local processes (default: all cores)"
     )
@@ -70,8 +68,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         return _cmd_report(args)
     if args.dir is not None:
         raise ValueError(f"unexpected argument {args.dir!r} (results go to --out DIR)")
-    if args.cluster is not None and args.workers is not None:
-        raise ValueError("--workers sizes the local pool; a cluster has its own workers")
     from ..sweep.runner import run_sweep
 
     spec = load_spec(args.spec)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +11,7 @@ from firmware_model import default_vehicle_path
 
 from ..nn.dataset import TARGETS
 from ..vehicle_file import load_vehicle
-from ._args import CliError, add_seed, add_vehicle, positive_int
+from ._args import CliError, add_cluster, add_seed, add_vehicle, positive_int
 
 __all__ = ["add_train_nn"]
 
@@ -59,10 +58,10 @@ def add_train_nn(sub: Any) -> None:
     parser.add_argument(
         "--jobs",
         type=positive_int,
-        default=os.cpu_count() or 1,
         metavar="N",
         help="worker processes for the data (default: the machine's cores)",
     )
+    add_cluster(parser)
     parser.add_argument(
         "--out",
         default="logs/mn",
@@ -95,6 +94,7 @@ def _cmd_train_nn(args: argparse.Namespace) -> int:
             epochs=args.epochs,
             seed=args.seed,
             jobs=args.jobs,
+            cluster=args.cluster,
             write_default=args.default,
         )
     )

@@ -14,6 +14,7 @@ import numpy as np
 
 from firmware_model.allocators.mn import MlpWeights
 
+from ..sweep.executors import campaign_executor
 from ..vehicle_file import load_vehicle
 from .dataset import Dataset, generate, print_progress
 from .report import evaluate, outside_box_wrenches
@@ -42,7 +43,8 @@ class TrainOptions:
     epochs: int = 500
     tolerance: float = 1e-5
     seed: int = 0
-    jobs: int = 2
+    jobs: int | None = None  # local processes (None: every core); None with `cluster`
+    cluster: str | None = None  # a Dask scheduler, tcp://HOST:PORT
     write_default: bool = False
 
 
@@ -63,18 +65,20 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
     started = time.perf_counter()
     print(
         f"generating: {options.flights} flights + {options.envelope} envelope wrenches, "
-        f"target {options.target}, {options.jobs} workers",
+        f"target {options.target}, on {options.cluster or 'a local pool'}",
         file=sys.stderr,
     )
-    dataset = generate(
-        options.vehicle_path,
-        options.flights,
-        options.envelope,
-        options.target,
-        options.seed,
-        options.jobs,
-        print_progress,
-    )
+    # spawn: torch is loaded here, and a forked copy of its thread pools can hang.
+    with campaign_executor(options.cluster, options.jobs, start_method="spawn") as executor:
+        dataset = generate(
+            executor,
+            options.vehicle_path,
+            options.flights,
+            options.envelope,
+            options.target,
+            options.seed,
+            print_progress,
+        )
     dataset.save(options.out_dir / "dataset.npz")
     generated = time.perf_counter()
     held_out = validation_mask(dataset)

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 import math
-import multiprocessing
-import os
 import sys
 from collections.abc import Callable
+from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,6 @@ from firmware_model import (
     make_allocator,
 )
 from firmware_model.rotation import Vec, euler_to_rot
-from octogcs.host import die_with
 
 from ..runs import inprocess
 from ..runs.scenarios import get_scenario
@@ -186,15 +184,16 @@ def _task(args: tuple[str, str, Any, str]) -> tuple[str, Any, Vec, Vec]:
 
 
 def generate(
+    executor: Executor,
     vehicle_path: str,
     flights: int,
     envelope: int,
     target: str = "mmx",
     seed: int = 0,
-    jobs: int = 2,
     progress: Callable[[int, int], None] | None = None,
 ) -> Dataset:
-    """Fly `flights` trapezoids and sample `envelope` wrenches in parallel, then label them."""
+    """Fly `flights` trapezoids and sample `envelope` wrenches on `executor` (a campaign's,
+    `sweep.executors.campaign_executor`), then label them."""
     vehicle = load_vehicle(vehicle_path)
     chunk = 500
     chunks = [
@@ -204,13 +203,11 @@ def generate(
         ("flight", vehicle_path, job, target) for job in flight_jobs(flights, seed)
     ] + [("envelope", vehicle_path, c, target) for c in chunks]
     results: list[tuple[str, Any, Vec, Vec]] = []
-    pool_context = multiprocessing.get_context("spawn")
-    # die_with: a worker ends with `octo train-nn`, however that was killed.
-    with pool_context.Pool(max(1, jobs), die_with, (os.getpid(),)) as pool:
-        for done in pool.imap_unordered(_task, tasks):
-            results.append(done)
-            if progress is not None:
-                progress(len(results), len(tasks))
+    futures = [executor.submit(_task, task) for task in tasks]
+    for future in as_completed(futures):
+        results.append(future.result())
+        if progress is not None:
+            progress(len(results), len(tasks))
     results.sort(key=lambda r: (r[0] != "flight", r[1]))
     u_d = np.concatenate([r[2] for r in results])
     Z = np.concatenate([r[3] for r in results])

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -116,13 +117,13 @@ def sweep(
     plan: SeedPlan,
     vehicle: Vehicle,
     out_dir: Path,
-    workers: int | None = None,
+    executor: Executor,
     say: Callable[[str], None] = print,
 ) -> SeedReport:
-    """Fly the plan on a process pool and judge it; figures go to `out_dir/figures`."""
+    """Fly the plan on `executor` and judge it; figures go to `out_dir/figures`."""
     started = time.perf_counter()
     worlds = {world.name: world for world in plan.worlds}
-    flights = fly_all(plan.keys(), vehicle, worlds, workers, say)
+    flights = fly_all(plan.keys(), vehicle, worlds, executor, say)
     flown = sorted({*plan.allocators, *plan.fc_allocators})
     claims = [
         result
@@ -140,12 +141,12 @@ def run_paper_seeds(
     plan: SeedPlan,
     vehicle: Vehicle,
     out_dir: Path,
-    workers: int | None = None,
+    executor: Executor,
     say: Callable[[str], None] = print,
 ) -> Path:
     """Sweep, then write `out_dir/report.json` and `out_dir/report.md`; returns report.md."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    report = sweep(plan, vehicle, out_dir, workers, say)
+    report = sweep(plan, vehicle, out_dir, executor, say)
     (out_dir / "report.json").write_text(json.dumps(report.as_json(), indent=2) + "\n")
     markdown = out_dir / "report.md"
     markdown.write_text(report_markdown(report.as_json(), report.figures, out_dir))

@@ -3,10 +3,9 @@ allocator, seed), results returned in key order whatever the pool's completion o
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable, Iterable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass
 from typing import Any
 
@@ -133,21 +132,17 @@ def fly_all(
     keys: Iterable[FlightKey],
     vehicle: Vehicle,
     worlds: dict[str, World],
-    workers: int | None = None,
+    executor: Executor,
     say: Callable[[str], None] = print,
 ) -> list[SeededFlight]:
-    """Fly every key on a process pool of `workers` (os.cpu_count() when None) and return the
-    flights sorted by key, so nothing depends on who finished first."""
+    """Fly every key on `executor` (a campaign's: `sweep.executors.campaign_executor`) and
+    return the flights sorted by key, so nothing depends on who finished first."""
     todo = sorted(set(keys))
-    pool = ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
     done: list[SeededFlight] = []
-    try:
-        futures = {pool.submit(_fly, key, vehicle, worlds[key.world]): key for key in todo}
-        for future in as_completed(futures):
-            flight = future.result()
-            done.append(flight)
-            progress = f"[{len(done)}/{len(todo)}] {flight.key.describe()}"
-            say(f"octo paper: {progress}, {flight.cpu_s:.1f} CPU-s")
-    finally:
-        pool.shutdown(cancel_futures=True)
+    futures = [executor.submit(_fly, key, vehicle, worlds[key.world]) for key in todo]
+    for future in as_completed(futures):
+        flight = future.result()
+        done.append(flight)
+        progress = f"[{len(done)}/{len(todo)}] {flight.key.describe()}"
+        say(f"octo paper: {progress}, {flight.cpu_s:.1f} CPU-s")
     return sorted(done, key=lambda flight: flight.key)

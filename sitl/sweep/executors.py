@@ -3,10 +3,13 @@
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 from collections.abc import Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
+
+from octogcs.host import die_with
 
 from ..errors import SitlError
 
@@ -20,11 +23,22 @@ class ClusterError(SitlError):
 
 
 @contextmanager
-def campaign_executor(cluster: str | None = None, workers: int | None = None) -> Iterator[Executor]:
-    """A process pool of `workers` (all cores when None), or with `cluster` (tcp://HOST:PORT)
-    the Dask scheduler's executor; shut down on the way out, cancelling what has not run."""
+def campaign_executor(
+    cluster: str | None = None, workers: int | None = None, start_method: str | None = None
+) -> Iterator[Executor]:
+    """A process pool of `workers` (all cores when None; `start_method` None: the platform's),
+    or with `cluster` (tcp://HOST:PORT) the Dask scheduler's executor; shut down on the way
+    out, cancelling what has not run. A local worker dies with this process, however that
+    was killed."""
+    if cluster is not None and workers is not None:
+        raise ValueError("--workers sizes the local pool; a cluster has its own workers")
     if cluster is None:
-        pool = ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+        pool = ProcessPoolExecutor(
+            max_workers=workers or os.cpu_count() or 1,
+            mp_context=multiprocessing.get_context(start_method),
+            initializer=die_with,
+            initargs=(os.getpid(),),
+        )
         try:
             yield pool
         finally:
