@@ -146,8 +146,9 @@ def write_report(out_dir: Path) -> Path:
     lines = [
         f"# Sweep report: {out_dir.name}",
         "",
-        f"{len(rows)} tasks: {len(ok)} flown, {len(errors)} failed to run "
-        f"(spec: `{spec.name}` in this directory). A flight succeeds when it runs to the end "
+        f"{len(rows)} tasks: {len(ok)} flown, {len(errors)} failed to run"
+        f"{f' (spec: `{spec.name}` in this directory)' if spec.exists() else ''}. "
+        "A flight succeeds when it runs to the end "
         "without diverging (position error ≤ 1 m, attitude error ≤ 30°). Rates are successes / "
         "flights with their Wilson 95 % interval; failed tasks count in neither.",
         "",

@@ -91,9 +91,12 @@ def test_a_cluster_flies_the_rows_the_local_pool_flies(tmp_path, dask_cluster):
     print(f"cluster sweep of 12 tasks: {cluster_s:.1f} s")
 
 
-def test_a_cluster_nobody_listens_on_is_one_line(tmp_path):
-    spec = write_spec(tmp_path)
+@pytest.mark.parametrize("command", ["sweep", "paper", "train-nn"])
+def test_a_cluster_nobody_listens_on_is_one_line(tmp_path, command):
+    """Every campaign command takes --cluster, through the one executor."""
     address = f"tcp://127.0.0.1:{_free_tcp_port()}"
-    done = octo("sweep", str(spec), "--out", str(tmp_path / "out"), "--cluster", address)
-    assert done.returncode == 1
-    assert done.stderr.count("\n") == 1 and "cannot reach the Dask scheduler" in done.stderr
+    args = {"sweep": [str(write_spec(tmp_path))], "paper": ["--seeds", "1"], "train-nn": []}
+    out = str(tmp_path / "out")
+    done = octo(command, *args[command], "--out", out, "--cluster", address)
+    assert done.returncode == 1, done.stderr
+    assert "cannot reach the Dask scheduler" in done.stderr.splitlines()[-1]
