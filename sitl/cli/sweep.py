@@ -85,6 +85,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _cmd_report(args: argparse.Namespace) -> int:
     if args.dir is None:
         raise ValueError("usage: octo sweep report DIR")
+    if args.out or args.cluster or args.workers or args.resume:
+        raise ValueError("`octo sweep report DIR` takes no other option: it writes into DIR")
     from ..sweep.report import write_report
 
     print(write_report(Path(args.dir)))

@@ -3,6 +3,7 @@ and store each row as it finishes."""
 
 from __future__ import annotations
 
+import hashlib
 import shutil
 from collections.abc import Callable
 from concurrent.futures import Executor, as_completed
@@ -50,7 +51,7 @@ def _check_dir(spec: SweepSpec, out_dir: Path, resume: bool) -> None:
             raise SweepResumeError(
                 f"{out_dir} already holds results: pass --resume or another --out"
             )
-    elif copy.exists() and copy.read_bytes() != Path(spec.source).read_bytes():
+    elif copy.exists() and hashlib.sha256(copy.read_bytes()).hexdigest() != spec.sha256:
         raise SweepResumeError(f"{out_dir} was started with another spec ({copy})")
     out_dir.mkdir(parents=True, exist_ok=True)
     if not copy.exists():
