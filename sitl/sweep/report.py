@@ -13,7 +13,9 @@ from typing import Any
 from ..errors import SitlError
 from ..runs.seed_stats import Rate
 from .figures import plot_distributions, plot_rates
+from .spec import load_spec
 from .store import ResultStore
+from .tasks import expand
 
 __all__ = ["AXES", "ENVELOPE_RATE", "envelope", "rates_by", "write_report"]
 
@@ -143,10 +145,14 @@ def write_report(out_dir: Path) -> Path:
     spec = out_dir / "spec.toml"
     ok = [row for row in rows if row["status"] == "ok"]
     errors = [row for row in rows if row["status"] != "ok"]
+    planned = load_spec(str(spec)) if spec.exists() else None
+    description = planned.description if planned is not None else ""
+    of = f" of the spec's {len(expand(planned))}" if planned is not None else ""
     lines = [
         f"# Sweep report: {out_dir.name}",
         "",
-        f"{len(rows)} tasks: {len(ok)} flown, {len(errors)} failed to run"
+        *([f"**{description}**", ""] if description else []),
+        f"{len(rows)} tasks{of}: {len(ok)} flown, {len(errors)} failed to run"
         f"{f' (spec: `{spec.name}` in this directory)' if spec.exists() else ''}. "
         "A flight succeeds when it runs to the end "
         "without diverging (position error ≤ 1 m, attitude error ≤ 30°). Rates are successes / "
