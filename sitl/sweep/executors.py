@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 from collections.abc import Iterator
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
@@ -16,6 +17,15 @@ from ..errors import SitlError
 __all__ = ["ClusterError", "campaign_executor"]
 
 _CONNECT_TIMEOUT_S = 20.0
+_STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+
+
+def _start_worker(parent_pid: int) -> None:
+    """A pool worker: SIGTERM ends it (a forked one inherits `octo`'s stop handlers, which
+    would make it finish its task first), and it gets SIGTERM when `parent_pid` dies."""
+    for signum in _STOP_SIGNALS:
+        signal.signal(signum, signal.SIG_DFL)
+    die_with(parent_pid)
 
 
 class ClusterError(SitlError):
@@ -36,7 +46,7 @@ def campaign_executor(
         pool = ProcessPoolExecutor(
             max_workers=workers or os.cpu_count() or 1,
             mp_context=multiprocessing.get_context(start_method),
-            initializer=die_with,
+            initializer=_start_worker,
             initargs=(os.getpid(),),
         )
         try:

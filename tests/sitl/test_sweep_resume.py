@@ -1,5 +1,5 @@
-"""A killed `octo sweep` loses nothing finished and `--resume` flies only what is missing;
-a task that raises is an error row and the sweep goes on."""
+"""A killed `octo sweep` loses nothing finished, leaves no worker behind, and `--resume` flies
+only what is missing; a task that raises is an error row and the sweep goes on."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -20,6 +21,19 @@ from .octo_cli import octo
 from .sweep_helpers import write_spec
 
 _WAIT_S = 240.0
+_WORKERS_DIE_S = 10.0
+
+
+def _processes_naming(text: str) -> list[int]:
+    """Pids of the processes whose command line holds `text`."""
+    found = []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if text in cmdline.read_bytes().decode(errors="replace"):
+                found.append(int(cmdline.parent.name))
+        except OSError:  # gone meanwhile
+            continue
+    return found
 
 
 @pytest.mark.timeout(600)
@@ -35,9 +49,16 @@ def test_a_killed_sweep_resumes_without_flying_a_finished_task_again(tmp_path):
         while time.monotonic() < deadline and len(list(store.rows_dir.glob("*.parquet"))) < 3:
             assert proc.poll() is None, "the sweep ended before it could be killed"
             time.sleep(0.2)
-    finally:
-        os.killpg(proc.pid, signal.SIGKILL)  # the sweep and its pool's workers
+        os.kill(proc.pid, signal.SIGKILL)  # the sweep alone: its workers must follow
         proc.wait()
+        deadline = time.monotonic() + _WORKERS_DIE_S
+        while _processes_naming(str(out)) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not _processes_naming(str(out)), "a pool worker outlived its sweep"
+    finally:
+        if proc.poll() is None or _processes_naming(str(out)):
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
     before = {row["key"]: row["finished_unix_s"] for row in store.table().to_pylist()}
     assert 3 <= len(before) < 12
     done = octo("sweep", str(spec), "--out", str(out))
