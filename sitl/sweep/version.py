@@ -12,13 +12,13 @@ import sitl
 
 __all__ = ["code_version"]
 
-_SUFFIXES = {".py", ".toml", ".json", ".xml"}
+_SUFFIXES = {".py", ".toml", ".json"}  # what a wheel ships (the dialect XML it does not)
 
 
 @functools.cache
 def code_version() -> str:
-    """SHA-256 over every source file of firmware_model, sitl and octogcs (relative path and
-    bytes, in sorted order), so a clone and an installed copy of one commit agree."""
+    """SHA-256 over every shipped source file of firmware_model, sitl and octogcs (relative
+    path and bytes, in sorted order), so a clone and an installed copy of one commit agree."""
     digest = hashlib.sha256()
     for package in (firmware_model, sitl, octogcs):
         root = Path(package.__file__).parent

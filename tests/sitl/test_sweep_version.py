@@ -1,0 +1,38 @@
+"""The code version in a task key is the same from this checkout and from an installed wheel
+of it, so a sweep resumes across the two."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from sitl.sweep.version import code_version
+
+_PRINT_VERSION = (
+    "import sys; sys.path.insert(0, sys.argv[1]); import sitl; "
+    "from sitl.sweep.version import code_version; print(sitl.__file__); print(code_version())"
+)
+
+
+@pytest.mark.timeout(300)
+def test_a_wheel_of_this_checkout_has_its_code_version(tmp_path):
+    root = Path(__file__).parents[2]
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
+         str(root), "-w", str(tmp_path / "wheel")],
+        check=True, capture_output=True, timeout=240,
+    )  # fmt: skip
+    (wheel,) = (tmp_path / "wheel").glob("*.whl")
+    installed = tmp_path / "installed"
+    zipfile.ZipFile(wheel).extractall(installed)
+    done = subprocess.run(
+        [sys.executable, "-c", _PRINT_VERSION, str(installed)],
+        capture_output=True, text=True, check=True, cwd=tmp_path, timeout=60,
+    )  # fmt: skip
+    module_file, version = done.stdout.split()
+    assert module_file.startswith(str(installed)), "the wheel's copy was imported"
+    assert version == code_version()
