@@ -6,7 +6,8 @@ The equations, frames and simplifications are written out in docs/physics.md.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from types import ModuleType
 
 import numpy as np
 
@@ -14,6 +15,7 @@ from firmware_model import ROTOR_COUNT, UNIT_COUNT, Effectiveness, Vehicle
 from firmware_model.rotation import Vec
 
 from ._rotation import to_body
+from .core import compiled_kernels, resolve_core
 from .noise import Stream, stream_rng
 from .wind import WindField
 from .world import World, ideal_world
@@ -36,6 +38,16 @@ _P, _V, _Q, _W, _A, _AD, _OM = (
     slice(_OM0, STATE_SIZE),
 )
 _E_Z = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class _CompiledFrame:
+    """The compiled core of one OctoPhysics: its kernel, packed constants and frame arrays."""
+
+    kernels: ModuleType  # sitl.physics._compiled: the kernel and its frame layout
+    consts: np.ndarray
+    frame: np.ndarray  # the kernel's per-frame inputs and outputs, in the kernels' layout
+    work: np.ndarray = field(default_factory=lambda: np.zeros((6, STATE_SIZE)))
 
 
 @dataclass(frozen=True)
@@ -66,9 +78,16 @@ class OctoPhysics:
 
     The world adds wind and drag, asymmetric motor lag, a thrust spread and thrust-map error
     and hinge Coulomb friction; its new draws come from their own streams, so the `ideal`
-    world flies bit for bit as before worlds."""
+    world flies bit for bit as before worlds. `core` picks who integrates a frame (core.py):
+    the compiled kernels or this class's plain-Python reference, which computes the same."""
 
-    def __init__(self, vehicle: Vehicle, seed: int = 0, world: World | None = None) -> None:
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        seed: int = 0,
+        world: World | None = None,
+        core: str | None = None,
+    ) -> None:
         world = world if world is not None else ideal_world()
         body, rotor, unit = vehicle.body, vehicle.rotor, vehicle.unit
         act, aero = world.actuators, world.aero
@@ -140,6 +159,35 @@ class OctoPhysics:
         self.time_s = 0.0
         self.state = np.zeros(STATE_SIZE)
         self.failed_rotors: frozenset[int] = frozenset()
+        self.core = resolve_core(core)
+        self._compiled = self._pack() if self.core == "compiled" else None
+
+    def _pack(self) -> _CompiledFrame:
+        """The compiled core's constants, packed once from the reference's own."""
+        kernels = compiled_kernels()
+        assert kernels is not None  # resolve_core chose "compiled"
+        scalars = [
+            self.dt_s,
+            float(self._aero),
+            self._inv_mass,
+            self.gravity_mps2,
+            self._inv_hinge_inertia,
+            self.hinge_inertia,
+            self._inv_tau_up,
+            self._inv_tau_down,
+            self._max_speed,
+            self._hinge_friction,
+            self._coulomb_nm,
+            self._inv_coulomb_smoothing,
+            self._lever_m,
+            self._rotor_drag,
+            self._body_drag,
+        ]
+        units = [[v for part in unit for v in np.ravel(part).tolist()] for unit in self._units]
+        consts = kernels.pack_constants(
+            scalars, self._J_diag, self._J_body_inv, [r for r, _ in self._drag_geometry], units
+        )
+        return _CompiledFrame(kernels, consts, np.zeros(kernels.FRAME_SIZE))
 
     def reset_hover(
         self, pos_ned_m: Vec, pos_sigma_m: float = 0.0, att_sigma_rad: float = 0.0
@@ -190,6 +238,8 @@ class OctoPhysics:
         else:
             rotors.discard(rotor)
         self.failed_rotors = frozenset(rotors)
+        if self._compiled is not None:
+            self._compiled.frame[self._compiled.kernels.FAILED + rotor] = failed
 
     def hold(self, steps: int) -> None:
         """Let `steps` periods pass with the vehicle held as it is (on its stand, before the FC
@@ -206,6 +256,9 @@ class OctoPhysics:
     def advance(self, throttle: Vec, steps: int, ground_z_m: float | None = None) -> None:
         """Advance `steps` physics periods with the throttles held, with ground contact after
         each when a ground height is given; the state stays plain floats in between."""
+        if self._compiled is not None:
+            self._advance_compiled(self._compiled, throttle, steps, ground_z_m)
+            return
         u = [min(1.0, max(0.0, v)) if v == v else 0.0 for v in np.asarray(throttle).tolist()]
         if self.failed_rotors:  # a failed rotor answers no command (once a frame, not per step)
             for rotor in self.failed_rotors:
@@ -221,6 +274,28 @@ class OctoPhysics:
             self.time_s += self.dt_s
         self._supported = touching
         self.state = np.array(x)
+
+    def _advance_compiled(
+        self, compiled: _CompiledFrame, throttle: Vec, steps: int, ground_z_m: float | None
+    ) -> None:
+        """`advance` by the compiled kernel, in place on the state: the same floats."""
+        frame, kernels = compiled.frame, compiled.kernels
+        if self._wind_field is not None:
+            height_m = -float(self.state[2])
+            self._wind = self._wind_field.sample(self.time_s, height_m, steps * self.dt_s)
+            frame[kernels.WIND] = self._wind
+        frame[kernels.STEPS] = steps
+        frame[kernels.GROUND_Z] = 0.0 if ground_z_m is None else ground_z_m
+        frame[kernels.USE_GROUND] = ground_z_m is not None
+        kernels.advance_frame(
+            self.state, np.asarray(throttle, dtype=float), compiled.consts, frame, compiled.work
+        )
+        for _ in range(steps):
+            self.time_s += self.dt_s
+        self._supported = bool(frame[kernels.TOUCHING])
+        self._force_body = tuple(frame[kernels.FORCE].tolist())
+        if self._aero:
+            self._drag_wrench = tuple(frame[kernels.DRAG].tolist())
 
     def _rk4(self, x: list[float], u: list[float]) -> list[float]:
         """One classical Runge–Kutta step of `dt_s`, the quaternion renormalised."""

@@ -66,11 +66,13 @@ def run(
     world: World | None = None,
     sensed: Callable[[SensorFrame], None] | None = None,
     control: ControlOptions | None = None,
+    physics_core: str | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
     scenario --json`; `observer` sees each step as the FC would send it, `sensed` each
     sensor frame the estimator flies on (none with the world's truth estimator); `control`
-    None flies the FC's default feed-forward and mixer policy.
+    None flies the FC's default feed-forward and mixer policy; `physics_core` picks the
+    physics core (None: the compiled one when numba imports, see sitl/physics/core.py).
 
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
@@ -81,7 +83,7 @@ def run(
     core = FlightCore(vehicle, allocator, control or default_control())
     if core.allocator.notice is not None:
         print(f"octo: warning: {core.allocator.notice}", file=sys.stderr)
-    physics = OctoPhysics(vehicle, seed, world)
+    physics = OctoPhysics(vehicle, seed, world, physics_core)
     hold_pos = np.array(scenario.hold_pos_ned_m)
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
     control_dt = core.dt_s

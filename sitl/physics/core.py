@@ -1,0 +1,39 @@
+"""Which physics core integrates: the numba-compiled one, or the plain-Python reference.
+
+The reference (model.py) is the specification; the compiled core (_compiled.py) is tested equal
+to it. Without an importable numba the reference runs, and says so once on stderr.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from types import ModuleType
+
+__all__ = ["PHYSICS_CORES", "compiled_kernels", "resolve_core"]
+
+PHYSICS_CORES = ("compiled", "reference")
+"""The `--physics-core` choices; `compiled` is the default."""
+
+
+@functools.cache
+def compiled_kernels() -> ModuleType | None:
+    """The compiled core's module, or None (said once) when numba cannot be imported."""
+    try:
+        from . import _compiled
+    except ImportError as error:
+        print(
+            f"octo: numba not importable ({error}); physics runs the plain-Python reference core",
+            file=sys.stderr,
+        )
+        return None
+    return _compiled
+
+
+def resolve_core(name: str | None = None) -> str:
+    """The core that will run for a requested one (None: the default, compiled)."""
+    if name is not None and name not in PHYSICS_CORES:
+        raise ValueError(f"physics core must be one of {', '.join(PHYSICS_CORES)}, got {name!r}")
+    if name == "reference":
+        return "reference"
+    return "compiled" if compiled_kernels() is not None else "reference"

@@ -1,0 +1,157 @@
+"""The compiled physics core against the plain-Python reference it is the twin of."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sitl.physics import OctoPhysics, load_world
+from sitl.physics.core import compiled_kernels, resolve_core
+from sitl.runs import inprocess
+from sitl.runs.scenarios import get_scenario
+from sitl.vehicle_file import load_vehicle
+
+pytestmark = pytest.mark.timeout(600)  # a fresh clone compiles the kernels once
+
+RTOL = 1e-12
+"""The issue's bound; the cores compute in the same order, so they agree bit for bit."""
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _compiled_available() -> None:
+    """These tests need numba (a base dependency); warm its cache once for the module."""
+    if compiled_kernels() is None:
+        pytest.fail("numba is a dependency: the compiled core must import")
+
+
+def _pair(world: str, seed: int = 3) -> tuple[OctoPhysics, OctoPhysics]:
+    vehicle, flown = load_vehicle(), load_world(world)
+    return (
+        OctoPhysics(vehicle, seed, flown, core="reference"),
+        OctoPhysics(vehicle, seed, flown, core="compiled"),
+    )
+
+
+def _assert_same(reference: OctoPhysics, compiled: OctoPhysics) -> None:
+    np.testing.assert_allclose(compiled.state, reference.state, rtol=RTOL, atol=0.0)
+    assert compiled.time_s == reference.time_s
+    a, b = reference.truth(), compiled.truth()
+    np.testing.assert_allclose(
+        b.specific_force_body_mps2, a.specific_force_body_mps2, rtol=RTOL, atol=0.0
+    )
+    np.testing.assert_array_equal(b.wind_ned_mps, a.wind_ned_mps)
+
+
+@pytest.mark.parametrize("world", ["ideal", "outdoor"])
+def test_one_frame_from_random_states_is_the_reference(world: str) -> None:
+    rng = np.random.default_rng(17)
+    reference, compiled = _pair(world)
+    for trial in range(40):
+        state = reference.state.copy()
+        state[:3] = rng.normal(0.0, 1.0, 3) + [0.0, 0.0, -rng.uniform(0.0, 0.05)]
+        state[3:6] = rng.normal(0.0, 2.0, 3)
+        q = rng.normal(size=4)
+        state[6:10] = q / np.linalg.norm(q)
+        state[10:13] = rng.normal(0.0, 1.5, 3)
+        state[13:17] = rng.uniform(-1.4, 1.4, 4)
+        state[17:21] = rng.normal(0.0, 3.0, 4)
+        state[21:] = rng.uniform(0.0, 900.0, 8)
+        for physics in (reference, compiled):
+            physics.state = state.copy()
+            if trial % 5 == 1:
+                physics.fail_rotor(trial % 8)
+        throttle = rng.uniform(-0.2, 1.2, 8)
+        throttle[trial % 8] = np.nan
+        ground = 0.0 if trial % 2 else None  # the ground at z = 0 touches the low states
+        for physics in (reference, compiled):
+            physics.advance(throttle, 4, ground)
+        _assert_same(reference, compiled)
+        assert compiled.truth().finite
+
+
+def test_ground_contact_and_hold_are_the_reference() -> None:
+    reference, compiled = _pair("outdoor")
+    for physics in (reference, compiled):
+        physics.reset_hover(np.array([0.0, 0.0, -0.01]))
+        physics.spin_down()
+        physics.hold(8)
+    _assert_same(reference, compiled)
+    throttle = reference.hover_throttle() * 0.5
+    for _ in range(50):  # sinks onto the ground and sits there
+        for physics in (reference, compiled):
+            physics.advance(throttle, 4, 0.0)
+        _assert_same(reference, compiled)
+    assert compiled.rest_on_ground() and reference.rest_on_ground()
+    assert compiled.truth().specific_force_body_mps2[2] == pytest.approx(-9.80665, rel=1e-3)
+
+
+class _Recorded(OctoPhysics):
+    """OctoPhysics that keeps its state after every frame, for the flight comparison."""
+
+    states: list[np.ndarray]
+
+    def advance(self, throttle: np.ndarray, steps: int, ground_z_m: float | None = None) -> None:
+        super().advance(throttle, steps, ground_z_m)
+        self.states.append(np.append(self.state, self.truth().specific_force_body_mps2))
+
+
+def _flight(world: str, core: str, monkeypatch: pytest.MonkeyPatch) -> np.ndarray:
+    states: list[np.ndarray] = []
+
+    class Flight(_Recorded):
+        def __init__(self, *args: object) -> None:
+            super().__init__(*args)  # type: ignore[arg-type]
+            self.states = states
+
+    monkeypatch.setattr(inprocess, "OctoPhysics", Flight)
+    report = inprocess.run(
+        get_scenario("pitch45"), load_vehicle(), "mn", 0, world=load_world(world), physics_core=core
+    )
+    assert report["end_reason"] == "completed"
+    return np.array(states)
+
+
+@pytest.mark.parametrize("world", ["ideal", "outdoor"])
+def test_pitch45_flight_is_the_reference_at_every_frame(
+    world: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    reference = _flight(world, "reference", monkeypatch)
+    compiled = _flight(world, "compiled", monkeypatch)
+    assert reference.shape == compiled.shape and len(reference) > 5000
+    np.testing.assert_allclose(compiled, reference, rtol=RTOL, atol=0.0)
+
+
+def test_unknown_core_is_refused() -> None:
+    with pytest.raises(ValueError, match="physics core must be one of"):
+        resolve_core("fast")
+
+
+def test_without_numba_the_reference_runs_and_says_so_once(tmp_path: Path) -> None:
+    (tmp_path / "sitecustomize.py").write_text(
+        "import sys\n"
+        "class _NoNumba:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name == 'numba' or name.startswith('numba.'):\n"
+        "            raise ImportError('numba blocked by the test')\n"
+        "sys.meta_path.insert(0, _NoNumba())\n"
+    )
+    script = (
+        "from sitl.physics import OctoPhysics\n"
+        "from sitl.vehicle_file import load_vehicle\n"
+        "v = load_vehicle()\n"
+        "print(OctoPhysics(v).core, OctoPhysics(v, core='compiled').core)\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(tmp_path)}
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["reference", "reference"]
+    notices = [line for line in done.stderr.splitlines() if "numba not importable" in line]
+    assert len(notices) == 1
+    assert "plain-Python reference core" in notices[0]
