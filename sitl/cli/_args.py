@@ -18,6 +18,7 @@ from octogcs.link import load_signing_key
 from ..errors import SitlError
 from ..fc.params import default_allocator
 from ..link import Endpoint, check_exposure, parse_endpoint
+from ..physics.core import PHYSICS_CORES
 from ..physics.sensors import GpsOutage
 from ..physics.world import WORLD_NAMES, World, WorldFileError, load_world
 
@@ -28,6 +29,7 @@ __all__ = [
     "add_flight_options",
     "add_link_options",
     "add_param",
+    "add_physics_core",
     "add_seed",
     "add_speed",
     "add_vehicle",
@@ -188,6 +190,17 @@ def add_world(parser: argparse.ArgumentParser, default: str = "ideal") -> None:
         default=default,
         metavar="NAME|FILE",
         help=f"world: one of {', '.join(WORLD_NAMES)}, or a world TOML (default {default})",
+    )
+
+
+def add_physics_core(parser: argparse.ArgumentParser) -> None:
+    """`--physics-core compiled|reference`: who integrates the physics (the same floats)."""
+    parser.add_argument(
+        "--physics-core",
+        choices=PHYSICS_CORES,
+        default=PHYSICS_CORES[0],
+        help="the numba-compiled physics or the plain-Python reference it is tested equal to "
+        "(default compiled; without numba the reference runs)",
     )
 
 

@@ -1,5 +1,5 @@
-"""`octo bench sitl|alloc|estimator|recorder`: the simulator's, the allocators', the
-estimator's and the recorder's speed."""
+"""`octo bench sitl|physics|alloc|estimator|recorder`: the simulator's, the physics cores',
+the allocators', the estimator's and the recorder's speed."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from firmware_model import ALLOCATORS
 from ..bench.alloc import bench_alloc, format_alloc_table, record
 from ..bench.estimator import bench_estimator, format_estimator, record_flight
 from ..bench.lockstep import DEFAULT_ROUNDS, bench_sitl, format_bench
+from ..bench.physics import bench_physics, format_physics, record_throttles
 from ..bench.recorder import bench_live, bench_recorder
 from ..vehicle_file import load_vehicle
 from ._args import add_vehicle, add_world, positive, positive_int
@@ -24,6 +25,7 @@ def add_bench(sub: Any) -> None:
     bench = sub.add_parser("bench", help="benchmarks", description="Benchmarks.")
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCH")
     _add_sitl(bench_sub)
+    _add_physics(bench_sub)
     _add_alloc(bench_sub)
     _add_estimator(bench_sub)
     _add_recorder(bench_sub)
@@ -76,6 +78,19 @@ def _add_alloc(bench_sub: Any) -> None:
     parser.set_defaults(handler=_cmd_alloc)
 
 
+def _add_physics(bench_sub: Any) -> None:
+    parser = _add_interleaved(
+        bench_sub,
+        "physics",
+        "the physics side's time per frame: compiled core against the reference, in one run",
+        "Record the throttles of one pitch45 flight (MN), then replay them through the "
+        "plain-Python reference and the numba-compiled core, interleaved; a frame is the truth, "
+        "the sensors' measurement and four RK4 steps. Target: compiled >= 20x faster.",
+    )
+    add_world(parser, default="outdoor")
+    parser.set_defaults(handler=_cmd_physics)
+
+
 def _add_estimator(bench_sub: Any) -> None:
     parser = _add_interleaved(
         bench_sub,
@@ -126,6 +141,13 @@ def _cmd_alloc(args: argparse.Namespace) -> int:
     vehicle = load_vehicle(args.vehicle)
     result = bench_alloc(vehicle, record(vehicle), args.rounds)
     print(json.dumps(result) if args.json else format_alloc_table(result))
+    return 0
+
+
+def _cmd_physics(args: argparse.Namespace) -> int:
+    vehicle = load_vehicle(args.vehicle)
+    result = bench_physics(vehicle, args.world, record_throttles(vehicle, args.world), args.rounds)
+    print(json.dumps(result) if args.json else format_physics(result))
     return 0
 
 

@@ -24,6 +24,7 @@ from ._args import (
     add_flight_options,
     add_link_options,
     add_param,
+    add_physics_core,
     add_seed,
     add_speed,
     add_vehicle,
@@ -99,6 +100,7 @@ def _add_physics(sub: Any) -> None:
     add_seed(parser, help="seed of the rotor spread, sensor noise and wind")
     add_vehicle(parser)
     add_world(parser)
+    add_physics_core(parser)
     add_speed(parser, default="max")
     parser.add_argument(
         "--airborne",
@@ -279,6 +281,7 @@ def _cmd_physics(args: argparse.Namespace) -> int:
         world=args.world,
         truth_to_fc=not args.no_truth,
         gps_outage=args.gps_outage,
+        physics_core=args.physics_core,
     )
     PhysicsServer(config, sys.stderr).serve()
     return 0

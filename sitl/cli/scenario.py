@@ -22,6 +22,7 @@ from ._args import (
     CliError,
     add_flight_options,
     add_param,
+    add_physics_core,
     add_speed,
     add_world,
     finite,
@@ -47,6 +48,7 @@ def add_scenario(sub: Any) -> None:
     )
     add_flight_options(parser)
     add_world(parser)
+    add_physics_core(parser)
     parser.add_argument(
         "--amplitude",
         type=finite,
@@ -124,10 +126,17 @@ def _cmd_scenario(args: argparse.Namespace) -> int:
             log_file=log_file,
             world=args.world,
             params=args.param,
+            physics_core=args.physics_core,
         )
     else:
         result = inprocess.run(
-            scenario, vehicle, args.allocator, args.seed, world=args.world, control=control
+            scenario,
+            vehicle,
+            args.allocator,
+            args.seed,
+            world=args.world,
+            control=control,
+            physics_core=args.physics_core,
         )
     if args.json:
         print(json.dumps(result))
@@ -145,7 +154,14 @@ def _watch_in_process(args: argparse.Namespace, scenario: Scenario, control: Con
     )
     observer = LiveView(sys.stdout, speed_factor(args.speed))
     result = inprocess.run(
-        scenario, vehicle, args.allocator, args.seed, observer, args.world, control=control
+        scenario,
+        vehicle,
+        args.allocator,
+        args.seed,
+        observer,
+        args.world,
+        control=control,
+        physics_core=args.physics_core,
     )
     print(_summary(result))
     return 0

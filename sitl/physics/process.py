@@ -68,6 +68,7 @@ class PhysicsConfig:
         True  # False (--no-truth): HIL_STATE_QUATERNION and OCTO_UNIT_STATE withheld
     )
     gps_outage: GpsOutage | None = None  # in sim time from the first arming
+    physics_core: str | None = None  # core.PHYSICS_CORES; None: the compiled one
 
 
 @dataclass
@@ -131,7 +132,7 @@ class PhysicsServer:
     def run(self, stream: TcpStream) -> RunStats:
         """One lockstep run over a connected FC."""
         cfg = self.config
-        physics = OctoPhysics(cfg.vehicle, cfg.seed, cfg.world)
+        physics = OctoPhysics(cfg.vehicle, cfg.seed, cfg.world, cfg.physics_core)
         physics.reset_hover(np.array(cfg.start_pos_ned_m), cfg.pos_sigma_m, cfg.att_sigma_rad)
         if not cfg.airborne:
             physics.spin_down()

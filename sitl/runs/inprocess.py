@@ -18,6 +18,7 @@ from firmware_model import (
     Vehicle,
     VehicleEstimate,
 )
+from firmware_model.rotation import Vec
 from firmware_model.sensing import SensorFrame
 
 from ..fc.estimation import Readiness, estimator_params
@@ -67,12 +68,14 @@ def run(
     sensed: Callable[[SensorFrame], None] | None = None,
     control: ControlOptions | None = None,
     physics_core: str | None = None,
+    commanded: Callable[[Vec], None] | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
     scenario --json`; `observer` sees each step as the FC would send it, `sensed` each
     sensor frame the estimator flies on (none with the world's truth estimator); `control`
     None flies the FC's default feed-forward and mixer policy; `physics_core` picks the
-    physics core (None: the compiled one when numba imports, see sitl/physics/core.py).
+    physics core (None: the compiled one when numba imports, see sitl/physics/core.py);
+    `commanded` sees each step's throttles as the physics gets them (`octo bench physics`).
 
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
@@ -126,6 +129,8 @@ def run(
             observer(sample)
         if not metrics.add(truth.time_s - start_s, sample, TruthSample.of_truth(truth)):
             break
+        if commanded is not None:
+            commanded(output.motors.throttle)
         physics.advance(output.motors.throttle, substeps)
     wall_time_s = time.perf_counter() - wall_start
     if sensing is None:

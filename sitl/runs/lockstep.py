@@ -50,12 +50,14 @@ def run_mavlink(
     log_file: Path | None = None,
     world: World | None = None,
     params: Sequence[tuple[str, float]] = (),
+    physics_core: str | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` through `octo physics` + `octo fc` (with `params` as its
     `--param`s); returns the `octo scenario` JSON.
 
     With `log_file`, `octogcs profile` flies it and records it there (pitch45/roll35 presets
-    or the scenario's own profile). No world: the ideal one."""
+    or the scenario's own profile). No world: the ideal one; `physics_core` None: the
+    compiled core."""
     world = world or ideal_world()
     if scenario.motor_cap_kgf is not None:
         vehicle = vehicle.with_motor_cap(scenario.motor_cap_kgf)
@@ -63,6 +65,8 @@ def run_mavlink(
     physics_args, fc_args = airborne_args(
         vehicle, allocator, seed, scenario.hold_pos_ned_m, client.port
     )
+    if physics_core is not None:
+        physics_args += ["--physics-core", physics_core]
     for name, value in params:
         fc_args += ["--param", f"{name}={value:.17g}"]
     if scenario.gps_outage is not None:
