@@ -22,12 +22,18 @@ __all__ = [
     "FORCE",
     "FRAME_SIZE",
     "GROUND_Z",
+    "MOTOR_THRUST",
+    "SPECIFIC_FORCE",
     "STEPS",
+    "SUPPORTED",
     "TOUCHING",
+    "TRUTH_EXTRA",
+    "UNIT_THRUST",
     "USE_GROUND",
     "WIND",
     "advance_frame",
     "pack_constants",
+    "truth_into",
 ]
 
 UNIT_FIELDS = 16
@@ -43,12 +49,17 @@ _HINGE_POS = 28  # units×3: r_i, where the drag model puts both rotors
 # then units × UNIT_FIELDS
 
 # One frame's inputs and outputs (`FRAME_SIZE` floats, reused frame after frame).
-STEPS, GROUND_Z, USE_GROUND, TOUCHING = range(4)
-WIND = slice(4, 7)  # the wind held over the frame, NED
-DRAG = slice(7, 13)  # the last drag wrench (body force, moment)
-FORCE = slice(13, 16)  # the last derivative's body force
-FAILED = 16  # one flag per rotor from here
+STEPS, GROUND_Z, USE_GROUND, TOUCHING, SUPPORTED = range(5)
+_WIND0, _DRAG0, _FORCE0 = 5, 8, 14
+WIND = slice(_WIND0, _WIND0 + 3)  # the wind held over the frame, NED
+DRAG = slice(_DRAG0, _DRAG0 + 6)  # the last drag wrench (body force, moment)
+FORCE = slice(_FORCE0, _FORCE0 + 3)  # the last derivative's body force
+FAILED = 17  # one flag per rotor from here
 FRAME_SIZE = FAILED + 8
+
+# `truth_into`'s output after the state's copy: rotor thrusts, unit thrusts, specific force.
+MOTOR_THRUST, UNIT_THRUST, SPECIFIC_FORCE = 0, 8, 12
+TRUTH_EXTRA = 15
 
 
 def pack_constants(
@@ -229,7 +240,9 @@ def advance_frame(x, throttle, consts, frame, work):  # type: ignore[no-untyped-
     J_diag = consts[_J_DIAG : _J_DIAG + 3]
     J_inv = consts[_J_INV : _J_INV + 9].reshape((3, 3))
     dt, aero = consts[_DT], consts[_AERO] != 0.0
-    wind, drag, force = frame[WIND], frame[DRAG], frame[FORCE]
+    wind = frame[_WIND0 : _WIND0 + 3]
+    drag = frame[_DRAG0 : _DRAG0 + 6]
+    force = frame[_FORCE0 : _FORCE0 + 3]
     u = work[5]
     for r in range(throttle.shape[0]):
         v = throttle[r]
@@ -265,3 +278,47 @@ def advance_frame(x, throttle, consts, frame, work):  # type: ignore[no-untyped-
         if use_ground:
             touching = _ground_contact(x, ground_z_m)
     frame[TOUCHING] = 1.0 if touching else 0.0
+
+
+@njit(cache=True)
+def truth_into(x, consts, frame, out):  # type: ignore[no-untyped-def]
+    """model.OctoPhysics.truth's arrays in one: `out` = the state, then (MOTOR_THRUST …) the
+    rotor thrusts k_T Ω², the unit thrusts and the specific force (−g e_z in body axes while
+    supported, else the last body force / m)."""
+    n = x.shape[0]
+    n_units = int(consts[_N_UNITS])
+    om0 = 13 + 2 * n_units
+    units_at = _HINGE_POS + 3 * n_units
+    for j in range(n):
+        out[j] = x[j]
+    for i in range(n_units):
+        for r in range(2):
+            speed = x[om0 + 2 * i + r]
+            out[n + MOTOR_THRUST + 2 * i + r] = consts[units_at + UNIT_FIELDS * i + r] * (
+                speed * speed
+            )
+        out[n + UNIT_THRUST + i] = out[n + MOTOR_THRUST + 2 * i] + out[n + MOTOR_THRUST + 2 * i + 1]
+    at = n + SPECIFIC_FORCE
+    if frame[SUPPORTED] != 0.0:
+        w, qx, qy, qz = x[6], x[7], x[8], x[9]
+        vz = -consts[_GRAVITY]
+        out[at] = (
+            (1 - 2 * (qy * qy + qz * qz)) * 0.0
+            + 2 * (qx * qy + w * qz) * 0.0
+            + 2 * (qx * qz - w * qy) * vz
+        )
+        out[at + 1] = (
+            2 * (qx * qy - w * qz) * 0.0
+            + (1 - 2 * (qx * qx + qz * qz)) * 0.0
+            + 2 * (qy * qz + w * qx) * vz
+        )
+        out[at + 2] = (
+            2 * (qx * qz + w * qy) * 0.0
+            + 2 * (qy * qz - w * qx) * 0.0
+            + (1 - 2 * (qx * qx + qy * qy)) * vz
+        )
+    else:
+        inv_m = consts[_INV_MASS]
+        out[at] = frame[_FORCE0] * inv_m
+        out[at + 1] = frame[_FORCE0 + 1] * inv_m
+        out[at + 2] = frame[_FORCE0 + 2] * inv_m

@@ -207,6 +207,8 @@ class OctoPhysics:
         if self._aero:
             self._drag_wrench = self._drag(x)
         self._derivative(x, self.hover_throttle().tolist())  # sets the accelerometer's force
+        if self._compiled is not None:  # which the compiled core keeps in its frame
+            self._compiled.frame[self._compiled.kernels.FORCE] = self._force_body
 
     def hover_throttle(self) -> Vec:
         """The throttles that hold the trimmed hover of `reset_hover`."""
@@ -293,9 +295,6 @@ class OctoPhysics:
         for _ in range(steps):
             self.time_s += self.dt_s
         self._supported = bool(frame[kernels.TOUCHING])
-        self._force_body = tuple(frame[kernels.FORCE].tolist())
-        if self._aero:
-            self._drag_wrench = tuple(frame[kernels.DRAG].tolist())
 
     def _rk4(self, x: list[float], u: list[float]) -> list[float]:
         """One classical Runge–Kutta step of `dt_s`, the quaternion renormalised."""
@@ -353,6 +352,8 @@ class OctoPhysics:
 
     def truth(self) -> PhysicsTruth:
         """The current true state."""
+        if self._compiled is not None:
+            return self._truth_compiled(self._compiled)
         x = self.state
         motor_thrust = self.k_thrust * x[_OM] ** 2
         if self._supported:  # at rest on the ground the reaction cancels gravity: −g e_z
@@ -371,6 +372,32 @@ class OctoPhysics:
             motor_thrust_n=motor_thrust,
             unit_thrust_n=motor_thrust[0::2] + motor_thrust[1::2],
             specific_force_body_mps2=np.array(specific_force),
+            wind_ned_mps=np.array(self._wind),
+        )
+
+    def _truth_compiled(self, compiled: _CompiledFrame) -> PhysicsTruth:
+        """`truth` from one kernel call: every field a view into one new array (the state
+        changes in place under the compiled core), the same values."""
+        kernels, frame = compiled.kernels, compiled.frame
+        frame[kernels.SUPPORTED] = self._supported
+        out = np.empty(STATE_SIZE + kernels.TRUTH_EXTRA)
+        kernels.truth_into(self.state, compiled.consts, frame, out)
+        extra = STATE_SIZE
+        motor = extra + kernels.MOTOR_THRUST
+        unit = extra + kernels.UNIT_THRUST
+        force = extra + kernels.SPECIFIC_FORCE
+        return PhysicsTruth(
+            time_s=self.time_s,
+            pos_ned_m=out[_P],
+            vel_ned_mps=out[_V],
+            q_wb=out[_Q],
+            rates_body_rps=out[_W],
+            tilt_rad=out[_A],
+            tilt_rate_rps=out[_AD],
+            unit_rate_rps=self.arm @ out[_W] + out[_AD],
+            motor_thrust_n=out[motor : motor + ROTOR_COUNT],
+            unit_thrust_n=out[unit : unit + UNIT_COUNT],
+            specific_force_body_mps2=out[force : force + 3],
             wind_ned_mps=np.array(self._wind),
         )
 
