@@ -58,7 +58,7 @@ def _replay(
         np.array(scenario.hold_pos_ned_m), INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD
     )
     frame_dt_s = 1.0 / vehicle.rates.control_hz
-    sensors = SensorModel(world, vehicle, _SEED, frame_dt_s)
+    sensors = SensorModel(world, vehicle, _SEED, frame_dt_s, core=core)
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
     spent = dict.fromkeys(_STAGES, 0.0)
     clock = time.perf_counter

@@ -34,13 +34,15 @@ def add_bench(sub: Any) -> None:
 def _add_sitl(bench_sub: Any) -> None:
     parser = bench_sub.add_parser(
         "sitl",
-        help="real-time factor of pitch45: MAVLink lockstep vs in-process, in one run",
-        description="Fly pitch45 in-process and through the MAVLink processes; compare speed.",
+        help="real-time factor of pitch45: MAVLink lockstep vs in-process, both physics cores",
+        description="Fly pitch45 in-process and through the MAVLink processes, each with the "
+        "compiled and the reference physics core; compare speed, with the FC's stage times.",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument(
-        "--allocator", default="fd", choices=sorted(ALLOCATORS), help="allocator (default fd)"
+        "--allocator", default="mn", choices=sorted(ALLOCATORS), help="allocator (default mn)"
     )
+    add_world(parser, default="outdoor")
     parser.add_argument(
         "--rounds",
         type=positive_int,
@@ -132,7 +134,7 @@ def _add_recorder(bench_sub: Any) -> None:
 
 
 def _cmd_sitl(args: argparse.Namespace) -> int:
-    report = bench_sitl(args.allocator, rounds=args.rounds)
+    report = bench_sitl(args.allocator, rounds=args.rounds, world=args.world)
     print(json.dumps(report) if args.json else format_bench(report))
     return 0
 

@@ -32,6 +32,7 @@ __all__ = [
     "USE_GROUND",
     "WIND",
     "advance_frame",
+    "noise_add",
     "pack_constants",
     "truth_into",
 ]
@@ -322,3 +323,12 @@ def truth_into(x, consts, frame, out):  # type: ignore[no-untyped-def]
         out[at] = frame[_FORCE0] * inv_m
         out[at + 1] = frame[_FORCE0 + 1] * inv_m
         out[at + 2] = frame[_FORCE0 + 2] * inv_m
+
+
+@njit(cache=True)
+def noise_add(value, bias, walk, white, decay, draws, row, out):  # type: ignore[no-untyped-def]
+    """noise.SensorNoise.add on row `row` of its block of draws, the bias stepped in place."""
+    axes = bias.shape[0]
+    for i in range(axes):
+        bias[i] = bias[i] * decay + walk[i] * draws[row, i]
+        out[i] = value[i] + (bias[i] + white[i] * draws[row, axes + i])

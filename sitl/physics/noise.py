@@ -10,6 +10,8 @@ from typing import Generic, TypeVar
 
 import numpy as np
 
+from .core import compiled_kernels
+
 __all__ = ["DelayLine", "SensorNoise", "Stream", "per_sample_sigma", "stream_rng"]
 
 _BLOCK_FRAMES = 256
@@ -22,7 +24,8 @@ def per_sample_sigma(density: float, dt_s: float) -> float:
 
 class SensorNoise:
     """Per-axis error e = b + σ_w·n, b_{k+1} = b_k·exp(−Δt/τ) + σ_b·√Δt·n' (Gazebo's IMU model);
-    b starts at a seeded Gaussian turn-on value. With every σ zero it draws nothing."""
+    b starts at a seeded Gaussian turn-on value. With every σ zero it draws nothing. `compiled`
+    steps it in the compiled core's kernel (core.py), on the same draws: the same values."""
 
     def __init__(
         self,
@@ -32,6 +35,7 @@ class SensorNoise:
         walk_density: Sequence[float] | None = None,
         tau_s: float = math.inf,
         turn_on_sigma: float = 0.0,
+        compiled: bool = False,
     ) -> None:
         self._rng = rng
         self._axes = len(white_sigma)
@@ -39,17 +43,25 @@ class SensorNoise:
         walk = walk_density if walk_density is not None else [0.0] * self._axes
         self._walk = [float(v) * math.sqrt(dt_s) for v in walk]
         self._decay = math.exp(-dt_s / tau_s)
-        self.bias = [0.0] * self._axes
+        self.bias: list[float] | np.ndarray = [0.0] * self._axes
         if turn_on_sigma:
             self.bias = (turn_on_sigma * rng.standard_normal(self._axes)).tolist()
         self.active = bool(turn_on_sigma or any(self._white) or any(self._walk))
         self._draws: list[list[float]] = []
         self._next = 0
+        kernels = compiled_kernels() if compiled else None
+        self._kernel = None if kernels is None else kernels.noise_add
+        if self._kernel is not None:  # the kernel steps the bias in place
+            self.bias = np.array(self.bias)
+        self._arrays = (np.array(self._walk), np.array(self._white))
+        self._block = np.zeros((0, 2 * self._axes))
 
     def add(self, value: np.ndarray) -> np.ndarray:
         """The value as measured: the bias steps once, then value + bias + white noise."""
         if not self.active:
             return value
+        if self._kernel is not None:
+            return self._add_compiled(value)
         if self._next == len(self._draws):  # numpy's per-call cost: draw many frames at once
             self._draws = self._rng.standard_normal((_BLOCK_FRAMES, 2 * self._axes)).tolist()
             self._next = 0
@@ -61,6 +73,17 @@ class SensorNoise:
             bias[i] = bias[i] * decay + self._walk[i] * draws[i]
             measured[i] += bias[i] + self._white[i] * draws[axes + i]
         return np.array(measured)
+
+    def _add_compiled(self, value: np.ndarray) -> np.ndarray:
+        """`add` by the kernel: the same blocks of draws, kept as an array."""
+        if self._next == len(self._block):
+            self._block = self._rng.standard_normal((_BLOCK_FRAMES, 2 * self._axes))
+            self._next = 0
+        walk, white = self._arrays
+        measured = np.empty(self._axes)
+        self._kernel(value, self.bias, walk, white, self._decay, self._block, self._next, measured)
+        self._next += 1
+        return measured
 
 
 _T = TypeVar("_T")

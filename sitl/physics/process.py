@@ -136,7 +136,9 @@ class PhysicsServer:
         physics.reset_hover(np.array(cfg.start_pos_ned_m), cfg.pos_sigma_m, cfg.att_sigma_rad)
         if not cfg.airborne:
             physics.spin_down()
-        sensors = SensorModel(cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz)
+        sensors = SensorModel(
+            cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz, physics.core
+        )
         hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2, cfg.truth_to_fc)
         pack = LipoPack(cfg.world.battery)
         battery_every = max(1, round(1.0 / (_BATTERY_HZ * self.frame_dt_s)))

@@ -25,6 +25,7 @@ from firmware_model.sensing import (
 )
 
 from ._rotation import to_body
+from .core import resolve_core
 from .model import PhysicsTruth
 from .noise import DelayLine, SensorNoise, Stream, per_sample_sigma, stream_rng
 from .world import World
@@ -48,7 +49,8 @@ class GpsOutage:
 
 class SensorModel:
     """Measures one run's truth frame by frame; `seed` draws biases and noise (own streams).
-    A frame is a whole number of the vehicle's physics steps: the truth exists only there."""
+    A frame is a whole number of the vehicle's physics steps: the truth exists only there.
+    `core` as OctoPhysics's: who steps the noise (the same values)."""
 
     def __init__(
         self,
@@ -57,6 +59,7 @@ class SensorModel:
         seed: int,
         frame_dt_s: float,
         gps_hz: float | None = None,
+        core: str | None = None,
     ) -> None:
         imu, mag, baro, gps, unit = world.imu, world.mag, world.baro, world.gps, world.unit_sensor
         dt = frame_dt_s
@@ -64,6 +67,7 @@ class SensorModel:
         if steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-6:
             raise ValueError(f"a sensor frame of {dt:g} s is no whole number of physics steps")
         self.field_ned_gauss = list(mag.field_ned_gauss)
+        compiled = resolve_core(core) == "compiled"
         self._gyro = SensorNoise(
             stream_rng(seed, Stream.GYRO),
             dt,
@@ -71,6 +75,7 @@ class SensorModel:
             [imu.gyro_bias_walk_rps2_rthz] * 3,
             imu.gyro_bias_tau_s,
             imu.gyro_turn_on_bias_sigma_rps,
+            compiled=compiled,
         )
         self._accel = SensorNoise(
             stream_rng(seed, Stream.ACCEL),
@@ -79,6 +84,7 @@ class SensorModel:
             [imu.accel_bias_walk_mps3_rthz] * 3,
             imu.accel_bias_tau_s,
             imu.accel_turn_on_bias_sigma_mps2,
+            compiled=compiled,
         )
         self._mag = SensorNoise(
             stream_rng(seed, Stream.MAG),
@@ -87,6 +93,7 @@ class SensorModel:
             [mag.bias_walk_gauss_ps_rthz] * 3,
             mag.bias_tau_s,
             mag.turn_on_bias_sigma_gauss,
+            compiled=compiled,
         )
         self._baro = SensorNoise(
             stream_rng(seed, Stream.BARO),
@@ -94,6 +101,7 @@ class SensorModel:
             [baro.noise_m],
             [baro.drift_walk_mps_rthz],
             baro.drift_tau_s,
+            compiled=compiled,
         )
         self.gps_every = max(1, round(1.0 / (dt * (gps_hz or gps.rate_hz))))
         gps_dt = self.gps_every * dt
@@ -105,10 +113,14 @@ class SensorModel:
             [horizontal, horizontal, vertical],
             [walk_h, walk_h, walk_v],
             gps.walk_tau_s,
+            compiled=compiled,
         )
         vel_h, vel_v = gps.horizontal_vel_noise_mps, gps.vertical_vel_noise_mps
         self._gps_vel = SensorNoise(
-            stream_rng(seed, Stream.GPS_VELOCITY), gps_dt, [vel_h, vel_h, vel_v]
+            stream_rng(seed, Stream.GPS_VELOCITY),
+            gps_dt,
+            [vel_h, vel_h, vel_v],
+            compiled=compiled,
         )
         self._gps_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(gps.latency_s / dt))
         self._tilt = SensorNoise(
@@ -116,6 +128,7 @@ class SensorModel:
             dt,
             [math.radians(unit.tilt_noise_deg)] * UNIT_COUNT,
             turn_on_sigma=math.radians(unit.tilt_bias_sigma_deg),
+            compiled=compiled,
         )
         self._unit_gyro = SensorNoise(
             stream_rng(seed, Stream.UNIT_GYRO),
@@ -124,6 +137,7 @@ class SensorModel:
             [unit.gyro_bias_walk_rps2_rthz] * UNIT_COUNT,
             unit.gyro_bias_tau_s,
             unit.gyro_turn_on_bias_sigma_rps,
+            compiled=compiled,
         )
         self._unit_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(unit.latency_s / dt))
         self._frame = 0

@@ -93,7 +93,7 @@ def run(
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
     sensing: tuple[SensorModel, Estimator] | None = None
     if world.estimator != "truth":
-        sensors = SensorModel(world, vehicle, seed, control_dt)
+        sensors = SensorModel(world, vehicle, seed, control_dt, core=physics.core)
         estimator = Estimator(estimator_params(world.fc_params), vehicle)
         required_s = world.fc_params.get("EKF2_REQ_GPS_H", GPS_REQUIRED_S)
         _align(physics, sensors, estimator, Readiness(required_s), substeps)

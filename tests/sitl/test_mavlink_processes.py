@@ -70,25 +70,33 @@ def test_a_stalled_fc_makes_physics_resend_and_the_run_continues(tmp_path):
     assert after > before  # sim time moves again: no deadlock
 
 
-@pytest.mark.timeout(300)  # four pitch45 flights: a bound on a loaded host, not a speed target
-def test_bench_sitl_reports_both_real_time_factors_from_one_run():
+@pytest.mark.timeout(600)  # four pitch45 flights: a bound on a loaded host, not a speed target
+def test_bench_sitl_reports_both_cores_real_time_factors_from_one_run():
     done = subprocess.run(
-        [sys.executable, "-m", "sitl", "bench", "sitl", "--json", "--rounds", "2"],
+        [sys.executable, "-m", "sitl", "bench", "sitl", "--json", "--rounds", "1"],
         capture_output=True,
         text=True,
-        timeout=280,
+        timeout=580,
     )
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
-    assert report["scenario"] == "pitch45"
+    flown = (report["scenario"], report["allocator"], report["world"])
+    assert flown == ("pitch45", "mn", "outdoor")
     assert report["mavlink_sim_time_s"] == report["sim_time_s"]
-    assert report["rounds"] == 2
-    assert report["inprocess_wall_s"] <= report["inprocess_median_wall_s"]
-    assert report["mavlink_wall_s"] <= report["mavlink_median_wall_s"]
-    assert report["inprocess_rtf"] > 0 and report["mavlink_rtf"] > 0
-    assert report["speed_ratio"] == pytest.approx(
-        report["mavlink_rtf"] / report["inprocess_rtf"], rel=0.01
+    assert report["rounds"] == 1
+    for core in (report, report["reference"]):
+        assert core["inprocess_wall_s"] <= core["inprocess_median_wall_s"]
+        assert core["mavlink_wall_s"] <= core["mavlink_median_wall_s"]
+        assert core["inprocess_rtf"] > 0 and core["mavlink_rtf"] > 0
+        assert core["speed_ratio"] == pytest.approx(
+            core["mavlink_rtf"] / core["inprocess_rtf"], rel=0.01
+        )
+    assert report["core_speedup"] == pytest.approx(
+        report["reference"]["inprocess_wall_s"] / report["inprocess_wall_s"], rel=0.01
     )
+    assert set(report["fc_stages_us"]) == {
+        "decode", "estimator", "controller", "allocator", "mixer", "encode", "telemetry"
+    }  # fmt: skip
     assert isinstance(report["meets_targets"], bool)  # the targets are the bench's, not CI's
 
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sitl.physics import OctoPhysics, load_world
+from sitl.physics import OctoPhysics, SensorModel, load_world
 from sitl.physics.core import compiled_kernels, resolve_core
 from sitl.runs import inprocess
 from sitl.runs.scenarios import get_scenario
@@ -88,6 +88,40 @@ def test_ground_contact_and_hold_are_the_reference() -> None:
         _assert_same(reference, compiled)
     assert compiled.rest_on_ground() and reference.rest_on_ground()
     assert compiled.truth().specific_force_body_mps2[2] == pytest.approx(-9.80665, rel=1e-3)
+
+
+def test_sensor_noise_is_the_reference() -> None:
+    vehicle, world = load_vehicle(), load_world("outdoor")
+    dt_s = 1.0 / vehicle.rates.control_hz
+    reference, compiled = _pair("outdoor")
+    sensors = {
+        core: SensorModel(world, vehicle, 5, dt_s, core=core) for core in ("reference", "compiled")
+    }
+    for physics in (reference, compiled):
+        physics.reset_hover(np.array([0.0, 0.0, -3.0]))
+    throttle = reference.hover_throttle()
+    for frame in range(700):  # past two blocks of draws, GNSS frames and a GNSS failure
+        frames = []
+        for physics, core in ((reference, "reference"), (compiled, "compiled")):
+            sensors[core].gps_failed = 300 <= frame < 340
+            frames.append(sensors[core].measure(physics.truth()))
+            physics.advance(throttle, 4)
+        a, b = frames
+        for name in ("imu", "units", "mag", "baro", "gps"):
+            assert (getattr(a, name) is None) == (getattr(b, name) is None)
+        assert a.baro is not None and b.baro is not None and a.baro.height_m == b.baro.height_m
+        assert a.mag is not None and b.mag is not None
+        np.testing.assert_array_equal(b.mag.field_body_gauss, a.mag.field_body_gauss)
+        for x, y in (
+            (a.imu.accel_body_mps2, b.imu.accel_body_mps2),
+            (a.imu.gyro_body_rps, b.imu.gyro_body_rps),
+            (a.units.tilt_rad, b.units.tilt_rad),
+            (a.units.rate_rps, b.units.rate_rps),
+        ):
+            np.testing.assert_array_equal(y, x)
+        if a.gps is not None and b.gps is not None:
+            np.testing.assert_array_equal(b.gps.pos_ned_m, a.gps.pos_ned_m)
+            np.testing.assert_array_equal(b.gps.vel_ned_mps, a.gps.vel_ned_mps)
 
 
 class _Recorded(OctoPhysics):
