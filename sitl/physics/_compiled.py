@@ -35,6 +35,7 @@ __all__ = [
     "noise_add",
     "pack_constants",
     "truth_into",
+    "turbulence_step",
 ]
 
 UNIT_FIELDS = 16
@@ -332,3 +333,62 @@ def noise_add(value, bias, walk, white, decay, draws, row, out):  # type: ignore
     for i in range(axes):
         bias[i] = bias[i] * decay + walk[i] * draws[row, i]
         out[i] = value[i] + (bias[i] + white[i] * draws[row, axes + i])
+
+
+_FT_M = 0.3048
+_KT_MPS = 1852.0 / 3600.0
+_SQRT3 = math.sqrt(3.0)
+
+
+@njit(cache=True)
+def _second_order(filt, at, sigma, length_m, speed_mps, dt_s, n1, n2):  # type: ignore[no-untyped-def]
+    """wind._SecondOrder.step on filt[at], filt[at + 1] (x1, x2), started by filt[0]."""
+    p = speed_mps / length_m
+    if filt[0] == 0.0:
+        filt[at] = sigma / (2.0 * p * p) * n1
+        filt[at + 1] = sigma / (2.0 * p) * n2
+    else:
+        q = sigma * sigma / p
+        e = math.exp(-p * dt_s)
+        a = 2.0 * p
+        ea = math.exp(-a * dt_s)
+        i0 = (1.0 - ea) / a
+        i1 = (i0 - dt_s * ea) / a
+        i2 = (2.0 * i1 - dt_s * dt_s * ea) / a
+        q11 = q * i2
+        q12 = q * (i1 - p * i2)
+        q22 = q * (i0 - 2.0 * p * i1 + p * p * i2)
+        l11 = math.sqrt(q11)
+        l21 = q12 / l11
+        rest = q22 - l21 * l21
+        l22 = math.sqrt(rest if rest > 0.0 else 0.0)  # max(0.0, ·)
+        f11, f12 = e * (1.0 + p * dt_s), e * dt_s
+        f21, f22 = -e * p * p * dt_s, e * (1.0 - p * dt_s)
+        x1, x2 = filt[at], filt[at + 1]
+        filt[at] = f11 * x1 + f12 * x2 + l11 * n1
+        filt[at + 1] = f21 * x1 + f22 * x2 + l21 * n1 + l22 * n2
+    return p * p * filt[at] + _SQRT3 * p * filt[at + 1]
+
+
+@njit(cache=True)
+def turbulence_step(filt, draws, row, height_m, w20_kt, speed_mps, dt_s, out):  # type: ignore[no-untyped-def]
+    """wind.WindField.turbulence: the three Dryden filters (filt: started, u, v x1 x2, w x1 x2)
+    one step on row `row` of their stream's draws (u one, v two, w two, in that order)."""
+    h_ft = height_m / _FT_M
+    h_ft = h_ft if h_ft > 10.0 else 10.0  # max(_MIN_HEIGHT_FT, ·)
+    h_ft = h_ft if h_ft < 1000.0 else 1000.0  # min(_MAX_HEIGHT_FT, ·)
+    base = 0.177 + 0.000823 * h_ft
+    sigma_w = 0.1 * w20_kt * _KT_MPS
+    length_u, length_w = h_ft / base**1.2 * _FT_M, h_ft * _FT_M
+    sigma_u = sigma_w / base**0.4
+    n = draws[row]
+    if filt[0] == 0.0:
+        filt[1] = sigma_u * n[0]
+    else:
+        decay = math.exp(-speed_mps * dt_s / length_u)
+        gain = sigma_u * math.sqrt(1.0 - decay * decay)
+        filt[1] = decay * filt[1] + gain * n[0]
+    out[0] = filt[1]
+    out[1] = _second_order(filt, 2, sigma_u, length_u, speed_mps, dt_s, n[1], n[2])
+    out[2] = _second_order(filt, 4, sigma_w, length_w, speed_mps, dt_s, n[3], n[4])
+    filt[0] = 1.0

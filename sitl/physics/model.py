@@ -149,7 +149,8 @@ class OctoPhysics:
             (tuple(r), lateral)
             for r, lateral in zip(eff.joint_pos_m.tolist(), self._lateral, strict=True)
         ]
-        wind = WindField(world.wind, seed)
+        self.core = resolve_core(core)
+        wind = WindField(world.wind, seed, compiled=self.core == "compiled")
         self._wind_field = wind if wind.active else None
         self._wind = [0.0, 0.0, 0.0]
         self._force_body = (0.0, 0.0, 0.0)  # Σ body forces of the last derivative evaluation
@@ -159,7 +160,6 @@ class OctoPhysics:
         self.time_s = 0.0
         self.state = np.zeros(STATE_SIZE)
         self.failed_rotors: frozenset[int] = frozenset()
-        self.core = resolve_core(core)
         self._compiled = self._pack() if self.core == "compiled" else None
 
     def _pack(self) -> _CompiledFrame:

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .core import compiled_kernels
 from .noise import Stream, stream_rng
 from .world import WindParams
 
@@ -23,6 +24,8 @@ _KT_MPS = 1852.0 / 3600.0
 _MIN_HEIGHT_FT = 10.0  # MIL-F-8785C's low-altitude model is defined from 10 ft
 _MAX_HEIGHT_FT = 1000.0  # ... up to 1000 ft, where the medium/high-altitude model takes over
 _SQRT3 = math.sqrt(3.0)
+_DRAWS_PER_STEP = 5  # u one normal, v two, w two, in that order
+_BLOCK_STEPS = 256
 
 
 @dataclass(frozen=True)
@@ -151,9 +154,11 @@ class _Gusts:
 
 
 class WindField:
-    """The wind at the vehicle, NED; `sample` is called once a frame with the frame's length."""
+    """The wind at the vehicle, NED; `sample` is called once a frame with the frame's length.
+    `compiled` steps the Dryden filters in the compiled core's kernel (core.py), on the same
+    draws of the same stream drawn in blocks: the same values."""
 
-    def __init__(self, params: WindParams, seed: int) -> None:
+    def __init__(self, params: WindParams, seed: int, compiled: bool = False) -> None:
         self.params = params
         from_rad = math.radians(params.mean_from_deg)
         self.along = (-math.cos(from_rad), -math.sin(from_rad), 0.0)  # where the wind blows to
@@ -170,11 +175,20 @@ class WindField:
             else None
         )
         self.active = self._turbulent or self._gusts is not None or params.mean_speed_mps > 0.0
+        kernels = compiled_kernels() if compiled else None
+        self._kernel = None if kernels is None else kernels.turbulence_step
+        self._rng = turbulence_rng
+        self._filters = np.zeros(6)  # started, u, v's x1 x2, w's x1 x2
+        self._block = np.zeros((0, _DRAWS_PER_STEP))
+        self._next = 0
+        self._out = np.zeros(3)
 
     def turbulence(self, height_m: float, dt_s: float) -> tuple[float, float, float]:
         """One step of the Dryden filters: (u, v, w) in the wind axes, m/s."""
         if not self._turbulent:
             return 0.0, 0.0, 0.0
+        if self._kernel is not None:
+            return self._turbulence_compiled(height_m, dt_s)
         scales = dryden_scales(height_m, self.params.turbulence_w20_kt)
         speed = self._speed_mps
         return (
@@ -182,6 +196,19 @@ class WindField:
             self._v.step(scales.sigma_u_mps, scales.length_u_m, speed, dt_s),
             self._w.step(scales.sigma_w_mps, scales.length_w_m, speed, dt_s),
         )
+
+    def _turbulence_compiled(self, height_m: float, dt_s: float) -> tuple[float, float, float]:
+        """`turbulence` by the kernel, the stream's normals drawn many steps at a time."""
+        if self._next == len(self._block):
+            self._block = self._rng.standard_normal((_BLOCK_STEPS, _DRAWS_PER_STEP))
+            self._next = 0
+        w20_kt, speed = self.params.turbulence_w20_kt, self._speed_mps
+        self._kernel(
+            self._filters, self._block, self._next, height_m, w20_kt, speed, dt_s, self._out
+        )
+        self._next += 1
+        u, v, w = self._out.tolist()
+        return u, v, w
 
     def sample(self, time_s: float, height_m: float, dt_s: float) -> list[float]:
         """Mean + gust along the wind, turbulence in the wind axes, for the next `dt_s`."""
