@@ -24,9 +24,15 @@ RTOL = 1e-12
 
 @pytest.fixture(scope="module", autouse=True)
 def _compiled_available() -> None:
-    """These tests need numba (a base dependency); warm its cache once for the module."""
+    """These tests need numba (a base dependency); one outdoor frame compiles (or loads) every
+    kernel once for the module."""
     if compiled_kernels() is None:
         pytest.fail("numba is a dependency: the compiled core must import")
+    vehicle, world = load_vehicle(), load_world("outdoor")
+    physics = OctoPhysics(vehicle, 0, world, core="compiled")
+    physics.reset_hover(np.array([0.0, 0.0, -2.0]))
+    SensorModel(world, vehicle, 0, 0.004, core="compiled").measure(physics.truth())
+    physics.advance(physics.hover_throttle(), 4)
 
 
 def _pair(world: str, seed: int = 3) -> tuple[OctoPhysics, OctoPhysics]:
@@ -158,6 +164,29 @@ def test_pitch45_flight_is_the_reference_at_every_frame(
     compiled = _flight(world, "compiled", monkeypatch)
     assert reference.shape == compiled.shape and len(reference) > 5000
     np.testing.assert_allclose(compiled, reference, rtol=RTOL, atol=0.0)
+
+
+def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
+    """cache=True: after the module's first compile, a new process compiles nothing."""
+    script = (
+        "import numpy as np\n"
+        "from sitl.physics import OctoPhysics, SensorModel, load_world\n"
+        "from sitl.vehicle_file import load_vehicle\n"
+        "v, w = load_vehicle(), load_world('outdoor')\n"
+        "p = OctoPhysics(v, 0, w, core='compiled')\n"
+        "p.reset_hover(np.array([0.0, 0.0, -2.0]))\n"
+        "SensorModel(w, v, 0, 0.004, core='compiled').measure(p.truth())\n"
+        "p.advance(p.hover_throttle(), 4)\n"
+    )
+    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    loaded = {line.split("_compiled.")[1].split("-")[0] for line in done.stdout.splitlines()
+              if "data loaded" in line and "_compiled." in line}  # fmt: skip
+    assert {"advance_frame", "truth_into", "noise_add", "turbulence_step"} <= loaded
+    assert "data saved" not in done.stdout
 
 
 def test_unknown_core_is_refused() -> None:
