@@ -38,6 +38,8 @@ __all__ = [
     "turbulence_step",
 ]
 
+_Array = np.ndarray  # float64, C-contiguous: what every kernel takes
+
 UNIT_FIELDS = 16
 """Per unit: k_T1, k_T2, k_Q1, k_Q2, s_i, r_i × s_i, r_i × e_z, a_i (as model.py's `_units`)."""
 
@@ -81,7 +83,10 @@ def pack_constants(
 
 
 @njit(cache=True)
-def _drag(x, wind, pack_units, hinge_pos, rotor_drag, body_drag, out):  # type: ignore[no-untyped-def]
+def _drag(
+    x: _Array, wind: _Array, pack_units: _Array, hinge_pos: _Array, rotor_drag: float,
+    body_drag: float, out: _Array,
+) -> None:  # fmt: skip
     """model.OctoPhysics._drag: body force and moment of rotor and body drag, into `out`."""
     wind_n, wind_e, wind_d = wind[0], wind[1], wind[2]
     ox, oy, oz = x[10], x[11], x[12]
@@ -128,7 +133,10 @@ def _drag(x, wind, pack_units, hinge_pos, rotor_drag, body_drag, out):  # type: 
 
 
 @njit(cache=True)
-def _derivative(x, u, pack_units, J_diag, J_inv, s, aero, drag, out, force):  # type: ignore[no-untyped-def]
+def _derivative(
+    x: _Array, u: _Array, pack_units: _Array, J_diag: _Array, J_inv: _Array, s: _Array, aero: bool,
+    drag: _Array, out: _Array, force: _Array,
+) -> None:  # fmt: skip
     """model.OctoPhysics._derivative into `out`; the body force into `force`."""
     n_units = pack_units.shape[0]
     a0, ad0 = 13, 13 + n_units
@@ -217,7 +225,7 @@ def _derivative(x, u, pack_units, J_diag, J_inv, s, aero, drag, out, force):  # 
 
 
 @njit(cache=True)
-def _ground_contact(x, ground_z_m):  # type: ignore[no-untyped-def]
+def _ground_contact(x: _Array, ground_z_m: float) -> bool:
     """model._ground_contact, in place."""
     if x[2] < ground_z_m or x[5] < 0.0:
         return False
@@ -231,7 +239,7 @@ def _ground_contact(x, ground_z_m):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def advance_frame(x, throttle, consts, frame, work):  # type: ignore[no-untyped-def]
+def advance_frame(x: _Array, throttle: _Array, consts: _Array, frame: _Array, work: _Array) -> None:
     """`frame[STEPS]` RK4 steps in place on `x` with the clipped throttles held (failed rotors
     at 0) and ground contact after each if asked; `work` (6, n) is scratch."""
     n = x.shape[0]
@@ -283,7 +291,7 @@ def advance_frame(x, throttle, consts, frame, work):  # type: ignore[no-untyped-
 
 
 @njit(cache=True)
-def truth_into(x, consts, frame, out):  # type: ignore[no-untyped-def]
+def truth_into(x: _Array, consts: _Array, frame: _Array, out: _Array) -> None:
     """model.OctoPhysics.truth's arrays in one: `out` = the state, then (MOTOR_THRUST …) the
     rotor thrusts k_T Ω², the unit thrusts and the specific force (−g e_z in body axes while
     supported, else the last body force / m)."""
@@ -327,7 +335,10 @@ def truth_into(x, consts, frame, out):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def noise_add(value, bias, walk, white, decay, draws, row, out):  # type: ignore[no-untyped-def]
+def noise_add(
+    value: _Array, bias: _Array, walk: _Array, white: _Array, decay: float, draws: _Array, row: int,
+    out: _Array,
+) -> None:  # fmt: skip
     """noise.SensorNoise.add on row `row` of its block of draws, the bias stepped in place."""
     axes = bias.shape[0]
     for i in range(axes):
@@ -341,7 +352,10 @@ _SQRT3 = math.sqrt(3.0)
 
 
 @njit(cache=True)
-def _second_order(filt, at, sigma, length_m, speed_mps, dt_s, n1, n2):  # type: ignore[no-untyped-def]
+def _second_order(
+    filt: _Array, at: int, sigma: float, length_m: float, speed_mps: float, dt_s: float,
+    n1: float, n2: float,
+) -> float:  # fmt: skip
     """wind._SecondOrder.step on filt[at], filt[at + 1] (x1, x2), started by filt[0]."""
     p = speed_mps / length_m
     if filt[0] == 0.0:
@@ -371,7 +385,10 @@ def _second_order(filt, at, sigma, length_m, speed_mps, dt_s, n1, n2):  # type: 
 
 
 @njit(cache=True)
-def turbulence_step(filt, draws, row, height_m, w20_kt, speed_mps, dt_s, out):  # type: ignore[no-untyped-def]
+def turbulence_step(
+    filt: _Array, draws: _Array, row: int, height_m: float, w20_kt: float, speed_mps: float,
+    dt_s: float, out: _Array,
+) -> None:  # fmt: skip
     """wind.WindField.turbulence: the three Dryden filters (filt: started, u, v x1 x2, w x1 x2)
     one step on row `row` of their stream's draws (u one, v two, w two, in that order)."""
     h_ft = height_m / _FT_M
