@@ -257,7 +257,8 @@ class OctoPhysics:
 
     def advance(self, throttle: Vec, steps: int, ground_z_m: float | None = None) -> None:
         """Advance `steps` physics periods with the throttles held, with ground contact after
-        each when a ground height is given; the state stays plain floats in between."""
+        each when a ground height is given; the reference keeps the state in plain floats in
+        between, the compiled core advances the `state` array in place."""
         if self._compiled is not None:
             self._advance_compiled(self._compiled, throttle, steps, ground_z_m)
             return
