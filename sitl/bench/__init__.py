@@ -1,1 +1,2 @@
-"""Benchmarks: allocator time and quality, lockstep real-time factor, recorder throughput."""
+"""Benchmarks: allocator time and quality, physics cores per frame, lockstep real-time factor,
+recorder throughput."""
