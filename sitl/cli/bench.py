@@ -1,5 +1,5 @@
-"""`octo bench sitl|alloc|estimator|recorder`: the simulator's, the allocators', the
-estimator's and the recorder's speed."""
+"""`octo bench sitl|physics|alloc|estimator|recorder`: the simulator's, the physics cores',
+the allocators', the estimator's and the recorder's speed."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from firmware_model import ALLOCATORS
 from ..bench.alloc import bench_alloc, format_alloc_table, record
 from ..bench.estimator import bench_estimator, format_estimator, record_flight
 from ..bench.lockstep import DEFAULT_ROUNDS, bench_sitl, format_bench
+from ..bench.physics import bench_physics, format_physics, record_throttles
 from ..bench.recorder import bench_live, bench_recorder
 from ..vehicle_file import load_vehicle
 from ._args import add_vehicle, add_world, positive, positive_int
@@ -25,6 +26,7 @@ def add_bench(sub: Any) -> None:
     bench = sub.add_parser("bench", help="benchmarks", description="Benchmarks.")
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCH")
     _add_sitl(bench_sub)
+    _add_physics(bench_sub)
     _add_alloc(bench_sub)
     _add_estimator(bench_sub)
     _add_recorder(bench_sub)
@@ -34,13 +36,15 @@ def add_bench(sub: Any) -> None:
 def _add_sitl(bench_sub: Any) -> None:
     parser = bench_sub.add_parser(
         "sitl",
-        help="real-time factor of pitch45: MAVLink lockstep vs in-process, in one run",
-        description="Fly pitch45 in-process and through the MAVLink processes; compare speed.",
+        help="real-time factor of pitch45: MAVLink lockstep vs in-process, both physics cores",
+        description="Fly pitch45 in-process and through the MAVLink processes, each with the "
+        "compiled and the reference physics core; compare speed, with the FC's stage times.",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument(
-        "--allocator", default="fd", choices=sorted(ALLOCATORS), help="allocator (default fd)"
+        "--allocator", default="mn", choices=sorted(ALLOCATORS), help="allocator (default mn)"
     )
+    add_world(parser, default="outdoor")
     parser.add_argument(
         "--rounds",
         type=positive_int,
@@ -76,6 +80,19 @@ def _add_alloc(bench_sub: Any) -> None:
         "one run; ratios to FD beside the paper's, and peak thrust vs MMX.",
     )
     parser.set_defaults(handler=_cmd_alloc)
+
+
+def _add_physics(bench_sub: Any) -> None:
+    parser = _add_interleaved(
+        bench_sub,
+        "physics",
+        "the physics side's time per frame: compiled core against the reference, in one run",
+        "Record the throttles of one pitch45 flight (MN), then replay them through the "
+        "plain-Python reference and the numba-compiled core, interleaved; a frame is the truth, "
+        "the sensors' measurement and four RK4 steps. Target: compiled >= 20x faster.",
+    )
+    add_world(parser, default="outdoor")
+    parser.set_defaults(handler=_cmd_physics)
 
 
 def _add_estimator(bench_sub: Any) -> None:
@@ -119,7 +136,7 @@ def _add_recorder(bench_sub: Any) -> None:
 
 
 def _cmd_sitl(args: argparse.Namespace) -> int:
-    report = bench_sitl(args.allocator, rounds=args.rounds)
+    report = bench_sitl(args.allocator, rounds=args.rounds, world=args.world)
     print(json.dumps(report) if args.json else format_bench(report))
     return 0
 
@@ -128,6 +145,13 @@ def _cmd_alloc(args: argparse.Namespace) -> int:
     vehicle = load_vehicle(args.vehicle)
     result = bench_alloc(vehicle, record(vehicle), args.rounds)
     print(json.dumps(result) if args.json else format_alloc_table(result))
+    return 0
+
+
+def _cmd_physics(args: argparse.Namespace) -> int:
+    vehicle = load_vehicle(args.vehicle)
+    result = bench_physics(vehicle, args.world, record_throttles(vehicle, args.world), args.rounds)
+    print(json.dumps(result) if args.json else format_physics(result))
     return 0
 
 

@@ -68,6 +68,7 @@ class PhysicsConfig:
         True  # False (--no-truth): HIL_STATE_QUATERNION and OCTO_UNIT_STATE withheld
     )
     gps_outage: GpsOutage | None = None  # in sim time from the first arming
+    physics_core: str | None = None  # core.PHYSICS_CORES; None: the compiled one
 
 
 @dataclass
@@ -131,11 +132,13 @@ class PhysicsServer:
     def run(self, stream: TcpStream) -> RunStats:
         """One lockstep run over a connected FC."""
         cfg = self.config
-        physics = OctoPhysics(cfg.vehicle, cfg.seed, cfg.world)
+        physics = OctoPhysics(cfg.vehicle, cfg.seed, cfg.world, cfg.physics_core)
         physics.reset_hover(np.array(cfg.start_pos_ned_m), cfg.pos_sigma_m, cfg.att_sigma_rad)
         if not cfg.airborne:
             physics.spin_down()
-        sensors = SensorModel(cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz)
+        sensors = SensorModel(
+            cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz, physics.core
+        )
         hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2, cfg.truth_to_fc)
         pack = LipoPack(cfg.world.battery)
         battery_every = max(1, round(1.0 / (_BATTERY_HZ * self.frame_dt_s)))

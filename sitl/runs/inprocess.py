@@ -18,6 +18,7 @@ from firmware_model import (
     Vehicle,
     VehicleEstimate,
 )
+from firmware_model.rotation import Vec
 from firmware_model.sensing import SensorFrame
 
 from ..fc.estimation import Readiness, estimator_params
@@ -67,13 +68,17 @@ def run(
     sensed: Callable[[SensorFrame], None] | None = None,
     control: ControlOptions | None = None,
     plant: Vehicle | None = None,
+    physics_core: str | None = None,
+    commanded: Callable[[Vec], None] | None = None,
 ) -> dict[str, Any]:
     """Fly `scenario` in `world` (None: the ideal one) and return the scores of `octo
     scenario --json`; `observer` sees each step as the FC would send it, `sensed` each
     sensor frame the estimator flies on (none with the world's truth estimator); `control`
     None flies the FC's default feed-forward and mixer policy; `plant` is the true vehicle the
     physics and sensors fly (None: the FC's `vehicle`), so a perturbed airframe meets a
-    nominal controller.
+    nominal controller; `physics_core` picks the physics core (None: the compiled one when
+    numba imports, see sitl/physics/core.py); `commanded` sees each step's throttles as the
+    physics gets them (`octo bench physics`).
 
     With the world's estimator the FC flies on its sensors only: the vehicle waits on its
     stand at the start, the physics held, until the estimator is ready, as the MAVLink run's
@@ -85,14 +90,14 @@ def run(
     core = FlightCore(vehicle, allocator, control or default_control())
     if core.allocator.notice is not None:
         print(f"octo: warning: {core.allocator.notice}", file=sys.stderr)
-    physics = OctoPhysics(plant, seed, world)
+    physics = OctoPhysics(plant, seed, world, physics_core)
     hold_pos = np.array(scenario.hold_pos_ned_m)
     physics.reset_hover(hold_pos, INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD)
     control_dt = core.dt_s
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
     sensing: tuple[SensorModel, Estimator] | None = None
     if world.estimator != "truth":
-        sensors = SensorModel(world, plant, seed, control_dt)
+        sensors = SensorModel(world, plant, seed, control_dt, core=physics.core)
         estimator = Estimator(estimator_params(world.fc_params), vehicle)
         required_s = world.fc_params.get("EKF2_REQ_GPS_H", GPS_REQUIRED_S)
         _align(physics, sensors, estimator, Readiness(required_s), substeps)
@@ -128,6 +133,8 @@ def run(
             observer(sample)
         if not metrics.add(truth.time_s - start_s, sample, TruthSample.of_truth(truth)):
             break
+        if commanded is not None:
+            commanded(output.motors.throttle)
         physics.advance(output.motors.throttle, substeps)
     wall_time_s = time.perf_counter() - wall_start
     if sensing is None:
