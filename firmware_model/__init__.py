@@ -21,7 +21,7 @@ from .effectiveness import (
 )
 from .errors import FirmwareModelError
 from .estimator import Estimator, EstimatorParams, EstimatorStatus
-from .flight_core import FlightCore, FlightOutput
+from .flight_core import CoreStage, FlightCore, FlightOutput, StageLap
 from .options import ControlOptions, MixerPolicy
 from .profile import AXES, ProfilePhase, TrapezoidProfile
 from .state import Setpoint, VehicleEstimate
@@ -40,6 +40,7 @@ __all__ = [
     "AllocationInput",
     "Allocator",
     "ControlOptions",
+    "CoreStage",
     "Effectiveness",
     "Estimator",
     "EstimatorParams",
@@ -52,6 +53,7 @@ __all__ = [
     "NominalController",
     "ProfilePhase",
     "Setpoint",
+    "StageLap",
     "TrapezoidProfile",
     "UnitControllers",
     "Vehicle",

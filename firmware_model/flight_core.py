@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import enum
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,7 +17,19 @@ from .state import Setpoint, VehicleEstimate
 from .unit_controller import MotorCommands, UnitControllers
 from .vehicle import Vehicle
 
-__all__ = ["FlightCore", "FlightOutput"]
+__all__ = ["CoreStage", "FlightCore", "FlightOutput", "StageLap"]
+
+
+class CoreStage(enum.IntEnum):
+    """The parts of one control step a caller may time (the FC has the clock, not the core)."""
+
+    CONTROLLER = 0  # nominal controller (eqs. 8, 10) and the unit sub-controllers (eqs. 13-16)
+    ALLOCATOR = 1  # u_d -> F, the chosen method
+    MIXER = 2  # rotor split, saturation policy and throttle (eqs. 17-18), units shut down
+
+
+StageLap = Callable[[CoreStage], None]
+"""Told the stage that just ended, as each ends (a stage may end more than once a step)."""
 
 
 @dataclass(frozen=True)
@@ -68,9 +82,14 @@ class FlightCore:
             raise ValueError(f"unit health needs {len(ALL_HEALTHY)} flags, got {len(healthy)}")
         self.unit_healthy = tuple(bool(h) for h in healthy)
 
-    def step(self, time_s: float, est: VehicleEstimate, sp: Setpoint) -> FlightOutput:
-        """Compute the eight rotor commands for one control period."""
+    def step(
+        self, time_s: float, est: VehicleEstimate, sp: Setpoint, lap: StageLap | None = None
+    ) -> FlightOutput:
+        """Compute the eight rotor commands for one control period; `lap`, if given, is told
+        each stage's end (controller, allocator, controller again, mixer)."""
         wrench = self.controller.update(est, sp, self.dt_s)
+        if lap is not None:
+            lap(CoreStage.CONTROLLER)
         inp = AllocationInput(
             time_s=time_s,
             tilt_rad=est.unit_tilt_rad,
@@ -82,16 +101,22 @@ class FlightCore:
         allocation = self.allocator.allocate(wrench.u_d, inp)
         alloc_time_us = (time.perf_counter_ns() - start_ns) / 1000.0
         self._last_thrust_n = allocation.thrust_n
-        motors = self.units.update(
+        if lap is not None:
+            lap(CoreStage.ALLOCATOR)
+        unit_thrust, torque = self.units.torques(
             self.eff.unit_force_body(allocation.F),
-            est.R_wb,
             est.rates_body_rps,
             est.unit_tilt_rad,
             est.unit_rate_rps,
             self.dt_s,
         )
+        if lap is not None:
+            lap(CoreStage.CONTROLLER)
+        motors = self.units.mix(unit_thrust, torque)
         if self.unit_healthy != ALL_HEALTHY:
             motors = _shut_down(motors, self.unit_healthy)
+        if lap is not None:
+            lap(CoreStage.MIXER)
         return FlightOutput(wrench, allocation, motors, alloc_time_us)
 
     def reset(self) -> None:

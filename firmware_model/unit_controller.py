@@ -71,6 +71,12 @@ class UnitControllers:
         dt_s: float,
     ) -> MotorCommands:
         """Eqs. 14–18 for all four units, given each unit's desired thrust vector f_i^B."""
+        return self.mix(*self.torques(f_body, rates_body_rps, tilt_rad, unit_rate_rps, dt_s))
+
+    def torques(
+        self, f_body: Vec, rates_body_rps: Vec, tilt_rad: Vec, unit_rate_rps: Vec, dt_s: float
+    ) -> tuple[Vec, Vec]:
+        """Eqs. 14–16: each unit's thrust T_i = |f_i^B| and hinge torque τ_iy."""
         rate_d = np.empty(UNIT_COUNT)
         rates = rates_body_rps.tolist()
         tilts = tilt_rad.tolist()
@@ -83,10 +89,14 @@ class UnitControllers:
             rate_d[i] = -self.att_kp * error_y + (ax * rates[0] + ay * rates[1] + az * rates[2])
             unit_thrust[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
         torque = self.rate_pid.update(rate_d - unit_rate_rps, unit_rate_rps, dt_s)  # eq. 16
-        split = torque / self.lever_m
-        demanded = _split(unit_thrust, split)  # eq. 17
+        return unit_thrust, torque
+
+    def mix(self, unit_thrust_n: Vec, torque_nm: Vec) -> MotorCommands:
+        """Eqs. 17–18: two rotors per unit under the mixer's saturation policy, and throttle."""
+        split = torque_nm / self.lever_m
+        demanded = _split(unit_thrust_n, split)  # eq. 17
         if self.mixer is MixerPolicy.TILT:
-            thrust = _tilt_first(unit_thrust, split, self.motor_limit_n)
+            thrust = _tilt_first(unit_thrust_n, split, self.motor_limit_n)
         else:
             thrust = np.minimum(np.maximum(demanded, 0.0), self.motor_limit_n)
         throttle = np.sqrt(thrust / self.max_design_thrust_n)  # eq. 18: t = t_max · throttle²
@@ -94,7 +104,7 @@ class UnitControllers:
             thrust_n=thrust,
             throttle=throttle,
             saturated=demanded >= self.motor_limit_n,
-            unit_torque_nm=torque,
+            unit_torque_nm=torque_nm,
         )
 
     def _tilt_error(self, i: int, fx: float, fy: float, fz: float, tilt: float) -> float:

@@ -19,6 +19,7 @@ from firmware_model import (
     FlightCore,
     FlightOutput,
     Setpoint,
+    StageLap,
     TrapezoidProfile,
     Vehicle,
     VehicleEstimate,
@@ -76,6 +77,7 @@ class Commander:
         self._output: FlightOutput | None = None
         self._throttle = np.zeros(ROTOR_COUNT)
         self._touchdown_s = 0.0
+        self.lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
         self.snapshot = self._snapshot(stepped=False)
 
     # -- what others read -----------------------------------------------------------------
@@ -155,7 +157,7 @@ class Commander:
             self.profile.start(self.clock.flight_s())
         flight_s = self.clock.flight_s()
         self._setpoint = self.setpoints.next(self._mode, est, self.profile, flight_s)
-        self._output = self.core.step(flight_s, est, self._setpoint)
+        self._output = self.core.step(flight_s, est, self._setpoint, self.lap)
         self._throttle = self._output.motors.throttle
         self._after_step(est)
         return True

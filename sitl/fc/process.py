@@ -16,7 +16,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, ROTOR_COUNT, Vehicle, VehicleEstimate
+from firmware_model import ALLOCATORS, ROTOR_COUNT, CoreStage, Vehicle, VehicleEstimate
 
 from ..errors import SitlError
 from ..geo import DEFAULT_HOME, origin_from_fix
@@ -45,6 +45,7 @@ from .params import (
     param_table,
 )
 from .sensor_streams import BARO_FIELDS
+from .stages import DECODE, ENCODE, ESTIMATOR, TELEMETRY, StageTimes
 from .status import FcStatus
 from .telemetry import Telemetry
 from .truth import SimTruth
@@ -139,6 +140,8 @@ class FlightController:
         ]
         self.links = GcsLinks(sockets, self.codec)
         self.commander = Commander(config.vehicle, self.params, self.reporter)
+        self.stages = StageTimes()
+        self.commander.lap = self.stages.lap
         self.truth = SimTruth()
         self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)
         self.status = FcStatus()
@@ -215,6 +218,7 @@ class FlightController:
         ready = wait_readable(readable, spin_s, _MAX_SELECT_S)
         for source in ready:
             if source is sim:
+                self.stages.start()  # decoding is the first stage of the frame
                 self._on_sim(sim.receive(), time.monotonic())
                 self._drop_sim_if_closed()  # EOF or a failed reply: never select on it again
             else:
@@ -223,6 +227,7 @@ class FlightController:
         if wall < self._next_chores_wall:
             return  # in lockstep this loop turns thousands of times a second
         self._next_chores_wall = wall + _CHORES_S
+        self.stages.start()  # the chores are telemetry's, counted with the frames'
         self._check_sim(wall)
         self.commander.wall_tick(wall, self.gcs.last_heard_wall)
         if self.codec.timestamps is not None:
@@ -240,6 +245,7 @@ class FlightController:
             self.links.broadcast(summary)
         self.links.send_due(wall, self.telemetry.builders)
         self._flush(wall)
+        self.stages.lap(TELEMETRY)
 
     # -- the ground-station links -----------------------------------------------------------
     def _on_gcs(self, msgs: list[Any], wall: float, origin: GcsLink) -> None:
@@ -287,6 +293,7 @@ class FlightController:
         self._silent = False
         self._run_frames = 0
         self._sched_from = None
+        self.stages.reset()
         self.status.home = None
         self.commander.simulator_connected()
         self.reporter.say(M.MAV_SEVERITY_INFO, f"Simulator connected ({self.config.sim})")
@@ -367,6 +374,9 @@ class FlightController:
     def _on_frame(self, sensor: Any, wall: float) -> None:
         """One HIL_SENSOR closes a frame: estimate, control, reply, then telemetry."""
         assert self.sim is not None
+        stages = self.stages
+        stages.counting = self.commander.armed
+        stages.lap(DECODE)
         time_us = sensor.time_usec
         self._last_frame_wall = wall
         # Lockstep at full speed: the next frame follows the reply within physics' step time.
@@ -395,11 +405,13 @@ class FlightController:
             est = self.truth.estimate(time_us)
             self.status.estimator = None
             self.commander.estimator_fit(True)
+        stages.lap(ESTIMATOR)
         if est is None:
             throttle = self.commander.snapshot.throttle  # no state for this frame: hold, reply
         else:
             throttle = self.commander.on_estimate(time_us / 1e6, est)
             self._find_home(est)
+        stages.lap(CoreStage.CONTROLLER)  # what the commander does around FlightCore
         controls = throttle.tolist() + [0.0] * (_CONTROL_SLOTS - ROTOR_COUNT)
         mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
         self._actuator = self.sim.codec.encode(
@@ -409,6 +421,7 @@ class FlightController:
         if outbox:  # an injected failure reaches the physics ahead of this frame's reply
             self.sim.send(b"".join(self.sim.codec.pack(m) for m in outbox))
         self.sim.send(self._actuator)
+        stages.lap(ENCODE)  # the reply, encoded and sent
         self._replied_wall = time.monotonic()
         self.frames += 1
         if self.commander.armed:
@@ -417,6 +430,9 @@ class FlightController:
             self._run_frames += 1
         if self.commander.snapshot.stepped and self.links.wants_steps:
             self._send_steps(time_us)
+        stages.lap(TELEMETRY)
+        if stages.counting:
+            stages.frames += 1
 
     def _send_steps(self, time_us: int) -> None:
         """The step streams of this control step; truth (for scoring and logs) goes only beside
@@ -433,7 +449,11 @@ class FlightController:
         )
 
     def _report_cpu(self) -> None:
-        """Frames of the current run, with CPU and run-queue time per frame (for the bench)."""
+        """Frames of the current run, with CPU and run-queue time per frame, and the armed
+        frames' time by stage (for the bench)."""
+        stages = self.stages.report()
+        if stages is not None:
+            self._say(stages)
         now = sched_sample()
         if now is None or self._sched_from is None or not self._run_frames:
             return
