@@ -28,19 +28,24 @@ class VectorPID:
 
     def update(self, error: Vec, measurement: Vec, dt_s: float) -> Vec:
         """One step; the integrator holds its value at the clamp (anti-windup)."""
+        return np.array(self.update_floats(error.tolist(), measurement.tolist(), dt_s))
+
+    def update_floats(
+        self, error: list[float], measurement: list[float], dt_s: float
+    ) -> list[float]:
+        """`update` on plain floats, for callers that keep their vectors as lists."""
         limit = self.integral_limit
-        now = measurement.tolist()
-        last = now if self._last_measurement is None else self._last_measurement
+        last = measurement if self._last_measurement is None else self._last_measurement
         output, integral = [], []
         for (kp, ki, kd), e, i, m, m_last in zip(
-            self._gains, error.tolist(), self._integral, now, last, strict=True
+            self._gains, error, self._integral, measurement, last, strict=True
         ):
             i = min(max(i + ki * e * dt_s, -limit), limit)
             integral.append(i)
             output.append(kp * e + i - kd * ((m - m_last) / dt_s))
         self._integral = integral
-        self._last_measurement = now
-        return np.array(output)
+        self._last_measurement = measurement
+        return output
 
     def reset(self) -> None:
         """Zero the integrator and forget the last measurement."""

@@ -34,7 +34,7 @@ def vee(m: Vec) -> Vec:
 
 def quat_to_rot(q: Vec) -> Vec:
     """Rotation matrix R_wb of the unit quaternion q = [w, x, y, z] (body to world)."""
-    w, x, y, z = q
+    w, x, y, z = q.tolist()  # plain floats: the same arithmetic, without numpy scalars' cost
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -87,9 +87,10 @@ def euler_to_rot(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Vec:
 
 def rot_to_euler(R: Vec) -> Vec:
     """Aerospace ZYX Euler angles [roll, pitch, yaw] of R_wb, in radians."""
-    pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
-    roll = math.atan2(R[2, 1], R[2, 2])
-    yaw = math.atan2(R[1, 0], R[0, 0])
+    (r00, _, _), (r10, _, _), (r20, r21, r22) = R.tolist()
+    pitch = math.asin(max(-1.0, min(1.0, -r20)))
+    roll = math.atan2(r21, r22)
+    yaw = math.atan2(r10, r00)
     return np.array([roll, pitch, yaw])
 
 

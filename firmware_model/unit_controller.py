@@ -75,36 +75,43 @@ class UnitControllers:
 
     def torques(
         self, f_body: Vec, rates_body_rps: Vec, tilt_rad: Vec, unit_rate_rps: Vec, dt_s: float
-    ) -> tuple[Vec, Vec]:
-        """Eqs. 14–16: each unit's thrust T_i = |f_i^B| and hinge torque τ_iy."""
-        rate_d = np.empty(UNIT_COUNT)
+    ) -> tuple[list[float], list[float]]:
+        """Eqs. 14–16: each unit's thrust T_i = |f_i^B| and hinge torque τ_iy (plain floats)."""
         rates = rates_body_rps.tolist()
         tilts = tilt_rad.tolist()
-        unit_thrust = np.empty(UNIT_COUNT)
+        unit_rates = unit_rate_rps.tolist()
+        rate_error: list[float] = []
+        unit_thrust: list[float] = []
         for i, (fx, fy, fz) in enumerate(f_body.tolist()):
             error_y = self._tilt_error(i, fx, fy, fz, tilts[i])
             # Eq. 15, plus the body's own rate about the arm as feed-forward: the desired
             # unit attitude is carried by the body, so it turns with it.
             ax, ay, az = self._arm[i]
-            rate_d[i] = -self.att_kp * error_y + (ax * rates[0] + ay * rates[1] + az * rates[2])
-            unit_thrust[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
-        torque = self.rate_pid.update(rate_d - unit_rate_rps, unit_rate_rps, dt_s)  # eq. 16
+            rate_d = -self.att_kp * error_y + (ax * rates[0] + ay * rates[1] + az * rates[2])
+            rate_error.append(rate_d - unit_rates[i])
+            unit_thrust.append(math.sqrt(fx * fx + fy * fy + fz * fz))
+        torque = self.rate_pid.update_floats(rate_error, unit_rates, dt_s)  # eq. 16
         return unit_thrust, torque
 
-    def mix(self, unit_thrust_n: Vec, torque_nm: Vec) -> MotorCommands:
+    def mix(self, unit_thrust_n: list[float], torque_nm: list[float]) -> MotorCommands:
         """Eqs. 17–18: two rotors per unit under the mixer's saturation policy, and throttle."""
-        split = torque_nm / self.lever_m
-        demanded = _split(unit_thrust_n, split)  # eq. 17
-        if self.mixer is MixerPolicy.TILT:
-            thrust = _tilt_first(unit_thrust_n, split, self.motor_limit_n)
-        else:
-            thrust = np.minimum(np.maximum(demanded, 0.0), self.motor_limit_n)
-        throttle = np.sqrt(thrust / self.max_design_thrust_n)  # eq. 18: t = t_max · throttle²
+        limit, lever, tilt_first = self.motor_limit_n, self.lever_m, self.mixer is MixerPolicy.TILT
+        thrust: list[float] = []
+        saturated: list[bool] = []
+        for collective, torque in zip(unit_thrust_n, torque_nm, strict=True):
+            difference = torque / lever
+            demanded = (0.5 * (collective + difference), 0.5 * (collective - difference))
+            saturated += (demanded[0] >= limit, demanded[1] >= limit)
+            if tilt_first:
+                demanded = _tilt_first(collective, difference, limit)
+            thrust += (_clamp(demanded[0], 0.0, limit), _clamp(demanded[1], 0.0, limit))
+        tmax = self.max_design_thrust_n
+        throttle = [math.sqrt(t / tmax) for t in thrust]  # eq. 18: t = t_max · throttle²
         return MotorCommands(
-            thrust_n=thrust,
-            throttle=throttle,
-            saturated=demanded >= self.motor_limit_n,
-            unit_torque_nm=torque_nm,
+            thrust_n=np.array(thrust),
+            throttle=np.array(throttle),
+            saturated=np.array(saturated),
+            unit_torque_nm=np.array(torque_nm),
         )
 
     def _tilt_error(self, i: int, fx: float, fy: float, fz: float, tilt: float) -> float:
@@ -140,22 +147,20 @@ class UnitControllers:
         self.rate_pid.reset()
 
 
-def _split(unit_thrust_n: Vec, difference_n: Vec) -> Vec:
-    """Eq. 17, rotor-major within each unit: t_i1, t_i2 = (T_i ± d_i) / 2, d_i = τ_i / l."""
-    rotors = np.empty(2 * UNIT_COUNT)
-    rotors[0::2] = 0.5 * (unit_thrust_n + difference_n)
-    rotors[1::2] = 0.5 * (unit_thrust_n - difference_n)
-    return rotors
+def _clamp(value: float, low: float, high: float) -> float:
+    """min(max(value, low), high) as numpy's clip: NaN stays NaN (Python's max would not)."""
+    value = value if value >= low or value != value else low
+    return value if value <= high or value != value else high
 
 
-def _tilt_first(unit_thrust_n: Vec, difference_n: Vec, cap_n: float) -> Vec:
-    """Tilt-priority saturation: keep d_i = t_i1 − t_i2, move the collective into range.
+def _tilt_first(collective_n: float, difference_n: float, cap_n: float) -> tuple[float, float]:
+    """Tilt-priority saturation of one unit: keep d = t_1 − t_2, move the collective into range.
 
     Both rotors fit in [0, cap] iff |d| ≤ T ≤ 2 cap − |d|, so d' = clamp(d, ±cap) and
     T' = clamp(T, |d'|, 2 cap − |d'|). If even |d| > cap, one rotor runs at the cap and the
-    other off (T' = cap): the most hinge torque, l·cap, the right way. The final clip only
-    absorbs rounding."""
-    difference = np.clip(difference_n, -cap_n, cap_n)
-    margin = np.abs(difference)
-    collective = np.minimum(np.maximum(unit_thrust_n, margin), 2.0 * cap_n - margin)
-    return np.minimum(np.maximum(_split(collective, difference), 0.0), cap_n)
+    other off (T' = cap): the most hinge torque, l·cap, the right way. The caller's final
+    clip only absorbs rounding."""
+    difference = _clamp(difference_n, -cap_n, cap_n)
+    margin = abs(difference)
+    collective = _clamp(collective_n, margin, 2.0 * cap_n - margin)
+    return 0.5 * (collective + difference), 0.5 * (collective - difference)
