@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import enum
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
@@ -93,7 +94,7 @@ class Allocator(ABC):
     def allocate(self, u_d: Vec, inp: AllocationInput) -> Allocation:
         """Share the wrench u_d = [F_B; M_B] out among the healthy units."""
         flags = AllocationFlags.NONE
-        if np.isfinite(u_d).all():  # methods, not np.all(): a third of the cost
+        if all(map(math.isfinite, u_d.tolist())):  # plain floats: a fifth of numpy's cost
             self._last_u_d = np.array(u_d, dtype=float)
         else:
             flags |= AllocationFlags.INVALID_INPUT
@@ -150,11 +151,13 @@ class Allocator(ABC):
 
     def _finish(self, F: Vec, Z: Vec, inp: AllocationInput, flags: AllocationFlags) -> Allocation:
         thrust, tilt = unit_thrust_and_tilt(F)
-        undefined = thrust < _MIN_DEFINED_THRUST_N
-        if undefined.any():
+        values = thrust.tolist()  # the tests on plain floats: each numpy call costs more here
+        if any(t < _MIN_DEFINED_THRUST_N for t in values):
+            undefined = thrust < _MIN_DEFINED_THRUST_N
             tilt = np.where(undefined, inp.tilt_rad, tilt)
             if (undefined & np.array(inp.unit_healthy)).any():  # a unit out has no thrust
                 flags |= AllocationFlags.DEGENERATE
-        if (thrust > inp.unit_limit_n).any():
+        limit = inp.unit_limit_n
+        if any(t > limit for t in values):
             flags |= AllocationFlags.UNIT_SATURATED
         return Allocation(F=F, Z=Z, thrust_n=thrust, tilt_rad=tilt, flags=flags)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -91,10 +92,16 @@ class MlpWeights:
     def inside(self, x: Vec) -> bool:
         """Whether a normalised input lies in the (slightly widened) training box."""
         return all(
-            low - _ENVELOPE_MARGIN <= value <= high + _ENVELOPE_MARGIN
-            for value, low, high in zip(
-                x.tolist(), self.input_low.tolist(), self.input_high.tolist(), strict=True
-            )
+            low <= value <= high
+            for value, low, high in zip(x.tolist(), *self._widened_box, strict=True)
+        )
+
+    @cached_property
+    def _widened_box(self) -> tuple[list[float], list[float]]:
+        """The training box widened by the margin, as plain floats (asked every step)."""
+        return (
+            [low - _ENVELOPE_MARGIN for low in self.input_low.tolist()],
+            [high + _ENVELOPE_MARGIN for high in self.input_high.tolist()],
         )
 
     def predict(self, x: Vec) -> Vec:

@@ -6,6 +6,7 @@ Each innovation z − h(nominal) is formed when its sample arrives and fused at 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -110,16 +111,29 @@ def heading_innovation(
         return None
     innovation, (mx, my, _) = error
     horizontal2 = mx * mx + my * my
-    declination = math.radians(p.mag_declination_deg)
-    tilt_coupling = math.tan(math.radians(p.mag_inclination_deg))  # m_z / m_h
+    noise_var = p.mag_noise_gauss**2 / horizontal2
+    return ScalarInnovation(
+        _heading_row(p.mag_declination_deg, p.mag_inclination_deg),
+        innovation,
+        noise_var,
+        p.mag_gate_sd,
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _heading_row(declination_deg: float, inclination_deg: float) -> Vec:
+    """The heading's row H of δx: it depends on the parameters only, so it is built once
+    (shared and read only, as the baro's)."""
+    declination = math.radians(declination_deg)
+    tilt_coupling = math.tan(math.radians(inclination_deg))  # m_z / m_h
     h = np.zeros(STATE_COUNT)
     h[ANGLE : ANGLE + 3] = (
         math.cos(declination) * tilt_coupling,
         math.sin(declination) * tilt_coupling,
         -1.0,
     )
-    noise_var = p.mag_noise_gauss**2 / horizontal2
-    return ScalarInnovation(h, innovation, noise_var, p.mag_gate_sd)
+    h.flags.writeable = False
+    return h
 
 
 @dataclass(frozen=True)

@@ -86,6 +86,7 @@ class Estimator:
         magnetometer; with it the attitude starts there (for tests: a known wrong attitude),
         with `attitude_std_rad` (default EKF2_ANGERR_INIT) of uncertainty per axis."""
         self._tally = _Tally()
+        self._status: EstimatorStatus | None = None  # built when asked, until the next frame
         self._time_s: float | None = None
         self._imu: tuple[list[float], list[float]] | None = None
         self._rates = [0.0, 0.0, 0.0]
@@ -128,7 +129,12 @@ class Estimator:
 
     @property
     def status(self) -> EstimatorStatus:
-        """A snapshot of the estimator's health."""
+        """A snapshot of the estimator's health (built once a frame: the FC asks often)."""
+        if self._status is None:
+            self._status = self._build_status()
+        return self._status
+
+    def _build_status(self) -> EstimatorStatus:
         t, P = self._tally, self._ekf.P
         age = math.inf if self._time_s is None else self._time_s - self._last_gps_fusion_s
         return EstimatorStatus(
@@ -160,6 +166,7 @@ class Estimator:
 
     def update(self, frame: SensorFrame) -> VehicleEstimate:
         """Predict over the step from the IMU, fuse what else arrived, and report the estimate."""
+        self._status = None
         dt_s = self._step(frame.time_s)
         accel = frame.imu.accel_body_mps2.tolist()
         gyro = frame.imu.gyro_body_rps.tolist()
