@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,6 +17,7 @@ __all__ = [
     "rot_to_euler",
     "rot_to_quat",
     "rot_y",
+    "rows_to_euler",
     "vee",
 ]
 
@@ -87,11 +89,15 @@ def euler_to_rot(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Vec:
 
 def rot_to_euler(R: Vec) -> Vec:
     """Aerospace ZYX Euler angles [roll, pitch, yaw] of R_wb, in radians."""
-    (r00, _, _), (r10, _, _), (r20, r21, r22) = R.tolist()
-    pitch = math.asin(max(-1.0, min(1.0, -r20)))
-    roll = math.atan2(r21, r22)
-    yaw = math.atan2(r10, r00)
-    return np.array([roll, pitch, yaw])
+    return np.array(rows_to_euler(R.tolist()))
+
+
+def rows_to_euler(R: Sequence[Sequence[float]]) -> tuple[float, float, float]:
+    """`rot_to_euler` of R_wb given as rows of plain floats, for per-step callers."""
+    pitch = math.asin(max(-1.0, min(1.0, -R[2][0])))
+    roll = math.atan2(R[2][1], R[2][2])
+    yaw = math.atan2(R[1][0], R[0][0])
+    return roll, pitch, yaw
 
 
 def rot_y(angle_rad: float) -> Vec:
