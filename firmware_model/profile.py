@@ -109,6 +109,6 @@ class TrapezoidProfile:
 
     def attitude(self, time_s: float, yaw_rad: float = 0.0) -> Vec:
         """R_d: the profile angle on its axis, about the given heading (ZYX Euler)."""
-        angles = np.array([0.0, 0.0, yaw_rad])
+        angles = [0.0, 0.0, float(yaw_rad)]  # plain floats: the same sum as numpy's
         angles[AXES.index(self.axis)] += self.angle_rad(time_s)
-        return euler_to_rot(float(angles[0]), float(angles[1]), float(angles[2]))
+        return euler_to_rot(angles[0], angles[1], angles[2])
