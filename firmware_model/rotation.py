@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,6 +17,7 @@ __all__ = [
     "rot_to_euler",
     "rot_to_quat",
     "rot_y",
+    "rows_to_euler",
     "vee",
 ]
 
@@ -34,7 +36,7 @@ def vee(m: Vec) -> Vec:
 
 def quat_to_rot(q: Vec) -> Vec:
     """Rotation matrix R_wb of the unit quaternion q = [w, x, y, z] (body to world)."""
-    w, x, y, z = q
+    w, x, y, z = q.tolist()  # plain floats: the same arithmetic, without numpy scalars' cost
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -46,27 +48,20 @@ def quat_to_rot(q: Vec) -> Vec:
 
 def rot_to_quat(R: Vec) -> Vec:
     """Unit quaternion [w, x, y, z] with w >= 0 of a rotation matrix (Shepperd's method)."""
-    trace = R[0, 0] + R[1, 1] + R[2, 2]
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()  # floats: numpy scalars cost
+    trace = r00 + r11 + r22
     if trace > 0.0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = np.array(
-            [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
-        )
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        q = np.array(
-            [(R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s]
-        )
-    elif R[1, 1] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
-        q = np.array(
-            [(R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s]
-        )
+        q = np.array([0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s])
+    elif r00 > r11 and r00 > r22:
+        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        q = np.array([(r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s])
+    elif r11 > r22:
+        s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
+        q = np.array([(r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s])
     else:
-        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
-        q = np.array(
-            [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
-        )
+        s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
+        q = np.array([(r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s])
     q /= np.linalg.norm(q)
     return q if q[0] >= 0.0 else -q
 
@@ -87,10 +82,15 @@ def euler_to_rot(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Vec:
 
 def rot_to_euler(R: Vec) -> Vec:
     """Aerospace ZYX Euler angles [roll, pitch, yaw] of R_wb, in radians."""
-    pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
-    roll = math.atan2(R[2, 1], R[2, 2])
-    yaw = math.atan2(R[1, 0], R[0, 0])
-    return np.array([roll, pitch, yaw])
+    return np.array(rows_to_euler(R.tolist()))
+
+
+def rows_to_euler(R: Sequence[Sequence[float]]) -> tuple[float, float, float]:
+    """`rot_to_euler` of R_wb given as rows of plain floats, for per-step callers."""
+    pitch = math.asin(max(-1.0, min(1.0, -R[2][0])))
+    roll = math.atan2(R[2][1], R[2][2])
+    yaw = math.atan2(R[1][0], R[0][0])
+    return roll, pitch, yaw
 
 
 def rot_y(angle_rad: float) -> Vec:
