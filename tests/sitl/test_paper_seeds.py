@@ -38,6 +38,13 @@ def test_a_rate_is_decided_only_when_its_interval_leaves_one_half():
     assert Rate(10, 20).verdict is None
 
 
+def test_wilson_interval_holds_the_observed_rate_even_at_none_or_all():
+    for n in range(1, 200):
+        for successes in (0, n // 2, n):
+            low, high = wilson_interval(successes, n)
+            assert 0.0 <= low <= successes / n <= high <= 1.0, (successes, n)
+
+
 def test_wilson_interval_refuses_impossible_counts():
     with pytest.raises(ValueError):
         wilson_interval(3, 2)
