@@ -18,8 +18,8 @@ from ._args import add_cluster, add_seed, add_vehicle, positive_int, world
 __all__ = ["add_paper"]
 
 _DEFAULT_WORLDS = "ideal,outdoor"
-_DEFAULT_ALLOCATORS = "fd,mn"
-_DEFAULT_FC_ALLOCATORS = "fd"
+_DEFAULT_ALLOCATORS = "fd,ns,mm,mmx,mn"  # every allocator a §6 claim names
+_DEFAULT_FC_ALLOCATORS = "fd,mn"
 
 
 def worlds(text: str) -> list[World]:
