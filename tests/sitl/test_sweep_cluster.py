@@ -100,3 +100,20 @@ def test_a_cluster_nobody_listens_on_is_one_line(tmp_path, command):
     done = octo(command, *args[command], "--out", out, "--cluster", address)
     assert done.returncode == 1, done.stderr
     assert "cannot reach the Dask scheduler" in done.stderr.splitlines()[-1]
+
+
+def test_without_dask_cluster_is_one_line_naming_the_extra(tmp_path):
+    """The [cluster] extra is optional: without it `--cluster` says what to install."""
+    blocked = "import sys; sys.modules['distributed'] = None; from sitl.cli import main; "
+    argv = ["octo", "sweep", str(write_spec(tmp_path)), "--out", str(tmp_path / "out")]
+    argv += ["--cluster", "tcp://127.0.0.1:1"]
+    done = subprocess.run(
+        [sys.executable, "-c", blocked + f"sys.argv = {argv!r}; raise SystemExit(main())"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 1, done.stderr
+    assert done.stderr.strip().splitlines() == [
+        "octo: error: --cluster needs Dask: pip install 'octogcs[cluster]' (dask, distributed)"
+    ]
