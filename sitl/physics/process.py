@@ -28,6 +28,7 @@ from .battery import LipoPack
 from .hil import HilEncoder, battery_status
 from .model import OctoPhysics
 from .sensors import GpsOutage, SensorModel
+from .warmup import warm_up
 from .world import World, ideal_world
 
 __all__ = ["SIM_COMPONENT_ID", "PhysicsConfig", "PhysicsServer"]
@@ -42,6 +43,7 @@ _FAILURE_INSTANCES = {  # MAV_CMD_INJECT_FAILURE units simulated here: their hig
     mavlink.FAILURE_UNIT_SENSOR_GPS: 1,
 }
 _BATTERY_HZ = 10.0  # BATTERY_STATUS to the FC: a power module's rate (PX4's ADC battery: 10 Hz)
+_COMPILE_NOTE_S = 2.0  # a warm-up longer than loading cached kernels takes: say it compiled
 _REPLY_SPIN_S = 0.002  # the FC replies within a control step's compute time: poll that long
 
 
@@ -110,6 +112,11 @@ class PhysicsServer:
         """Serve runs until `runs` are done (or forever); returns their stats."""
         done: list[RunStats] = []
         host = self.config.listen.host
+        started = time.perf_counter()
+        if warm_up(self.config.vehicle, self.config.physics_core):
+            spent_s = time.perf_counter() - started
+            if spent_s > _COMPILE_NOTE_S:  # a fresh clone: numba compiled, later starts load
+                self._say(f"compiled the physics kernels in {spent_s:.1f} s (cached from now on)")
         self._say(f"listening on tcpin:{host}:{self.port} (the FC connects with --sim)")
         gc.freeze()  # startup's objects out of the collector's view: no 10 ms full collections
         try:

@@ -34,7 +34,9 @@ __all__ = [
 _LISTENING = re.compile(r"listening on tcpin:([\d.]+):(\d+)")
 _FC_UP = re.compile(r"^octo fc: system \d+, streaming")
 _ERROR_PREFIX = "octo: error: "
-_START_TIMEOUT_S = 30.0  # a loaded 2-core machine takes 8 s to import numpy and the dialect
+# A loaded 2-core machine takes 8 s to import numpy and the dialect; on a fresh clone the
+# physics also compiles its kernels before it listens (6 s on a quiet one).
+_START_TIMEOUT_S = 60.0
 
 
 class SitlProcessError(SitlError, RuntimeError):

@@ -76,7 +76,10 @@ def test_exported_tlog_replays_in_mavlogdump_with_the_flight(pitch45, tmp_path):
     lines = [json.loads(line) for line in dump.stdout.splitlines() if line.startswith("{")]
     heartbeats = [m["data"] for m in lines if m["meta"]["type"] == "HEARTBEAT"]
     attitude = [m["data"] for m in lines if m["meta"]["type"] == "ATTITUDE"]
-    assert len(heartbeats) > 10 and {h["type"] for h in heartbeats} == {mavlink.MAV_TYPE_OCTOROTOR}
+    assert {h["type"] for h in heartbeats} == {mavlink.MAV_TYPE_OCTOROTOR}
+    # 1 Hz of wall time, so a fast host logs few of them; they must still see the arming.
+    armed = {bool(h["base_mode"] & mavlink.MAV_MODE_FLAG_SAFETY_ARMED) for h in heartbeats}
+    assert armed == {False, True}, [h["base_mode"] for h in heartbeats]
     assert len(attitude) > 100
     peak_pitch_deg = max(math.degrees(a["pitch"]) for a in attitude)
     assert 43.0 < peak_pitch_deg < 47.0  # the 45° hold

@@ -189,6 +189,36 @@ def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
     assert "data saved" not in done.stdout
 
 
+def test_after_the_warm_up_a_flight_compiles_nothing(tmp_path: Path) -> None:
+    """The physics process warms up before it listens: from an empty cache, warm_up compiles
+    every kernel a flight calls, so none compiles inside a lockstep (the FC would fail safe)."""
+    script = (
+        "import numpy as np\n"
+        "from sitl.physics import OctoPhysics, load_world\n"
+        "from sitl.physics.warmup import warm_up\n"
+        "from sitl.runs import inprocess\n"
+        "from sitl.runs.scenarios import get_scenario\n"
+        "from sitl.vehicle_file import load_vehicle\n"
+        "v = load_vehicle()\n"
+        "assert warm_up(v)\n"
+        "print('WARMED', flush=True)\n"
+        "inprocess.run(get_scenario('hover'), v, 'mn', world=load_world('outdoor'))\n"
+        "p = OctoPhysics(v, 0, load_world('calm'), 'compiled')\n"
+        "p.reset_hover(np.zeros(3))\n"
+        "p.spin_down()\n"
+        "p.advance([0.0] * 8, 4, 0.0)\n"
+        "p.truth()\n"
+    )
+    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1", "NUMBA_CACHE_DIR": str(tmp_path)}
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    before, marker, after = done.stdout.partition("WARMED")
+    assert marker and "data saved" in before  # the cache was empty: the warm-up compiled
+    assert "data saved" not in after, after
+
+
 def test_unknown_core_is_refused() -> None:
     with pytest.raises(ValueError, match="physics core must be one of"):
         resolve_core("fast")
