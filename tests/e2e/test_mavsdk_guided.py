@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import Any
 
 import pytest
 from mavsdk.plugins.action import Action
@@ -23,11 +24,18 @@ def _ned(telemetry: Telemetry) -> tuple[float, float, float]:
     return pos.north_m, pos.east_m, pos.down_m
 
 
+def _home(telemetry: Telemetry) -> Any:
+    """MAVSDK's home once it has one (before HOME_POSITION arrives its altitude is NaN, and a
+    goto to NaN + 3 m keeps the altitude)."""
+    home = telemetry.home()
+    return home if math.isfinite(home.absolute_altitude_m) else None
+
+
 def test_goto_location_then_return_to_launch_lands_near_home():
     with mavsdk_system() as system:
         telemetry, action = Telemetry(system), Action(system)
         until(lambda: telemetry.health().is_armable, 30, "armable")
-        home = telemetry.home()
+        home = until(lambda: _home(telemetry), 10, "HOME_POSITION")  # may follow armable
         action.set_return_to_launch_altitude(4.0)
         assert action.get_return_to_launch_altitude() == pytest.approx(4.0)
         action.arm()
