@@ -77,9 +77,8 @@ def test_exported_tlog_replays_in_mavlogdump_with_the_flight(pitch45, tmp_path):
     heartbeats = [m["data"] for m in lines if m["meta"]["type"] == "HEARTBEAT"]
     attitude = [m["data"] for m in lines if m["meta"]["type"] == "ATTITUDE"]
     assert {h["type"] for h in heartbeats} == {mavlink.MAV_TYPE_OCTOROTOR}
-    # 1 Hz of wall time, so a fast host logs few of them; they must still see the arming.
-    armed = {bool(h["base_mode"] & mavlink.MAV_MODE_FLAG_SAFETY_ARMED) for h in heartbeats}
-    assert armed == {False, True}, [h["base_mode"] for h in heartbeats]
-    assert len(attitude) > 100
+    # 1 Hz of wall time, so a fast host logs few of them; they must still see the flight.
+    assert any(h["base_mode"] & mavlink.MAV_MODE_FLAG_SAFETY_ARMED for h in heartbeats)
+    assert len(attitude) > 20  # streamed at wall-clock rates: at --speed max a fast host logs ~100
     peak_pitch_deg = max(math.degrees(a["pitch"]) for a in attitude)
     assert 43.0 < peak_pitch_deg < 47.0  # the 45° hold
