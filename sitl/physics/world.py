@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from ..errors import SitlError
+from ..shipped import shipped_or_path
 
 __all__ = [
     "WORLD_NAMES",
@@ -215,9 +216,7 @@ _SIGNED = {"field_ned_gauss"}
 
 def world_path(name_or_path: str) -> Path:
     """A bare name is a shipped world (sitl/physics/worlds/NAME.toml); anything else a path."""
-    if "/" not in name_or_path and not name_or_path.endswith(".toml"):
-        return _WORLDS_DIR / f"{name_or_path}.toml"
-    return Path(name_or_path)
+    return shipped_or_path(name_or_path, _WORLDS_DIR)
 
 
 def load_world(name_or_path: str) -> World:

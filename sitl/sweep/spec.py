@@ -14,6 +14,7 @@ from firmware_model import ALLOCATORS
 from ..errors import SitlError
 from ..runs.scenarios import SCENARIOS
 from ..runs.seeded import CONTROLS
+from ..shipped import shipped_or_path
 
 __all__ = ["MODES", "SweepSpec", "SweepSpecError", "load_spec", "spec_path"]
 
@@ -67,9 +68,7 @@ class SweepSpec:
 
 def spec_path(name_or_path: str) -> Path:
     """A bare name is a shipped spec (sitl/sweeps/NAME.toml); anything else a path."""
-    if "/" not in name_or_path and not name_or_path.endswith(".toml"):
-        return _SPECS_DIR / f"{name_or_path}.toml"
-    return Path(name_or_path)
+    return shipped_or_path(name_or_path, _SPECS_DIR)
 
 
 def load_spec(name_or_path: str) -> SweepSpec:
