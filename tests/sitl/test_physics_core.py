@@ -168,15 +168,10 @@ def test_pitch45_flight_is_the_reference_at_every_frame(
 
 def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
     """cache=True: after the module's first compile, a new process compiles nothing."""
-    script = (
-        "import numpy as np\n"
-        "from sitl.physics import OctoPhysics, SensorModel, load_world\n"
+    script = (  # what `octo physics` runs before it listens: every kernel once
+        "from sitl.physics.warmup import warm_up\n"
         "from sitl.vehicle_file import load_vehicle\n"
-        "v, w = load_vehicle(), load_world('outdoor')\n"
-        "p = OctoPhysics(v, 0, w, core='compiled')\n"
-        "p.reset_hover(np.array([0.0, 0.0, -2.0]))\n"
-        "SensorModel(w, v, 0, 0.004, core='compiled').measure(p.truth())\n"
-        "p.advance(p.hover_throttle(), 4)\n"
+        "assert warm_up(load_vehicle())\n"
     )
     env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
     done = subprocess.run(
