@@ -11,7 +11,7 @@ from firmware_model import default_vehicle_path
 
 from ..nn.dataset import TARGETS
 from ..vehicle_file import load_vehicle
-from ._args import CliError, add_cluster, add_seed, add_vehicle, positive_int
+from ._args import CliError, add_cluster, add_seed, add_vehicle, add_world, positive_int
 
 __all__ = ["add_train_nn"]
 
@@ -74,6 +74,7 @@ def add_train_nn(sub: Any) -> None:
         help="also rewrite the shipped default weights in firmware_model",
     )
     add_vehicle(parser)
+    add_world(parser)
     parser.set_defaults(handler=_cmd_train_nn)
 
 
@@ -96,6 +97,7 @@ def _cmd_train_nn(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             cluster=args.cluster,
             write_default=args.default,
+            world=args.world,
         )
     )
     print(json.dumps(report, indent=2))

@@ -14,6 +14,7 @@ import numpy as np
 
 from firmware_model.allocators.mn import MlpWeights
 
+from ..physics.world import World
 from ..sweep.executors import campaign_executor
 from ..vehicle_file import load_vehicle
 from .dataset import Dataset, generate, print_progress
@@ -46,6 +47,7 @@ class TrainOptions:
     jobs: int | None = None  # local processes (None: every core); None with `cluster`
     cluster: str | None = None  # a Dask scheduler, tcp://HOST:PORT
     write_default: bool = False
+    world: World | None = None  # where the flights fly (None: the ideal world)
 
 
 def validation_mask(dataset: Dataset) -> np.ndarray:
@@ -63,9 +65,10 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
     vehicle = load_vehicle(options.vehicle_path)
     options.out_dir.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
+    world = options.world.name if options.world is not None else "ideal"
     print(
-        f"generating: {options.flights} flights + {options.envelope} envelope wrenches, "
-        f"target {options.target}, on {options.cluster or 'a local pool'}",
+        f"generating: {options.flights} flights in world {world} + {options.envelope} envelope "
+        f"wrenches, target {options.target}, on {options.cluster or 'a local pool'}",
         file=sys.stderr,
     )
     # spawn: torch is loaded here, and a forked copy of its thread pools can hang.
@@ -78,6 +81,7 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
             options.target,
             options.seed,
             print_progress,
+            options.world,
         )
     dataset.save(options.out_dir / "dataset.npz")
     generated = time.perf_counter()
@@ -108,6 +112,7 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
             weights, outside_box_wrenches(_OUTSIDE_SAMPLES, options.seed + 1, vehicle), vehicle
         ),
         "training": {
+            "world": dataset.provenance["world"],
             "best_epoch": result.best_epoch,
             "stop_reason": result.stop_reason,
             "train_loss": result.train_loss[result.best_epoch],

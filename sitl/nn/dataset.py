@@ -23,6 +23,7 @@ from firmware_model import (
 )
 from firmware_model.rotation import Vec, euler_to_rot
 
+from ..physics.world import World, ideal_world
 from ..runs import inprocess
 from ..runs.scenarios import get_scenario
 from ..runs.step import StepSample
@@ -102,8 +103,9 @@ def flight_jobs(count: int, seed: int) -> list[FlightJob]:
     return jobs
 
 
-def fly(job: FlightJob, vehicle: Vehicle) -> Vec:
-    """The wrenches u_d the FC asked for during one flight (every 10th control step)."""
+def fly(job: FlightJob, vehicle: Vehicle, world: World | None = None) -> Vec:
+    """The wrenches u_d the FC asked for during one flight in `world` (None: the ideal one),
+    every 10th control step: in a world with sensors and wind they carry its noise."""
     profile = TrapezoidProfile(
         job.axis, math.radians(job.amplitude_deg), job.ramp_s, job.hold_s, job.ramp_s, 1.0
     )
@@ -122,7 +124,7 @@ def fly(job: FlightJob, vehicle: Vehicle) -> Vec:
             wrenches.append(sample.u_d)
         step[0] += 1
 
-    inprocess.run(scenario, vehicle, _FLIGHT_ALLOCATOR, job.seed, keep)
+    inprocess.run(scenario, vehicle, _FLIGHT_ALLOCATOR, job.seed, keep, world)
     return np.array(wrenches)
 
 
@@ -170,11 +172,11 @@ def targets_for(u_d: Vec, target: str, vehicle: Vehicle) -> Vec:
     return Z
 
 
-def _task(args: tuple[str, str, Any, str]) -> tuple[str, Any, Vec, Vec]:
-    kind, vehicle_path, payload, target = args
+def _task(args: tuple[str, str, Any, str, World]) -> tuple[str, Any, Vec, Vec]:
+    kind, vehicle_path, payload, target, world = args
     vehicle = load_vehicle(vehicle_path)
     if kind == "flight":
-        u_d = fly(payload, vehicle)
+        u_d = fly(payload, vehicle, world)
         key: Any = payload.index
     else:
         count, seed = payload
@@ -191,17 +193,19 @@ def generate(
     target: str = "mmx",
     seed: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    world: World | None = None,
 ) -> Dataset:
-    """Fly `flights` trapezoids and sample `envelope` wrenches on `executor` (a campaign's,
-    `sweep.executors.campaign_executor`), then label them."""
+    """Fly `flights` trapezoids in `world` (None: the ideal one) and sample `envelope` wrenches
+    on `executor` (a campaign's, `sweep.executors.campaign_executor`), then label them."""
     vehicle = load_vehicle(vehicle_path)
+    world = world or ideal_world()
     chunk = 500
     chunks = [
         (min(chunk, envelope - start), seed * 7919 + start) for start in range(0, envelope, chunk)
     ]
-    tasks: list[tuple[str, str, Any, str]] = [
-        ("flight", vehicle_path, job, target) for job in flight_jobs(flights, seed)
-    ] + [("envelope", vehicle_path, c, target) for c in chunks]
+    tasks: list[tuple[str, str, Any, str, World]] = [
+        ("flight", vehicle_path, job, target, world) for job in flight_jobs(flights, seed)
+    ] + [("envelope", vehicle_path, c, target, world) for c in chunks]
     results: list[tuple[str, Any, Vec, Vec]] = []
     futures = [executor.submit(_task, task) for task in tasks]
     for future in as_completed(futures):
@@ -215,6 +219,8 @@ def generate(
     provenance = {
         "vehicle": Path(vehicle.source).name,  # the file's name: a full path is this host's
         "vehicle_sha256": vehicle.sha256,
+        "world": world.name,
+        "world_sha256": world.sha256,
         "nullspace_basis": Effectiveness.from_geometry(vehicle.geometry).N_W.tolist(),
         "target": target,
         "seed": seed,

@@ -78,7 +78,7 @@ class _Mlp:
             z = (h @ W.T + b).requires_grad_(True)
             pre.append(z)
             h = torch.tanh(z)
-            activations.append(h)
+            activations.append(h.detach())  # J's values only: a graph here would chain epochs
         W_out, b_out = layers[-1]
         out = h @ W_out.T + b_out
         n, outputs = out.shape

@@ -64,6 +64,22 @@ def _table2(table: dict[str, Any], control: str) -> list[str]:
     return lines
 
 
+def _fallback(table: dict[str, Any]) -> list[str]:
+    """MN's guard: what share of its steps MMX answered, per world, control and scenario."""
+    lines = [
+        "| world | control | scenario | MMX answered (seed mean) | largest | flights it fired in |",
+        "|---|---|---|---|---|---|",
+    ]
+    for world, by_control in table.items():
+        for control, by_scenario in by_control.items():
+            for scenario, stat in by_scenario.items():
+                lines.append(
+                    f"| {world} | {control} | {scenario} | {100 * stat['mean_frac']:.2f} % | "
+                    f"{100 * stat['max_frac']:.2f} % | {stat['flights_fired']}/{stat['flights']} |"
+                )
+    return lines
+
+
 def report_markdown(report: dict[str, Any], figures: list[Path], out_dir: Path) -> str:
     """The claims table, Table 2 under each control beside the paper's flight, the figures."""
     seeds = len(report["seeds"])
@@ -92,6 +108,14 @@ def report_markdown(report: dict[str, Any], figures: list[Path], out_dir: Path) 
         "",
         "The paper's numbers are of one real flight; its FD max roll error is printed 13.62°, "
         "MN's 6.276° in the table and 5.276° in the text (the table's is used).",
+        "",
+        "## MN's guard",
+        "",
+        "The share of MN's control steps its guard handed to the exact min–max (outside the "
+        "training box, a unit over its limit, or a peak over 1 % above FD's), over the flown "
+        "time of each seed:",
+        "",
+        *_fallback(report["mn_fallback"]),
         "",
         "## Figures (median seed of MN's attitude RMSE; FD beside MN)",
         "",

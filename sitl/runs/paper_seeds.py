@@ -26,6 +26,7 @@ TABLE_2_ALLOCATORS = ("fd", "mn")
 """The allocators the paper flew roll35 with (the others could not run on its board)."""
 
 Table2 = dict[str, dict[str, dict[str, dict[str, float]]]]  # world → allocator → column → stat
+Fallback = dict[str, dict[str, dict[str, dict[str, float]]]]  # world → control → scenario → stat
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,7 @@ class SeedReport:
     plan: SeedPlan
     claims: list[ClaimResult]
     table2: dict[str, Table2]  # by CONTROLS name
+    mn_fallback: Fallback
     figures: list[Path]
     wall_time_s: float
     flights_cpu_s: float  # the flights' CPU time, summed over the workers
@@ -84,6 +86,7 @@ class SeedReport:
             ],
             "table2": self.table2.get("paper", {}),
             "table2_fc_defaults": self.table2.get("fc", {}),
+            "mn_fallback": self.mn_fallback,
             "controls": {
                 name: {"rate_ff_gain": c.rate_ff_gain, "mixer": c.mixer.name.lower()}
                 for name, c in CONTROLS.items()
@@ -113,6 +116,26 @@ def _table2(flights: Sequence[SeededFlight], control: str) -> Table2:
     return table
 
 
+def _mn_fallback(flights: Sequence[SeededFlight]) -> Fallback:
+    """The share of MN's control steps its guard handed to MMX, per world, control and
+    scenario, over the seeds: mean and largest share, and how many flights it fired in."""
+    shares: dict[tuple[str, str, str], list[float]] = {}
+    for flight in flights:
+        key = flight.key
+        if key.allocator == "mn":
+            share = flight.scores["mn_fallback_s"] / flight.scores["sim_time_s"]
+            shares.setdefault((key.world, key.control, key.scenario), []).append(share)
+    table: Fallback = {}
+    for (world, control, scenario), values in sorted(shares.items()):
+        table.setdefault(world, {}).setdefault(control, {})[scenario] = {
+            "mean_frac": round(sum(values) / len(values), 5),
+            "max_frac": round(max(values), 5),
+            "flights_fired": sum(1 for v in values if v > 0),
+            "flights": len(values),
+        }
+    return table
+
+
 def sweep(
     plan: SeedPlan,
     vehicle: Vehicle,
@@ -134,7 +157,8 @@ def sweep(
     table2 = {control: _table2(flights, control) for control in CONTROLS}
     figures = plot_median_seeds(flights, out_dir / "figures")
     cpu_s = sum(flight.cpu_s for flight in flights)
-    return SeedReport(plan, claims, table2, figures, time.perf_counter() - started, cpu_s)
+    wall_s = time.perf_counter() - started
+    return SeedReport(plan, claims, table2, _mn_fallback(flights), figures, wall_s, cpu_s)
 
 
 def run_paper_seeds(

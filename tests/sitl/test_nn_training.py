@@ -73,6 +73,16 @@ def test_autograd_jacobian_matches_torch_func():
     torch.testing.assert_close(ours, reference, rtol=1e-12, atol=1e-12)
 
 
+def test_the_jacobian_carries_no_autograd_graph(vehicle):
+    """A J that kept its graph chained each LM step's θ to every earlier epoch's: memory grew by
+    one J an epoch (24 GB by epoch 120 of an outdoor-world training, killed by the OOM killer)."""
+    net = _Mlp((6, 20, 10, 2), torch.Generator().manual_seed(0))
+    x = torch.from_numpy(envelope_wrenches(50, seed=4, vehicle=vehicle) / 50.0)
+    J = net.jacobian(x)
+    assert not J.requires_grad and J.grad_fn is None
+    assert J.shape == (100, net.theta.numel())
+
+
 def test_lm_training_lowers_the_loss_tenfold_in_seconds(vehicle):
     dataset = _tiny_dataset(vehicle)
     held_out = np.zeros(len(dataset.u_d), bool)

@@ -57,17 +57,20 @@ def test_train_nn_writes_weights_report_and_dataset(tmp_path, eff):
         "5",
         "--jobs",
         "2",
+        "--world",
+        "calm",
         "--out",
         str(out),
     )
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
-    assert report["training"]["best_epoch"] >= 1
+    assert report["training"]["best_epoch"] >= 1 and report["training"]["world"] == "calm"
     assert report["held_out_flights"]["samples"] > 0
     weights = json.loads((out / "mn_weights.json").read_text())
     assert weights["format"] == WEIGHTS_FORMAT and weights["metadata"]["flights"] == 2
     np.testing.assert_allclose(weights["nullspace_basis"], eff.N_W, atol=1e-12)
     assert weights["metadata"]["vehicle"] == "default.toml"  # a name, not this host's path
+    assert weights["metadata"]["world"] == "calm" and len(weights["metadata"]["world_sha256"]) == 64
     assert (out / "validation.json").exists() and (out / "dataset.npz").exists()
 
 
@@ -79,6 +82,7 @@ def test_train_nn_refuses_bad_requests_in_one_line(tmp_path):
     for args, message in (
         (["--flights", "0"], "must be a whole number"),
         (["--default", "--vehicle", str(other)], "shipped vehicle"),
+        (["--world", "nowhere"], "nowhere"),
     ):
         done = octo("train-nn", *args)
         assert done.returncode == 2 and message in done.stderr

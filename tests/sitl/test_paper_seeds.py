@@ -75,6 +75,11 @@ def test_report_json_carries_a_rate_on_every_claim_and_table_2(tmp_path):
         assert list(columns) == COLUMNS
         assert all(set(stat) == {"mean", "std"} for stat in columns.values())
     assert set(report["table2_fc_defaults"]["ideal"]) == {"fd"}
+    fallback = report["mn_fallback"]["ideal"]
+    assert set(fallback) == {"paper"}  # MN flew under the paper's control only
+    for stat in fallback["paper"].values():
+        assert stat["flights"] == 2 and 0 <= stat["flights_fired"] <= 2
+        assert 0.0 <= stat["mean_frac"] <= stat["max_frac"] <= 1.0
 
 
 def test_the_report_does_not_depend_on_the_worker_count(tmp_path):
