@@ -25,8 +25,9 @@ def add_sweep(sub: Any) -> None:
         "sweep",
         help="Monte Carlo campaign of flights from a spec (or `report DIR`)",
         description=(
-            "Fly every task of a sweep spec (a shipped name: envelope, robustness; or a TOML "
-            "path) on a local process pool or a Dask cluster, one Parquet row per task in DIR. "
+            "Fly every task of a sweep spec (a shipped name: envelope, robustness, margin, "
+            "bench; or a TOML path) on a local process pool or a Dask cluster, one Parquet row "
+            "per task in DIR. "
             "`octo sweep report DIR` writes DIR/report.md and its PNGs."
         ),
     )

@@ -18,6 +18,15 @@ def test_mn_tracks_the_paper_profiles_within_half_a_degree_on_every_axis(name):
     assert max(result["motor_saturated_s"]) == 0
 
 
+@pytest.mark.parametrize(("name", "seed"), [("pitch45", 18), ("pitch45", 2), ("roll35", 14)])
+def test_mn_stays_within_half_a_degree_on_the_seeds_the_old_integrators_lost(name, seed):
+    """The seeds where the rotors' spread left the most error with K_ωI = 2/2/1 (yaw 1.94°,
+    1.44°; pitch 0.80°, yaw 1.56°): the rate integrators must answer it (docs/vehicle.md §4)."""
+    result = scenario(name, "--allocator", "mn", "--seed", str(seed))
+    assert not result["diverged"]
+    assert max(result["att_rmse_deg"]) < 0.5, result["att_rmse_deg"]
+
+
 @pytest.mark.parametrize("name", ["pitch45", "roll35"])
 def test_without_feedforward_the_ramps_lag_by_rate_over_k_r(name):
     """A pure P attitude loop lags a 7 or 9°/s ramp by Ω_d/K_R ≈ 2.3–3°: RMSE over a degree."""

@@ -22,6 +22,9 @@ def test_the_shipped_specs_expand_to_their_documented_sizes():
     assert sorted({t.amplitude_deg for t in envelope}) == [20.0 + 5 * i for i in range(11)]
     assert len(expand(load_spec("robustness"))) == len(ALLOCATORS) * 5 * 3 * 3 * 4
     assert len({t.key for t in envelope}) == len(envelope)
+    margin = expand(load_spec("margin"))
+    assert len(margin) == 3 * 6 * 10 and {t.world for t in margin} == {"outdoor"}
+    assert sorted({t.motor_cap_kgf for t in margin}) == [1.4, 1.45, 1.5, 1.55, 1.6, 1.7]
 
 
 @pytest.mark.parametrize(
