@@ -14,7 +14,7 @@ import numpy as np
 
 from firmware_model.allocators.mn import MlpWeights
 
-from ..physics.world import World
+from ..physics.world import World, ideal_world
 from ..sweep.executors import campaign_executor
 from ..vehicle_file import load_vehicle
 from .dataset import Dataset, generate, print_progress
@@ -65,10 +65,10 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
     vehicle = load_vehicle(options.vehicle_path)
     options.out_dir.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
-    world = options.world.name if options.world is not None else "ideal"
+    world = options.world or ideal_world()
     print(
-        f"generating: {options.flights} flights in world {world} + {options.envelope} envelope "
-        f"wrenches, target {options.target}, on {options.cluster or 'a local pool'}",
+        f"generating: {options.flights} flights in world {world.name} + {options.envelope} "
+        f"envelope wrenches, target {options.target}, on {options.cluster or 'a local pool'}",
         file=sys.stderr,
     )
     # spawn: torch is loaded here, and a forked copy of its thread pools can hang.
@@ -81,7 +81,7 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
             options.target,
             options.seed,
             print_progress,
-            options.world,
+            world,
         )
     dataset.save(options.out_dir / "dataset.npz")
     generated = time.perf_counter()
