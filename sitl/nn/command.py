@@ -6,7 +6,7 @@ import json
 import pprint
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +47,7 @@ class TrainOptions:
     jobs: int | None = None  # local processes (None: every core); None with `cluster`
     cluster: str | None = None  # a Dask scheduler, tcp://HOST:PORT
     write_default: bool = False
-    world: World | None = None  # where the flights fly (None: the ideal world)
+    world: World = field(default_factory=ideal_world)  # where the dataset's flights fly
 
 
 def validation_mask(dataset: Dataset) -> np.ndarray:
@@ -65,9 +65,8 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
     vehicle = load_vehicle(options.vehicle_path)
     options.out_dir.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
-    world = options.world or ideal_world()
     print(
-        f"generating: {options.flights} flights in world {world.name} + {options.envelope} "
+        f"generating: {options.flights} flights in world {options.world.name} + {options.envelope} "
         f"envelope wrenches, target {options.target}, on {options.cluster or 'a local pool'}",
         file=sys.stderr,
     )
@@ -76,12 +75,12 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
         dataset = generate(
             executor,
             options.vehicle_path,
+            options.world,
             options.flights,
             options.envelope,
             options.target,
             options.seed,
             print_progress,
-            world,
         )
     dataset.save(options.out_dir / "dataset.npz")
     generated = time.perf_counter()

@@ -23,7 +23,7 @@ from firmware_model import (
 )
 from firmware_model.rotation import Vec, euler_to_rot
 
-from ..physics.world import World, ideal_world
+from ..physics.world import World
 from ..runs import inprocess
 from ..runs.scenarios import get_scenario
 from ..runs.step import StepSample
@@ -188,17 +188,16 @@ def _task(args: tuple[str, str, Any, str, World]) -> tuple[str, Any, Vec, Vec]:
 def generate(
     executor: Executor,
     vehicle_path: str,
+    world: World,
     flights: int,
     envelope: int,
     target: str = "mmx",
     seed: int = 0,
     progress: Callable[[int, int], None] | None = None,
-    world: World | None = None,
 ) -> Dataset:
-    """Fly `flights` trapezoids in `world` (None: the ideal one) and sample `envelope` wrenches
-    on `executor` (a campaign's, `sweep.executors.campaign_executor`), then label them."""
+    """Fly `flights` trapezoids in `world` and sample `envelope` wrenches on `executor` (a
+    campaign's, `sweep.executors.campaign_executor`), then label them."""
     vehicle = load_vehicle(vehicle_path)
-    world = world or ideal_world()
     chunk = 500
     chunks = [
         (min(chunk, envelope - start), seed * 7919 + start) for start in range(0, envelope, chunk)
