@@ -2,8 +2,8 @@
 
 One pitch45 flight (MN) records the throttles the FC commanded; both cores then replay them
 open loop from the same hover start, in interleaved rounds, each frame doing what the
-lockstep's physics process does: the truth, the sensors' measurement of it, and the advance
-(four RK4 steps with the world's wind and drag).
+lockstep's physics process does: the truth and the sensors' measurement of it as one frame's
+values (SensorModel.sample), and the advance (four RK4 steps with the world's wind and drag).
 """
 
 from __future__ import annotations
@@ -27,11 +27,11 @@ __all__ = ["FRAME_CONTENT", "MIN_SPEEDUP", "bench_physics", "format_physics", "r
 
 MIN_SPEEDUP = 20.0
 """Target (issue 17): the compiled frame at least this many times faster than the reference."""
-FRAME_CONTENT = "truth() + SensorModel.measure() + advance(throttle, 4 physics steps)"
+FRAME_CONTENT = "SensorModel.sample() (truth and measurements) + advance(throttle, 4 physics steps)"
 _SCENARIO = "pitch45"
 _ALLOCATOR = "mn"
 _SEED = 0
-_STAGES = ("truth", "measure", "advance")
+_STAGES = ("sample", "advance")
 
 
 def record_throttles(vehicle: Vehicle, world: World) -> list[Vec]:
@@ -64,15 +64,12 @@ def _replay(
     clock = time.perf_counter
     for throttle in throttles:
         start = clock()
-        truth = physics.truth()
-        measured = clock()
-        sensors.measure(truth)
-        advanced = clock()
+        sensors.sample(physics)
+        sampled = clock()
         physics.advance(throttle, substeps)
         end = clock()
-        spent["truth"] += measured - start
-        spent["measure"] += advanced - measured
-        spent["advance"] += end - advanced
+        spent["sample"] += sampled - start
+        spent["advance"] += end - sampled
     return spent, physics.state.copy()
 
 

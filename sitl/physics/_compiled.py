@@ -16,24 +16,50 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
+from .layout import (
+    ACCEL,
+    BARO,
+    GPS_3D_FIX,
+    GPS_FIX,
+    GPS_POS,
+    GPS_VEL,
+    GYRO,
+    MAG,
+    MEASURED,
+    MOTOR_THRUST,
+    SPECIFIC_FORCE,
+    STATE,
+    STREAM_AXES,
+    STREAM_START,
+    TILT,
+    UNIT_GYRO,
+    UNIT_RATE,
+    UNIT_THRUST,
+)
+from .layout import WIND as _TRUTH_WIND
+
 __all__ = [
+    "ACTIVE",
     "DRAG",
     "FAILED",
     "FORCE",
+    "FRAME_INDEX",
     "FRAME_SIZE",
+    "GPS_EVERY",
+    "GPS_FAILED",
     "GROUND_Z",
-    "MOTOR_THRUST",
-    "SPECIFIC_FORCE",
+    "REFILL",
+    "ROW",
     "STEPS",
     "SUPPORTED",
     "TOUCHING",
-    "TRUTH_EXTRA",
-    "UNIT_THRUST",
     "USE_GROUND",
     "WIND",
     "advance_frame",
-    "noise_add",
+    "measure_into",
     "pack_constants",
+    "pack_sensors",
+    "sample_frame",
     "truth_into",
     "turbulence_step",
 ]
@@ -60,10 +86,6 @@ DRAG = slice(_DRAG0, _DRAG0 + 6)  # the last drag wrench (body force, moment)
 FORCE = slice(_FORCE0, _FORCE0 + 3)  # the last derivative's body force
 FAILED = 17  # one flag per rotor from here
 FRAME_SIZE = FAILED + 8
-
-# `truth_into`'s output after the state's copy: rotor thrusts, unit thrusts, specific force.
-MOTOR_THRUST, UNIT_THRUST, SPECIFIC_FORCE = 0, 8, 12
-TRUTH_EXTRA = 15
 
 
 def pack_constants(
@@ -292,23 +314,25 @@ def advance_frame(x: _Array, throttle: _Array, consts: _Array, frame: _Array, wo
 
 @njit(cache=True)
 def truth_into(x: _Array, consts: _Array, frame: _Array, out: _Array) -> None:
-    """model.OctoPhysics.truth's arrays in one: `out` = the state, then (MOTOR_THRUST …) the
-    rotor thrusts k_T Ω², the unit thrusts and the specific force (−g e_z in body axes while
-    supported, else the last body force / m)."""
+    """model.OctoPhysics.truth into the truth part of a frame's values (layout.py, all but
+    the time): the state, rotor thrusts k_T Ω², unit thrusts, the specific force (−g e_z in
+    body axes while supported, else the last body force / m), unit rates a_i·ω + α̇_i, wind."""
     n = x.shape[0]
     n_units = int(consts[_N_UNITS])
     om0 = 13 + 2 * n_units
     units_at = _HINGE_POS + 3 * n_units
     for j in range(n):
-        out[j] = x[j]
+        out[STATE + j] = x[j]
     for i in range(n_units):
         for r in range(2):
             speed = x[om0 + 2 * i + r]
-            out[n + MOTOR_THRUST + 2 * i + r] = consts[units_at + UNIT_FIELDS * i + r] * (
-                speed * speed
-            )
-        out[n + UNIT_THRUST + i] = out[n + MOTOR_THRUST + 2 * i] + out[n + MOTOR_THRUST + 2 * i + 1]
-    at = n + SPECIFIC_FORCE
+            out[MOTOR_THRUST + 2 * i + r] = consts[units_at + UNIT_FIELDS * i + r] * (speed * speed)
+        out[UNIT_THRUST + i] = out[MOTOR_THRUST + 2 * i] + out[MOTOR_THRUST + 2 * i + 1]
+        ax = consts[units_at + UNIT_FIELDS * i + 13]
+        ay = consts[units_at + UNIT_FIELDS * i + 14]
+        az = consts[units_at + UNIT_FIELDS * i + 15]
+        out[UNIT_RATE + i] = ax * x[10] + ay * x[11] + az * x[12] + x[13 + n_units + i]
+    at = SPECIFIC_FORCE
     if frame[SUPPORTED] != 0.0:
         w, qx, qy, qz = x[6], x[7], x[8], x[9]
         vz = -consts[_GRAVITY]
@@ -332,18 +356,132 @@ def truth_into(x: _Array, consts: _Array, frame: _Array, out: _Array) -> None:
         out[at] = frame[_FORCE0] * inv_m
         out[at + 1] = frame[_FORCE0 + 1] * inv_m
         out[at + 2] = frame[_FORCE0 + 2] * inv_m
+    for k in range(3):
+        out[_TRUTH_WIND + k] = frame[_WIND0 + k]
+
+
+# A SensorModel's state (`pack_sensors`): a header, per-stream and per-axis tables, two delay
+# rings. The kernel steps it in place; `REFILL` flags the streams whose block of draws is used.
+FRAME_INDEX, GPS_EVERY, GPS_FAILED, _GPS_DELAY, _UNIT_DELAY, REFILL = range(6)
+_FIELD = 6  # 3: the earth's field, NED
+_STREAMS = len(STREAM_AXES)
+_AXES = sum(STREAM_AXES)
+ROW = 9  # per stream: the next row of its block of draws
+ACTIVE = ROW + _STREAMS  # per stream: 1 if it has any error (else it draws nothing)
+_DECAY = ACTIVE + _STREAMS  # per stream: exp(−Δt/τ)
+_BIAS = _DECAY + _STREAMS  # per axis from here: the bias, the walk σ_b·√Δt, the white σ_w
+_WALK = _BIAS + _AXES
+_WHITE = _WALK + _AXES
+_RINGS = _WHITE + _AXES  # the GNSS ring (position, velocity), then the units' (tilt, rate)
+_FIRST_GPS_STREAM = 6  # GNSS position and velocity step only in a frame with a fix
+
+
+def pack_sensors(
+    field_ned_gauss: Sequence[float],
+    gps_every: int,
+    gps_delay_frames: int,
+    unit_delay_frames: int,
+    streams: Sequence[tuple[bool, float, Sequence[float], Sequence[float], Sequence[float]]],
+) -> np.ndarray:
+    """One SensorModel's state: per stream (in STREAM_AXES' order) whether it is active, its
+    decay and per axis its turn-on bias, walk and white σ; the rings empty."""
+    if len(streams) != _STREAMS:
+        raise ValueError("the compiled sensors' streams do not match their layout")
+    header = [0.0, float(gps_every), 0.0, float(gps_delay_frames), float(unit_delay_frames), 0.0]
+    header += [float(v) for v in field_ned_gauss]
+    rows = [0.0] * _STREAMS
+    active = [float(stream[0]) for stream in streams]
+    decay = [stream[1] for stream in streams]
+    bias, walk, white = ([float(v) for stream in streams for v in stream[k]] for k in (2, 3, 4))
+    rings = [0.0] * ((gps_delay_frames + 1) * 6 + (unit_delay_frames + 1) * 2 * STREAM_AXES[2])
+    return np.array(header + rows + active + decay + bias + walk + white + rings)
 
 
 @njit(cache=True)
-def noise_add(
-    value: _Array, bias: _Array, walk: _Array, white: _Array, decay: float, draws: _Array, row: int,
-    out: _Array,
-) -> None:  # fmt: skip
-    """noise.SensorNoise.add on row `row` of its block of draws, the bias stepped in place."""
-    axes = bias.shape[0]
-    for i in range(axes):
-        bias[i] = bias[i] * decay + walk[i] * draws[row, i]
-        out[i] = value[i] + (bias[i] + white[i] * draws[row, axes + i])
+def _delayed(ring: _Array, count: float, delay: int, values: _Array) -> None:
+    """noise.DelayLine.push of `values` on a ring of delay + 1 rows (`count` pushed before),
+    replaced by the value pushed `delay` pushes ago (the first one until then)."""
+    n, width = int(count), values.shape[0]
+    push = (n % (delay + 1)) * width
+    for k in range(width):
+        ring[push + k] = values[k]
+    take = 0 if n < delay else ((n - delay) % (delay + 1)) * width
+    for k in range(width):
+        values[k] = ring[take + k]
+
+
+@njit(cache=True)
+def measure_into(sensor: _Array, draws: _Array, out: _Array) -> None:
+    """sensors.SensorModel.measure from the truth part of `out` into its measured part
+    (layout.py), `sensor` stepped in place: the delays, the earth's field in body axes, then
+    each active stream's e = b + σ_w n with b = b·decay + σ_b√Δt n' on its next row of draws."""
+    frame_index = sensor[FRAME_INDEX]
+    gps_every = int(sensor[GPS_EVERY])
+    gps_delay, unit_delay = int(sensor[_GPS_DELAY]), int(sensor[_UNIT_DELAY])
+    n_units = STREAM_AXES[2]
+    units_at = _RINGS + (gps_delay + 1) * 6
+    gps_ring = sensor[_RINGS:units_at]
+    unit_ring = sensor[units_at : units_at + (unit_delay + 1) * 2 * n_units]
+    # The values before noise, in the measured part: IMU, the delayed units and GNSS, mag, baro.
+    for k in range(3):
+        out[ACCEL + k] = out[SPECIFIC_FORCE + k]
+        out[GYRO + k] = out[STATE + 10 + k]
+    for i in range(n_units):
+        out[TILT + i] = out[STATE + 13 + i]
+        out[UNIT_GYRO + i] = out[UNIT_RATE + i]
+    _delayed(unit_ring, frame_index, unit_delay, out[TILT : TILT + 2 * n_units])
+    for k in range(3):
+        out[GPS_POS + k] = out[STATE + k]
+        out[GPS_VEL + k] = out[STATE + 3 + k]
+    _delayed(gps_ring, frame_index, gps_delay, out[GPS_POS : GPS_POS + 6])
+    w, x, y, z = out[STATE + 6], out[STATE + 7], out[STATE + 8], out[STATE + 9]
+    vx, vy, vz = sensor[_FIELD], sensor[_FIELD + 1], sensor[_FIELD + 2]
+    out[MAG] = (1 - 2 * (y * y + z * z)) * vx + 2 * (x * y + w * z) * vy + 2 * (x * z - w * y) * vz
+    out[MAG + 1] = (
+        2 * (x * y - w * z) * vx + (1 - 2 * (x * x + z * z)) * vy + 2 * (y * z + w * x) * vz
+    )
+    out[MAG + 2] = (
+        2 * (x * z + w * y) * vx + 2 * (y * z - w * x) * vy + (1 - 2 * (x * x + y * y)) * vz
+    )
+    out[BARO] = -out[STATE + 2]
+    has_fix = int(frame_index) % gps_every == 0 and sensor[GPS_FAILED] == 0.0
+    sensor[FRAME_INDEX] = frame_index + 1.0
+    refill = 0
+    for s in range(len(STREAM_AXES)):
+        if s >= _FIRST_GPS_STREAM and not has_fix:
+            continue
+        if sensor[ACTIVE + s] == 0.0:
+            continue
+        axes, start = STREAM_AXES[s], STREAM_START[s]
+        row = int(sensor[ROW + s])
+        decay = sensor[_DECAY + s]
+        for i in range(axes):
+            a = start + i
+            bias = sensor[_BIAS + a] * decay + sensor[_WALK + a] * draws[row, 2 * start + i]
+            sensor[_BIAS + a] = bias
+            out[MEASURED + a] = out[MEASURED + a] + (
+                bias + sensor[_WHITE + a] * draws[row, 2 * start + axes + i]
+            )
+        row += 1
+        sensor[ROW + s] = row
+        if row == draws.shape[0]:
+            refill |= 1 << s
+    sensor[REFILL] = refill
+    if has_fix:
+        out[GPS_FIX] = GPS_3D_FIX
+    else:
+        out[GPS_FIX] = 0.0
+        for k in range(6):
+            out[GPS_POS + k] = math.nan
+
+
+@njit(cache=True)
+def sample_frame(
+    x: _Array, consts: _Array, frame: _Array, sensor: _Array, draws: _Array, out: _Array
+) -> None:
+    """truth_into, then measure_into: a frame's truth and measurements in one call."""
+    truth_into(x, consts, frame, out)
+    measure_into(sensor, draws, out)
 
 
 _FT_M = 0.3048

@@ -6,12 +6,13 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from firmware_model.sensing import GpsSample, SensorFrame
+from firmware_model import ROTOR_COUNT, UNIT_COUNT
 
 from ..geo import GeoOrigin, isa_pressure_hpa
 from ..link import mavlink
+from . import layout
 from .battery import PackReading
-from .model import PhysicsTruth
+from .frame import FrameValues
 
 __all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "Outgoing", "battery_status"]
 
@@ -68,21 +69,42 @@ class HilEncoder:
         self.gravity_mps2 = gravity_mps2
         self.with_truth = with_truth  # False: the FC gets only what it measures
 
-    def messages(self, truth: PhysicsTruth, measured: SensorFrame) -> list[Outgoing]:
+    def messages(self, frame: FrameValues) -> list[Outgoing]:
         """The truth messages (unless withheld), then the measured ones of the same frame."""
-        time_us = round(truth.time_s * 1e6)
-        north, east, down = truth.pos_ned_m.tolist()
+        v = frame.values.tolist()  # one conversion; the fields are slices of it (layout.py)
+        time_us = round(v[layout.TIME] * 1e6)
+        msgs = self._truth(time_us, v) if self.with_truth else []
+        msgs.append(
+            (
+                mavlink.MAVLink_octo_unit_sensor_message,
+                (
+                    time_us,
+                    v[layout.TILT : layout.TILT + UNIT_COUNT],
+                    v[layout.UNIT_GYRO : layout.UNIT_GYRO + UNIT_COUNT],
+                ),
+            )
+        )
+        if v[layout.GPS_FIX]:
+            msgs.append((mavlink.MAVLink_hil_gps_message, self._gps(time_us, v)))
+        msgs.append((mavlink.MAVLink_hil_sensor_message, self._sensor(time_us, v)))
+        return msgs
+
+    def _truth(self, time_us: int, v: list[float]) -> list[Outgoing]:
+        """HIL_STATE_QUATERNION and OCTO_UNIT_STATE: the simulator's truth, for scoring."""
+        state = layout.STATE
+        north, east, down = v[state : state + 3]
         lat, lon, alt = self.origin.to_global(north, east, down)
-        vel = truth.vel_ned_mps.tolist()
+        vel = v[state + 3 : state + 6]
         vn, ve, vd = vel
         milli_g = 1000.0 / self.gravity_mps2
-        truth_msgs: list[Outgoing] = [
+        tilt = state + 13
+        return [
             (
                 mavlink.MAVLink_hil_state_quaternion_message,
                 (
                     time_us,
-                    truth.q_wb.tolist(),
-                    *truth.rates_body_rps.tolist(),
+                    v[state + 6 : state + 10],
+                    *v[state + 10 : state + 13],
                     round(lat * 1e7),
                     round(lon * 1e7),
                     round(alt * 1000.0),
@@ -91,43 +113,35 @@ class HilEncoder:
                     _int16(vd * _CM),
                     0,
                     min(65535, round(math.hypot(vn, ve) * _CM)),
-                    *(_int16(a * milli_g) for a in truth.specific_force_body_mps2.tolist()),
+                    *(
+                        _int16(a * milli_g)
+                        for a in v[layout.SPECIFIC_FORCE : layout.SPECIFIC_FORCE + 3]
+                    ),
                 ),
             ),
             (
                 mavlink.MAVLink_octo_unit_state_message,
                 (
                     time_us,
-                    truth.tilt_rad.tolist(),
-                    truth.tilt_rate_rps.tolist(),
-                    truth.unit_rate_rps.tolist(),
-                    truth.motor_thrust_n.tolist(),
+                    v[tilt : tilt + UNIT_COUNT],
+                    v[tilt + UNIT_COUNT : tilt + 2 * UNIT_COUNT],
+                    v[layout.UNIT_RATE : layout.UNIT_RATE + UNIT_COUNT],
+                    v[layout.MOTOR_THRUST : layout.MOTOR_THRUST + ROTOR_COUNT],
                     [north, east, down],
                     vel,
-                    truth.wind_ned_mps.tolist(),
+                    v[layout.WIND : layout.WIND + 3],
                 ),
             ),
         ]
-        msgs = truth_msgs if self.with_truth else []
-        msgs.append(
-            (
-                mavlink.MAVLink_octo_unit_sensor_message,
-                (time_us, measured.units.tilt_rad.tolist(), measured.units.rate_rps.tolist()),
-            )
-        )
-        if measured.gps is not None:
-            msgs.append((mavlink.MAVLink_hil_gps_message, self._gps(time_us, measured.gps)))
-        msgs.append((mavlink.MAVLink_hil_sensor_message, self._sensor(time_us, measured)))
-        return msgs
 
-    def _gps(self, time_us: int, gps: GpsSample) -> tuple[Any, ...]:
-        lat, lon, alt = self.origin.to_global(*gps.pos_ned_m.tolist())
-        vn, ve, vd = gps.vel_ned_mps.tolist()
+    def _gps(self, time_us: int, v: list[float]) -> tuple[Any, ...]:
+        lat, lon, alt = self.origin.to_global(*v[layout.GPS_POS : layout.GPS_POS + 3])
+        vn, ve, vd = v[layout.GPS_VEL : layout.GPS_VEL + 3]
         ground_speed = math.hypot(vn, ve)
         course = math.degrees(math.atan2(ve, vn)) % 360.0
         return (
             time_us,
-            gps.fix_type,
+            int(v[layout.GPS_FIX]),
             round(lat * 1e7),
             round(lon * 1e7),
             round(alt * 1000.0),
@@ -143,25 +157,17 @@ class HilEncoder:
             0,
         )
 
-    def _sensor(self, time_us: int, measured: SensorFrame) -> tuple[Any, ...]:
-        fields = _IMU_FIELDS
-        mag = [0.0, 0.0, 0.0]
-        if measured.mag is not None:
-            fields |= _MAG_FIELDS
-            mag = measured.mag.field_body_gauss.tolist()
-        pressure_alt = self.origin.alt_m
-        if measured.baro is not None:
-            fields |= _BARO_FIELDS
-            pressure_alt += measured.baro.height_m
+    def _sensor(self, time_us: int, v: list[float]) -> tuple[Any, ...]:
+        pressure_alt = self.origin.alt_m + v[layout.BARO]
         return (
             time_us,
-            *measured.imu.accel_body_mps2.tolist(),
-            *measured.imu.gyro_body_rps.tolist(),
-            *mag,
+            *v[layout.ACCEL : layout.ACCEL + 3],
+            *v[layout.GYRO : layout.GYRO + 3],
+            *v[layout.MAG : layout.MAG + 3],
             isa_pressure_hpa(pressure_alt),
             0.0,
             pressure_alt,
             _SEA_LEVEL_C - _LAPSE_C_PER_M * pressure_alt,
-            fields,
+            HIL_SENSOR_FIELDS,
             0,
         )

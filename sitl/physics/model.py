@@ -14,8 +14,10 @@ import numpy as np
 from firmware_model import ROTOR_COUNT, UNIT_COUNT, Effectiveness, Vehicle
 from firmware_model.rotation import Vec
 
+from . import layout
 from ._rotation import to_body
 from .core import compiled_kernels, resolve_core
+from .layout import STATE_SIZE
 from .noise import Stream, stream_rng
 from .wind import WindField
 from .world import World, ideal_world
@@ -27,7 +29,6 @@ __all__ = ["STATE_SIZE", "OctoPhysics", "PhysicsTruth"]
 _A0 = 13
 _AD0 = _A0 + UNIT_COUNT
 _OM0 = _AD0 + UNIT_COUNT
-STATE_SIZE = _OM0 + ROTOR_COUNT
 _P, _V, _Q, _W, _A, _AD, _OM = (
     slice(0, 3),
     slice(3, 6),
@@ -66,6 +67,25 @@ class PhysicsTruth:
     unit_thrust_n: Vec  # T_i = t_i1 + t_i2
     specific_force_body_mps2: Vec  # R^T(a − g e_z), what an ideal accelerometer reads
     wind_ned_mps: Vec  # the wind held over the last frame (mean + turbulence + gusts)
+
+    @classmethod
+    def from_values(cls, values: np.ndarray) -> PhysicsTruth:
+        """The truth part of one frame's values (layout.py), every field a view into it."""
+        state = values[layout.STATE : layout.STATE + STATE_SIZE]
+        return cls(
+            time_s=float(values[layout.TIME]),
+            pos_ned_m=state[_P],
+            vel_ned_mps=state[_V],
+            q_wb=state[_Q],
+            rates_body_rps=state[_W],
+            tilt_rad=state[_A],
+            tilt_rate_rps=state[_AD],
+            unit_rate_rps=values[layout.UNIT_RATE : layout.UNIT_RATE + UNIT_COUNT],
+            motor_thrust_n=values[layout.MOTOR_THRUST : layout.MOTOR_THRUST + ROTOR_COUNT],
+            unit_thrust_n=values[layout.UNIT_THRUST : layout.UNIT_THRUST + UNIT_COUNT],
+            specific_force_body_mps2=values[layout.SPECIFIC_FORCE : layout.SPECIFIC_FORCE + 3],
+            wind_ned_mps=values[layout.WIND : layout.WIND + 3],
+        )
 
     @property
     def finite(self) -> bool:
@@ -353,54 +373,43 @@ class OctoPhysics:
 
     def truth(self) -> PhysicsTruth:
         """The current true state."""
+        values = np.empty(layout.TRUTH_SIZE)
+        self.truth_into(values)
+        return PhysicsTruth.from_values(values)
+
+    def truth_into(self, values: np.ndarray) -> None:
+        """The current true state into the truth part of one frame's values (layout.py)."""
+        values[layout.TIME] = self.time_s
         if self._compiled is not None:
-            return self._truth_compiled(self._compiled)
+            self._compiled.kernels.truth_into(*self.truth_kernel_args(), values)
+            return
         x = self.state
+        values[layout.STATE : layout.STATE + STATE_SIZE] = x
         motor_thrust = self.k_thrust * x[_OM] ** 2
+        values[layout.MOTOR_THRUST : layout.MOTOR_THRUST + ROTOR_COUNT] = motor_thrust
+        values[layout.UNIT_THRUST : layout.UNIT_THRUST + UNIT_COUNT] = (
+            motor_thrust[0::2] + motor_thrust[1::2]
+        )
         if self._supported:  # at rest on the ground the reaction cancels gravity: −g e_z
             specific_force = to_body(x[_Q].tolist(), (0.0, 0.0, -self.gravity_mps2))
         else:
             specific_force = [f * self._inv_mass for f in self._force_body]
-        return PhysicsTruth(
-            time_s=self.time_s,
-            pos_ned_m=x[_P].copy(),
-            vel_ned_mps=x[_V].copy(),
-            q_wb=x[_Q].copy(),
-            rates_body_rps=x[_W].copy(),
-            tilt_rad=x[_A].copy(),
-            tilt_rate_rps=x[_AD].copy(),
-            unit_rate_rps=self.arm @ x[_W] + x[_AD],
-            motor_thrust_n=motor_thrust,
-            unit_thrust_n=motor_thrust[0::2] + motor_thrust[1::2],
-            specific_force_body_mps2=np.array(specific_force),
-            wind_ned_mps=np.array(self._wind),
-        )
+        values[layout.SPECIFIC_FORCE : layout.SPECIFIC_FORCE + 3] = specific_force
+        wx, wy, wz = x[_W].tolist()
+        values[layout.UNIT_RATE : layout.UNIT_RATE + UNIT_COUNT] = [
+            ax * wx + ay * wy + az * wz + rate  # a_i·ω + α̇_i, in the kernel's order
+            for (ax, ay, az), rate in zip(self._arm, x[_AD].tolist(), strict=True)
+        ]
+        values[layout.WIND : layout.WIND + 3] = self._wind
 
-    def _truth_compiled(self, compiled: _CompiledFrame) -> PhysicsTruth:
-        """`truth` from one kernel call: every field a view into one new array (the state
-        changes in place under the compiled core), the same values."""
-        kernels, frame = compiled.kernels, compiled.frame
-        frame[kernels.SUPPORTED] = self._supported
-        out = np.empty(STATE_SIZE + kernels.TRUTH_EXTRA)
-        kernels.truth_into(self.state, compiled.consts, frame, out)
-        extra = STATE_SIZE
-        motor = extra + kernels.MOTOR_THRUST
-        unit = extra + kernels.UNIT_THRUST
-        force = extra + kernels.SPECIFIC_FORCE
-        return PhysicsTruth(
-            time_s=self.time_s,
-            pos_ned_m=out[_P],
-            vel_ned_mps=out[_V],
-            q_wb=out[_Q],
-            rates_body_rps=out[_W],
-            tilt_rad=out[_A],
-            tilt_rate_rps=out[_AD],
-            unit_rate_rps=self.arm @ out[_W] + out[_AD],
-            motor_thrust_n=out[motor : motor + ROTOR_COUNT],
-            unit_thrust_n=out[unit : unit + UNIT_COUNT],
-            specific_force_body_mps2=out[force : force + 3],
-            wind_ned_mps=np.array(self._wind),
-        )
+    def truth_kernel_args(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The compiled core's state, constants and frame, the frame's support flag current:
+        what its kernels that read the truth take first (truth_into, sample_frame)."""
+        compiled = self._compiled
+        if compiled is None:
+            raise ValueError("the reference physics core has no compiled kernels")
+        compiled.frame[compiled.kernels.SUPPORTED] = self._supported
+        return self.state, compiled.consts, compiled.frame
 
     def _derivative(self, x: list[float], throttle: list[float]) -> list[float]:
         """ẋ for the state layout above; plain floats, as numpy's per-call cost dominates here."""

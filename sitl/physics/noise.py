@@ -10,11 +10,10 @@ from typing import Generic, TypeVar
 
 import numpy as np
 
-from .core import compiled_kernels
+__all__ = ["BLOCK_FRAMES", "DelayLine", "SensorNoise", "Stream", "per_sample_sigma", "stream_rng"]
 
-__all__ = ["DelayLine", "SensorNoise", "Stream", "per_sample_sigma", "stream_rng"]
-
-_BLOCK_FRAMES = 256
+BLOCK_FRAMES = 256
+"""Rows of draws a noise source takes from its generator at once."""
 
 
 def per_sample_sigma(density: float, dt_s: float) -> float:
@@ -24,8 +23,8 @@ def per_sample_sigma(density: float, dt_s: float) -> float:
 
 class SensorNoise:
     """Per-axis error e = b + σ_w·n, b_{k+1} = b_k·exp(−Δt/τ) + σ_b·√Δt·n' (Gazebo's IMU model);
-    b starts at a seeded Gaussian turn-on value. With every σ zero it draws nothing. `compiled`
-    steps it in the compiled core's kernel (core.py), on the same draws: the same values."""
+    b starts at a seeded Gaussian turn-on value. With every σ zero it draws nothing. The
+    compiled core steps the same model on the same blocks of draws (_compiled.measure_into)."""
 
     def __init__(
         self,
@@ -35,55 +34,40 @@ class SensorNoise:
         walk_density: Sequence[float] | None = None,
         tau_s: float = math.inf,
         turn_on_sigma: float = 0.0,
-        compiled: bool = False,
     ) -> None:
         self._rng = rng
-        self._axes = len(white_sigma)
-        self._white = [float(v) for v in white_sigma]
-        walk = walk_density if walk_density is not None else [0.0] * self._axes
-        self._walk = [float(v) * math.sqrt(dt_s) for v in walk]
-        self._decay = math.exp(-dt_s / tau_s)
-        self.bias: list[float] | np.ndarray = [0.0] * self._axes
+        self.axes = len(white_sigma)
+        self.white = [float(v) for v in white_sigma]
+        walk = walk_density if walk_density is not None else [0.0] * self.axes
+        self.walk = [float(v) * math.sqrt(dt_s) for v in walk]  # σ_b·√Δt
+        self.decay = math.exp(-dt_s / tau_s)
+        self.bias = [0.0] * self.axes
         if turn_on_sigma:
-            self.bias = (turn_on_sigma * rng.standard_normal(self._axes)).tolist()
-        self.active = bool(turn_on_sigma or any(self._white) or any(self._walk))
+            self.bias = (turn_on_sigma * rng.standard_normal(self.axes)).tolist()
+        self.active = bool(turn_on_sigma or any(self.white) or any(self.walk))
         self._draws: list[list[float]] = []
         self._next = 0
-        kernels = compiled_kernels() if compiled else None
-        self._kernel = None if kernels is None else kernels.noise_add
-        if self._kernel is not None:  # the kernel steps the bias in place
-            self.bias = np.array(self.bias)
-        self._arrays = (np.array(self._walk), np.array(self._white))
-        self._block = np.zeros((0, 2 * self._axes))
+
+    def block(self) -> np.ndarray:
+        """The next BLOCK_FRAMES rows of draws, each the walk's n' then the white n per axis
+        (numpy's per-call cost: many frames are drawn at once)."""
+        return self._rng.standard_normal((BLOCK_FRAMES, 2 * self.axes))
 
     def add(self, value: np.ndarray) -> np.ndarray:
         """The value as measured: the bias steps once, then value + bias + white noise."""
         if not self.active:
             return value
-        if self._kernel is not None:
-            return self._add_compiled(value)
-        if self._next == len(self._draws):  # numpy's per-call cost: draw many frames at once
-            self._draws = self._rng.standard_normal((_BLOCK_FRAMES, 2 * self._axes)).tolist()
+        if self._next == len(self._draws):
+            self._draws = self.block().tolist()
             self._next = 0
         draws = self._draws[self._next]
         self._next += 1
-        axes, decay, bias = self._axes, self._decay, self.bias
+        axes, decay, bias = self.axes, self.decay, self.bias
         measured = value.tolist()
         for i in range(axes):
-            bias[i] = bias[i] * decay + self._walk[i] * draws[i]
-            measured[i] += bias[i] + self._white[i] * draws[axes + i]
+            bias[i] = bias[i] * decay + self.walk[i] * draws[i]
+            measured[i] += bias[i] + self.white[i] * draws[axes + i]
         return np.array(measured)
-
-    def _add_compiled(self, value: np.ndarray) -> np.ndarray:
-        """`add` by the kernel: the same blocks of draws, kept as an array."""
-        if self._next == len(self._block):
-            self._block = self._rng.standard_normal((_BLOCK_FRAMES, 2 * self._axes))
-            self._next = 0
-        walk, white = self._arrays
-        measured = np.empty(self._axes)
-        self._kernel(value, self.bias, walk, white, self._decay, self._block, self._next, measured)
-        self._next += 1
-        return measured
 
 
 _T = TypeVar("_T")

@@ -160,15 +160,14 @@ class PhysicsServer:
         encode = stream.codec.encode
         try:
             while True:
-                truth = physics.truth()
-                if cfg.duration_s is not None and truth.time_s >= cfg.duration_s - 1e-9:
+                if cfg.duration_s is not None and physics.time_s >= cfg.duration_s - 1e-9:
                     stats.ended = "duration reached"
                     break
-                outgoing = hil.messages(truth, sensors.measure(truth))
+                outgoing = hil.messages(sensors.sample(physics))
                 if frame % battery_every == 0:  # ahead of HIL_SENSOR, which closes the frame
                     outgoing.insert(-1, battery_status(pack.reading))
                 payload = b"".join(encode(cls, args) for cls, args in outgoing)
-                time_us = round(truth.time_s * 1e6)
+                time_us = round(physics.time_s * 1e6)
                 reply = self._exchange(stream, payload, time_us, stats, physics, sensors)
                 if reply is None:
                     stats.ended = "FC disconnected"

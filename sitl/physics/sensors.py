@@ -4,12 +4,15 @@ IMU, magnetometer and barometer deliver every frame, GNSS every `frame_hz / gps_
 GNSS fix and the unit IMUs are delayed by whole frames. An injected GNSS failure (`gps_failed`)
 silences the receiver, as PX4 SITL's `failure gps off` does. In the `ideal` world every error
 is zero and every measured value is the truth itself. Equations and values: docs/physics.md.
+The compiled core keeps the whole model's state in one array and measures a frame in one kernel
+call (_compiled.measure_into), on the same draws as the reference's Python: the same values.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import ModuleType
 
 import numpy as np
 
@@ -24,15 +27,16 @@ from firmware_model.sensing import (
     UnitSample,
 )
 
+from . import layout
 from ._rotation import to_body
-from .core import resolve_core
-from .model import PhysicsTruth
-from .noise import DelayLine, SensorNoise, Stream, per_sample_sigma, stream_rng
+from .core import compiled_kernels, resolve_core
+from .frame import FrameValues, measured_from, write_measured, write_truth
+from .layout import GPS_3D_FIX
+from .model import OctoPhysics, PhysicsTruth
+from .noise import BLOCK_FRAMES, DelayLine, SensorNoise, Stream, per_sample_sigma, stream_rng
 from .world import World
 
 __all__ = ["GPS_3D_FIX", "GpsOutage", "SensorModel"]
-
-GPS_3D_FIX = 3
 
 
 @dataclass(frozen=True)
@@ -67,7 +71,6 @@ class SensorModel:
         if steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-6:
             raise ValueError(f"a sensor frame of {dt:g} s is no whole number of physics steps")
         self.field_ned_gauss = list(mag.field_ned_gauss)
-        compiled = resolve_core(core) == "compiled"
         self._gyro = SensorNoise(
             stream_rng(seed, Stream.GYRO),
             dt,
@@ -75,7 +78,6 @@ class SensorModel:
             [imu.gyro_bias_walk_rps2_rthz] * 3,
             imu.gyro_bias_tau_s,
             imu.gyro_turn_on_bias_sigma_rps,
-            compiled=compiled,
         )
         self._accel = SensorNoise(
             stream_rng(seed, Stream.ACCEL),
@@ -84,7 +86,6 @@ class SensorModel:
             [imu.accel_bias_walk_mps3_rthz] * 3,
             imu.accel_bias_tau_s,
             imu.accel_turn_on_bias_sigma_mps2,
-            compiled=compiled,
         )
         self._mag = SensorNoise(
             stream_rng(seed, Stream.MAG),
@@ -93,7 +94,6 @@ class SensorModel:
             [mag.bias_walk_gauss_ps_rthz] * 3,
             mag.bias_tau_s,
             mag.turn_on_bias_sigma_gauss,
-            compiled=compiled,
         )
         self._baro = SensorNoise(
             stream_rng(seed, Stream.BARO),
@@ -101,7 +101,6 @@ class SensorModel:
             [baro.noise_m],
             [baro.drift_walk_mps_rthz],
             baro.drift_tau_s,
-            compiled=compiled,
         )
         self.gps_every = max(1, round(1.0 / (dt * (gps_hz or gps.rate_hz))))
         gps_dt = self.gps_every * dt
@@ -113,14 +112,12 @@ class SensorModel:
             [horizontal, horizontal, vertical],
             [walk_h, walk_h, walk_v],
             gps.walk_tau_s,
-            compiled=compiled,
         )
         vel_h, vel_v = gps.horizontal_vel_noise_mps, gps.vertical_vel_noise_mps
         self._gps_vel = SensorNoise(
             stream_rng(seed, Stream.GPS_VELOCITY),
             gps_dt,
             [vel_h, vel_h, vel_v],
-            compiled=compiled,
         )
         self._gps_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(gps.latency_s / dt))
         self._tilt = SensorNoise(
@@ -128,7 +125,6 @@ class SensorModel:
             dt,
             [math.radians(unit.tilt_noise_deg)] * UNIT_COUNT,
             turn_on_sigma=math.radians(unit.tilt_bias_sigma_deg),
-            compiled=compiled,
         )
         self._unit_gyro = SensorNoise(
             stream_rng(seed, Stream.UNIT_GYRO),
@@ -137,14 +133,95 @@ class SensorModel:
             [unit.gyro_bias_walk_rps2_rthz] * UNIT_COUNT,
             unit.gyro_bias_tau_s,
             unit.gyro_turn_on_bias_sigma_rps,
-            compiled=compiled,
         )
-        self._unit_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(unit.latency_s / dt))
+        unit_delay_frames = round(unit.latency_s / dt)
+        self._unit_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(unit_delay_frames)
         self._frame = 0
-        self.gps_failed = False  # an injected failure: no fix is delivered while it lasts
+        self._gps_failed = False
+        kernels = compiled_kernels() if resolve_core(core) == "compiled" else None
+        self._kernels = kernels
+        if kernels is not None:
+            streams = self._streams()
+            self._state = kernels.pack_sensors(
+                self.field_ned_gauss,
+                self.gps_every,
+                round(gps.latency_s / dt),
+                unit_delay_frames,
+                [(n.active, n.decay, n.bias, n.walk, n.white) for n in streams],
+            )
+            self._draws = np.zeros((BLOCK_FRAMES, 2 * sum(layout.STREAM_AXES)))
+            for index, noise in enumerate(streams):
+                self._refill(index, noise)
+
+    def _streams(self) -> tuple[SensorNoise, ...]:
+        """The noise sources in layout.STREAM_AXES' order."""
+        return (
+            self._accel,
+            self._gyro,
+            self._tilt,
+            self._unit_gyro,
+            self._mag,
+            self._baro,
+            self._gps_pos,
+            self._gps_vel,
+        )
+
+    def _refill(self, index: int, noise: SensorNoise) -> None:
+        """Stream `index`'s next block of draws into its columns (an inactive one draws none)."""
+        if not noise.active:
+            return
+        start = 2 * layout.STREAM_START[index]
+        self._draws[:, start : start + 2 * noise.axes] = noise.block()
+        assert self._kernels is not None
+        self._state[self._kernels.ROW + index] = 0.0
+
+    @property
+    def gps_failed(self) -> bool:
+        """An injected failure: no fix is delivered while it lasts."""
+        return self._gps_failed
+
+    @gps_failed.setter
+    def gps_failed(self, failed: bool) -> None:
+        self._gps_failed = failed
+        if self._kernels is not None:
+            self._state[self._kernels.GPS_FAILED] = failed
+
+    def sample(self, physics: OctoPhysics) -> FrameValues:
+        """This frame's truth and its measurements (once per frame, in order: the delays count
+        frames); under the compiled core (the physics' own) from one kernel call."""
+        values = np.empty(layout.SIZE)
+        values[layout.TIME] = physics.time_s
+        kernels = self._kernels
+        if kernels is None:
+            physics.truth_into(values)
+            write_measured(values, self._measure(PhysicsTruth.from_values(values)))
+        else:
+            kernels.sample_frame(*physics.truth_kernel_args(), self._state, self._draws, values)
+            self._after_kernel(kernels)
+        return FrameValues(values)
 
     def measure(self, truth: PhysicsTruth) -> SensorFrame:
-        """This frame's measurements (call once per frame, in order: the delays count frames)."""
+        """This frame's measurements of a given truth (once per frame, in order: the delays
+        count frames)."""
+        kernels = self._kernels
+        if kernels is None:
+            return self._measure(truth)
+        values = np.empty(layout.SIZE)
+        write_truth(values, truth)
+        kernels.measure_into(self._state, self._draws, values)
+        self._after_kernel(kernels)
+        return measured_from(values)
+
+    def _after_kernel(self, kernels: ModuleType) -> None:
+        """Refill the blocks of draws the kernel has used up."""
+        used = int(self._state[kernels.REFILL])
+        if used:
+            for index, noise in enumerate(self._streams()):
+                if used >> index & 1:
+                    self._refill(index, noise)
+
+    def _measure(self, truth: PhysicsTruth) -> SensorFrame:
+        """`measure` in plain Python: the reference."""
         gps_pos, gps_vel = self._gps_delay.push((truth.pos_ned_m, truth.vel_ned_mps))
         tilt, unit_rate = self._unit_delay.push((truth.tilt_rad, truth.unit_rate_rps))
         gps = None

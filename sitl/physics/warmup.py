@@ -22,15 +22,16 @@ _WORLD = "outdoor"  # wind, drag and sensor noise: the kernels every world may c
 
 
 def warm_up(vehicle: Vehicle, core: str | None = None) -> bool:
-    """Run one frame of `vehicle` (truth, sensors, wind, RK4 steps with ground contact) on
-    the compiled core, with the argument types a run passes; False when the core is the
-    reference, which has nothing to compile."""
+    """Run one frame of `vehicle` (truth and sensors, sampled and measured, wind, RK4 steps
+    with ground contact) on the compiled core, with the argument types a run passes; False
+    when the core is the reference, which has nothing to compile."""
     if resolve_core(core) != "compiled":
         return False
     world = load_world(_WORLD)
     physics = OctoPhysics(vehicle, 0, world, "compiled")
     physics.reset_hover(np.zeros(3), 0.0, 0.0)
     sensors = SensorModel(world, vehicle, 0, 1.0 / vehicle.rates.control_hz, core="compiled")
+    sensors.sample(physics)
     sensors.measure(physics.truth())
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
     physics.advance(np.full(ROTOR_COUNT, 0.5), substeps, ground_z_m=0.0)

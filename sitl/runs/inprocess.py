@@ -111,21 +111,22 @@ def run(
     wall_start = time.perf_counter()
     for k in range(steps):
         time_s = k * control_dt
-        truth = physics.truth()
-        if profile is None:
-            setpoint = Setpoint(hold_pos, np.eye(3))
-        else:
-            setpoint = Setpoint(hold_pos, profile.attitude(time_s), profile.body_rates(time_s))
         if sensing is None:
+            truth = physics.truth()
             estimate = ideal_estimate(truth)
         else:
             sensors, estimator = sensing
             sensors.gps_failed = outage is not None and outage.covers(time_s)
-            frame = sensors.measure(truth)
+            values = sensors.sample(physics)
+            truth, frame = values.truth(), values.measured()
             if sensed is not None:
                 sensed(frame)
             estimate = estimator.update(frame)
             dead_reckoning_steps += estimator.status.dead_reckoning
+        if profile is None:
+            setpoint = Setpoint(hold_pos, np.eye(3))
+        else:
+            setpoint = Setpoint(hold_pos, profile.attitude(time_s), profile.body_rates(time_s))
         output = core.step(time_s, estimate, setpoint)
         phase = profile.phase(time_s) if profile is not None else None
         sample = StepSample.of_step(truth, estimate, setpoint, output, core.allocator.name, phase)
@@ -156,5 +157,5 @@ def _align(
     while not readiness.update(physics.time_s, estimator.status):
         if physics.time_s > ALIGN_TIMEOUT_S:
             raise RuntimeError(f"the estimator was not ready to fly after {ALIGN_TIMEOUT_S:g} s")
-        estimator.update(sensors.measure(physics.truth()))
+        estimator.update(sensors.sample(physics).measured())
         physics.hold(substeps)

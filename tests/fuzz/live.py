@@ -83,10 +83,10 @@ class SimFrames:
 
     def next(self, codec: Codec) -> tuple[int, bytes]:
         """The next frame's time (us) and bytes; GPS every 25th frame."""
-        truth = self.physics.truth()
-        msgs = self.hil.messages(truth, self.sensors.measure(truth))
+        time_us = round(self.physics.time_s * 1e6)
+        msgs = self.hil.messages(self.sensors.sample(self.physics))
         self.physics.time_s += self.frame_dt_s
-        return round(truth.time_s * 1e6), b"".join(codec.encode(*m) for m in msgs)
+        return time_us, b"".join(codec.encode(*m) for m in msgs)
 
 
 class StreamPeer:

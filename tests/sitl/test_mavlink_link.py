@@ -92,7 +92,7 @@ def test_refused_param_values_leave_the_value_and_say_why(vehicle):
 def test_hil_sensor_at_rest_reads_gravity_gauss_and_hectopascal(vehicle):
     physics = OctoPhysics(vehicle, seed=0)
     physics.reset_hover(np.zeros(3))
-    frame = [cls(*args) for cls, args in _frame(vehicle, physics.truth())]
+    frame = [cls(*args) for cls, args in _frame(vehicle, physics)]
     sensor = frame[-1]
     assert sensor.get_type() == "HIL_SENSOR" and sensor.id == 0
     assert sensor.fields_updated == HIL_SENSOR_FIELDS
@@ -120,7 +120,7 @@ def test_origin_from_fix_inverts_to_global():
 def test_fast_decoding_matches_pymavlink_and_rejects_a_bad_crc(vehicle):
     physics = OctoPhysics(vehicle, seed=1)
     physics.reset_hover(np.array([1.0, 2.0, -3.0]), 0.1, 0.1)
-    outgoing = _frame(vehicle, physics.truth())
+    outgoing = _frame(vehicle, physics)
     frame = [cls(*args) for cls, args in outgoing]
     sender = Codec(1, 51)
     data = b"".join(sender.pack(m) for m in frame)
@@ -139,7 +139,7 @@ def test_fast_decoding_matches_pymavlink_and_rejects_a_bad_crc(vehicle):
 def test_fast_encoding_is_pymavlinks_bytes_and_signed_frames_fall_back(vehicle):
     physics = OctoPhysics(vehicle, seed=2)
     physics.reset_hover(np.array([1.0, 2.0, -3.0]), 0.1, 0.1)
-    outgoing = _frame(vehicle, physics.truth())
+    outgoing = _frame(vehicle, physics)
     actuators = mavlink.MAVLink_hil_actuator_controls_message
     outgoing += [
         (actuators, (7, [0.5] * 8 + [0.0] * 8, 128, 1)),
@@ -199,9 +199,7 @@ def test_docs_parameter_table_lists_every_parameter_with_its_type_and_limits(veh
     assert not rows, f"documented but not parameters: {sorted(rows)}"
 
 
-def _frame(vehicle, truth):
-    """The first frame of the ideal world's messages (GPS included) for a truth."""
+def _frame(vehicle, physics):
+    """The first frame of the ideal world's messages (GPS included) of a vehicle."""
     sensors = SensorModel(ideal_world(), vehicle, 0, 1.0 / vehicle.rates.control_hz)
-    return HilEncoder(DEFAULT_HOME, vehicle.body.gravity_mps2).messages(
-        truth, sensors.measure(truth)
-    )
+    return HilEncoder(DEFAULT_HOME, vehicle.body.gravity_mps2).messages(sensors.sample(physics))

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sitl.physics import OctoPhysics, SensorModel, load_world
+from sitl.physics import OctoPhysics, SensorModel, layout, load_world
 from sitl.physics.core import compiled_kernels, resolve_core
 from sitl.runs import inprocess
 from sitl.runs.scenarios import get_scenario
@@ -20,6 +20,7 @@ pytestmark = pytest.mark.timeout(600)  # a fresh clone compiles the kernels once
 
 RTOL = 1e-12
 """The issue's bound; the cores compute in the same order, so they agree bit for bit."""
+CORES = ("reference", "compiled")
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -31,7 +32,9 @@ def _compiled_available() -> None:
     vehicle, world = load_vehicle(), load_world("outdoor")
     physics = OctoPhysics(vehicle, 0, world, core="compiled")
     physics.reset_hover(np.array([0.0, 0.0, -2.0]))
-    SensorModel(world, vehicle, 0, 0.004, core="compiled").measure(physics.truth())
+    sensors = SensorModel(world, vehicle, 0, 0.004, core="compiled")
+    sensors.sample(physics)
+    sensors.measure(physics.truth())
     physics.advance(physics.hover_throttle(), 4)
 
 
@@ -96,28 +99,40 @@ def test_ground_contact_and_hold_are_the_reference() -> None:
     assert compiled.truth().specific_force_body_mps2[2] == pytest.approx(-9.80665, rel=1e-3)
 
 
-def test_sensor_noise_is_the_reference() -> None:
-    vehicle, world = load_vehicle(), load_world("outdoor")
+@pytest.mark.parametrize("world", ["ideal", "outdoor"])
+def test_sampled_frames_are_the_reference_bit_for_bit(world: str) -> None:
+    """Truth and measurements, the flat array the lockstep encodes: 700 frames pass two blocks
+    of draws, GNSS frames and an injected GNSS failure."""
+    vehicle, flown = load_vehicle(), load_world(world)
     dt_s = 1.0 / vehicle.rates.control_hz
-    reference, compiled = _pair("outdoor")
-    sensors = {
-        core: SensorModel(world, vehicle, 5, dt_s, core=core) for core in ("reference", "compiled")
-    }
+    reference, compiled = _pair(world)
+    sensors = {core: SensorModel(flown, vehicle, 5, dt_s, core=core) for core in CORES}
     for physics in (reference, compiled):
         physics.reset_hover(np.array([0.0, 0.0, -3.0]))
-    throttle = reference.hover_throttle()
-    for frame in range(700):  # past two blocks of draws, GNSS frames and a GNSS failure
-        frames = []
+    throttle = reference.hover_throttle() * 1.01
+    fixes = 0
+    for frame in range(700):
+        values = []
         for physics, core in ((reference, "reference"), (compiled, "compiled")):
             sensors[core].gps_failed = 300 <= frame < 340
-            frames.append(sensors[core].measure(physics.truth()))
+            values.append(sensors[core].sample(physics).values)
             physics.advance(throttle, 4)
-        a, b = frames
-        for name in ("imu", "units", "mag", "baro", "gps"):
-            assert (getattr(a, name) is None) == (getattr(b, name) is None)
-        assert a.baro is not None and b.baro is not None and a.baro.height_m == b.baro.height_m
-        assert a.mag is not None and b.mag is not None
-        np.testing.assert_array_equal(b.mag.field_body_gauss, a.mag.field_body_gauss)
+        np.testing.assert_array_equal(values[1], values[0])
+        fixes += bool(values[0][layout.GPS_FIX])
+    assert 0 < fixes < 700 - 40 and not np.isnan(values[0][: layout.GPS_POS]).any()
+
+
+def test_a_given_truth_is_measured_as_the_reference_measures_it() -> None:
+    """`measure` of a truth (not sampled from a physics) goes through the same kernel."""
+    vehicle, world = load_vehicle(), load_world("outdoor")
+    dt_s = 1.0 / vehicle.rates.control_hz
+    physics = OctoPhysics(vehicle, 3, world, core="reference")
+    physics.reset_hover(np.array([0.0, 0.0, -3.0]))
+    sensors = {core: SensorModel(world, vehicle, 5, dt_s, core=core) for core in CORES}
+    for _ in range(300):
+        truth = physics.truth()
+        a, b = (sensors[core].measure(truth) for core in CORES)
+        assert (a.gps is None) == (b.gps is None)
         for x, y in (
             (a.imu.accel_body_mps2, b.imu.accel_body_mps2),
             (a.imu.gyro_body_rps, b.imu.gyro_body_rps),
@@ -125,9 +140,12 @@ def test_sensor_noise_is_the_reference() -> None:
             (a.units.rate_rps, b.units.rate_rps),
         ):
             np.testing.assert_array_equal(y, x)
+        assert a.baro == b.baro and a.mag is not None and b.mag is not None
+        np.testing.assert_array_equal(b.mag.field_body_gauss, a.mag.field_body_gauss)
         if a.gps is not None and b.gps is not None:
             np.testing.assert_array_equal(b.gps.pos_ned_m, a.gps.pos_ned_m)
             np.testing.assert_array_equal(b.gps.vel_ned_mps, a.gps.vel_ned_mps)
+        physics.advance(physics.hover_throttle(), 4)
 
 
 class _Recorded(OctoPhysics):
@@ -180,7 +198,13 @@ def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
     assert done.returncode == 0, done.stderr
     loaded = {line.split("_compiled.")[1].split("-")[0] for line in done.stdout.splitlines()
               if "data loaded" in line and "_compiled." in line}  # fmt: skip
-    assert {"advance_frame", "truth_into", "noise_add", "turbulence_step"} <= loaded
+    assert {
+        "advance_frame",
+        "truth_into",
+        "sample_frame",
+        "measure_into",
+        "turbulence_step",
+    } <= loaded
     assert "data saved" not in done.stdout
 
 

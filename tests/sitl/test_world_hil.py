@@ -15,9 +15,9 @@ def test_a_calm_frame_decodes_to_its_measurements(vehicle):
     physics = OctoPhysics(vehicle, seed=7, world=world)
     physics.reset_hover(np.array([1.0, 2.0, -3.0]))
     sensors = SensorModel(world, vehicle, 7, 1.0 / vehicle.rates.control_hz)
-    truth = physics.truth()
-    measured = sensors.measure(truth)
-    outgoing = HilEncoder(DEFAULT_HOME, vehicle.body.gravity_mps2).messages(truth, measured)
+    values = sensors.sample(physics)
+    truth, measured = values.truth(), values.measured()
+    outgoing = HilEncoder(DEFAULT_HOME, vehicle.body.gravity_mps2).messages(values)
     sender, receiver = Codec(1, 51), Codec(1, 1)
     decoded = receiver.parse(b"".join(sender.encode(cls, args) for cls, args in outgoing))
     by_type = {m.get_type(): m for m in decoded}
