@@ -23,7 +23,7 @@ def test_bench_physics_replays_both_cores_to_the_same_state() -> None:
     assert report["same_final_state"] is True
     for core in ("reference", "compiled"):
         stages = report[f"{core}_stage_us"]
-        assert set(stages) == {"truth", "measure", "advance"}
+        assert set(stages) == {"sample", "advance"}
         assert sum(stages.values()) == pytest.approx(report[f"{core}_frame_us"], abs=0.05)
         assert report[f"{core}_frame_us"] <= report[f"{core}_median_frame_us"]
     assert report["speedup"] == pytest.approx(
