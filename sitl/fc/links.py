@@ -9,13 +9,15 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, Protocol
 
-from ..link import Codec, Sender, UdpLink
+from ..link import Codec, Outgoing, Sender, UdpLink
 from .streams import LinkStreams
 
-__all__ = ["Builders", "GcsLink", "GcsLinks", "Origin"]
+__all__ = ["Builders", "GcsLink", "GcsLinks", "Origin", "StepBuilders"]
 
 Builders = Mapping[int, Callable[[], Any | None]]
 """A message builder per id; a builder returns None while it has nothing to say."""
+StepBuilders = Mapping[int, Callable[[], Outgoing | None]]
+"""The step streams' builders: a message as its class and arguments, or None."""
 
 
 class Origin(Protocol):
@@ -38,6 +40,10 @@ class GcsLink:
     def send(self, msg: Any) -> None:
         """Queue one message on this link only (flushed by GcsLinks.flush)."""
         self.udp.queue(self.sender.pack(msg))
+
+    def send_encoded(self, outgoing: Outgoing) -> None:
+        """Queue one message given as its class and arguments (Sender.encode)."""
+        self.udp.queue(self.sender.encode(*outgoing))
 
 
 class GcsLinks:
@@ -74,19 +80,19 @@ class GcsLinks:
         """Whether any link has a step stream on."""
         return any(link.streams.wants_steps for link in self.links)
 
-    def send_steps(self, time_us: int, builders: Builders) -> None:
+    def send_steps(self, time_us: int, builders: StepBuilders) -> None:
         """The step streams due at the control step of sim time `time_us`, in `builders`' order
         (OCTO_GROUND_TRUTH after the OCTO_CONTROL_STEP it goes with)."""
-        built: dict[int, Any | None] = {}
+        built: dict[int, Outgoing | None] = {}
         for link in self.links:
             for msg_id, build in builders.items():
                 if not link.streams.step_due(msg_id, time_us):
                     continue
                 if msg_id not in built:
                     built[msg_id] = build()
-                msg = built[msg_id]
-                if msg is not None:
-                    link.send(msg)
+                outgoing = built[msg_id]
+                if outgoing is not None:
+                    link.send_encoded(outgoing)
 
     def flush(self) -> None:
         """Send what is queued on every link."""

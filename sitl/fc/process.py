@@ -7,7 +7,6 @@ physics integrates. It never exits on simulator loss: it reports it and waits fo
 
 from __future__ import annotations
 
-import functools
 import gc
 import sys
 import time
@@ -35,7 +34,7 @@ from .battery import FcBattery
 from .commander import Commander
 from .estimation import FcEstimation
 from .gcs import GcsHandler
-from .links import GcsLink, GcsLinks
+from .links import GcsLink, GcsLinks, StepBuilders
 from .params import (
     ALLOCATOR_IDS,
     ALLOCATOR_NAMES,
@@ -147,6 +146,14 @@ class FlightController:
         self.status = FcStatus()
         self.battery = FcBattery(self.params, self.reporter)
         self.telemetry = Telemetry(self.commander, self.status, config.system_id, self.battery)
+        # The step streams of a control step, each built only when a link is due; truth (for
+        # scoring and logs) is that of the frame the step answered.
+        self._step_builders: StepBuilders = {
+            M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: self.telemetry.control_step_args,
+            M.MAVLINK_MSG_ID_OCTO_GROUND_TRUTH: lambda: self.truth.ground_truth(
+                self._last_frame_us
+            ),
+        }
         self.gcs = GcsHandler(
             self.commander, self.params, self.telemetry, self.links.broadcast, config.system_id
         )
@@ -431,24 +438,10 @@ class FlightController:
                 self._sched_from = sched_sample()  # count from the first armed frame
             self._run_frames += 1
         if self.commander.snapshot.stepped and self.links.wants_steps:
-            self._send_steps(time_us)
+            self.links.send_steps(time_us, self._step_builders)
         stages.lap(TELEMETRY)
         if stages.counting:
             stages.frames += 1
-
-    def _send_steps(self, time_us: int) -> None:
-        """The step streams of this control step; truth (for scoring and logs) goes only beside
-        the step it belongs to."""
-        step = functools.cache(self.telemetry.control_step)  # built only when a link is due
-        self.links.send_steps(
-            time_us,
-            {
-                M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP: step,
-                M.MAVLINK_MSG_ID_OCTO_GROUND_TRUTH: lambda: (
-                    None if step() is None else self.truth.message(time_us)
-                ),
-            },
-        )
 
     def _report_cpu(self) -> None:
         """Frames of the current run, with CPU and run-queue time per frame, and the armed

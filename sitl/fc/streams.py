@@ -67,6 +67,7 @@ class LinkStreams:
         self._interval_us = {msg_id: _default_us(msg_id) for msg_id in DEFAULT_HZ}
         self._next_wall_s: dict[int, float] = {}
         self._next_step_us: dict[int, int] = {}
+        self._wants_steps = self._steps_on()
 
     @staticmethod
     def streamable(msg_id: int) -> bool:
@@ -83,6 +84,7 @@ class LinkStreams:
         self._interval_us[msg_id] = _default_us(msg_id) if interval_us == 0 else interval_us
         self._next_wall_s.pop(msg_id, None)
         self._next_step_us.pop(msg_id, None)
+        self._wants_steps = self._steps_on()
 
     def interval_us(self, msg_id: int) -> int:
         """MESSAGE_INTERVAL's interval_us: OFF (−1) when off, 0 when not streamable."""
@@ -114,5 +116,9 @@ class LinkStreams:
 
     @property
     def wants_steps(self) -> bool:
-        """Whether any step stream is on (the FC builds step messages only then)."""
+        """Whether any step stream is on (the FC builds step messages only then; asked every
+        frame, so kept up to date by set_interval)."""
+        return self._wants_steps
+
+    def _steps_on(self) -> bool:
         return any(self._interval_us[msg_id] != OFF for msg_id in STEP_STREAMS)

@@ -16,7 +16,7 @@ import numpy as np
 from firmware_model import ROTOR_COUNT
 from firmware_model.rotation import rot_to_euler, rot_to_quat
 
-from ..link import mavlink
+from ..link import Outgoing, mavlink
 from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
 from .battery import FcBattery
 from .battery_streams import battery_status, sys_status_battery
@@ -386,6 +386,12 @@ class Telemetry:
 
     def control_step(self) -> Any | None:
         """OCTO_CONTROL_STEP: estimate, setpoint, u_d, allocation and units of this step."""
+        built = self.control_step_args()
+        return None if built is None else built[0](*built[1])
+
+    def control_step_args(self) -> Outgoing | None:
+        """`control_step`'s class and arguments: the step stream encodes them without building
+        the message (a pymavlink object and its `pack` cost more than the fields)."""
         snap = self.cmd.snapshot
         est, sp, out = snap.estimate, snap.setpoint, snap.output
         if est is None or sp is None or out is None:
@@ -410,7 +416,7 @@ class Telemetry:
         if not np.abs(np.concatenate(fields)).max() <= FLOAT32_MAX:
             # A diverged or hostile state: clip what float32 cannot carry (clip keeps NaN).
             fields = [np.clip(values, -FLOAT32_MAX, FLOAT32_MAX) for values in fields]
-        return M.MAVLink_octo_control_step_message(
+        return M.MAVLink_octo_control_step_message, (
             usec(snap.time_s),
             *(values.tolist() for values in fields),
             out.alloc_time_us,

@@ -9,7 +9,7 @@ import numpy as np
 
 from firmware_model import VehicleEstimate
 
-from ..link import mavlink
+from ..link import Outgoing, mavlink
 
 __all__ = ["SimTruth"]
 
@@ -54,13 +54,14 @@ class SimTruth:
             unit_rate_rps=np.array(units.unit_rate),
         )
 
-    def message(self, time_us: int) -> Any | None:
-        """OCTO_GROUND_TRUTH of the frame at `time_us` (None: no truth of that frame)."""
+    def ground_truth(self, time_us: int) -> Outgoing | None:
+        """OCTO_GROUND_TRUTH of the frame at `time_us`, as its class and arguments (None: no
+        truth of that frame)."""
         both = self._of(time_us)
         if both is None:
             return None
         state, units = both
-        return mavlink.MAVLink_octo_ground_truth_message(
+        return mavlink.MAVLink_octo_ground_truth_message, (
             time_us,
             state.attitude_quaternion,
             units.pos_ned,

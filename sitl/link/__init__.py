@@ -1,7 +1,7 @@
 """MAVLink transport shared by the physics and FC processes: codec, endpoint URLs, sockets."""
 
 from .client import MavClient, expect, is_control_step
-from .codec import Codec, Sender, mavlink
+from .codec import Codec, Outgoing, Sender, mavlink
 from .endpoint import Endpoint, check_exposure, local_bind_for, parse_endpoint
 from .sockets import TcpStream, UdpLink, connect_tcp, listen_tcp
 from .wait import wait_readable
@@ -10,6 +10,7 @@ __all__ = [
     "Codec",
     "Endpoint",
     "MavClient",
+    "Outgoing",
     "Sender",
     "TcpStream",
     "UdpLink",

@@ -11,6 +11,7 @@ costs one test per frame more than it did before signing existed.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -20,7 +21,10 @@ from octogcs.link.signing_store import TimestampKeeper, start_signing
 
 from ._fast import FastEncoder, fast_decoders, fast_encoder
 
-__all__ = ["Codec", "Sender", "mavlink"]
+__all__ = ["Codec", "Outgoing", "Sender", "mavlink"]
+
+Outgoing = tuple[type, Sequence[Any]]
+"""A message to send, as its class and constructor arguments (`encode` takes them)."""
 
 _MAGIC_V2 = 0xFD
 _HEADER_AND_CRC = 12  # magic, 9 header bytes, 2 CRC bytes
@@ -41,6 +45,23 @@ class Sender:
         data: bytes = msg.pack(self.mav)
         self.mav.seq = (self.mav.seq + 1) % 256
         return data
+
+    def encode(self, cls: type, args: Sequence[Any]) -> bytes:
+        """Encode the message `cls(*args)` with the next sequence number, the same bytes as
+        `pack`, without building the message (the hot paths' frames); signed frames go
+        through `pack`."""
+        mav = self.mav
+        if mav.signing.sign_outgoing:
+            return self.pack(cls(*args))
+        data = _encoder(cls)(mav.seq, mav.srcSystem, mav.srcComponent, args)
+        mav.seq = (mav.seq + 1) % 256
+        return data
+
+
+@functools.cache
+def _encoder(cls: type) -> FastEncoder:
+    """One fast encoder per message class, built at its first use."""
+    return fast_encoder(cls)
 
 
 class Codec:
@@ -66,7 +87,6 @@ class Codec:
         self.first_rejection: str | None = None
         self._pending = b""
         self._fast = fast_decoders(fast)
-        self._encoders: dict[type, FastEncoder] = {}
         self._decoder = self.mav
         self._check: SignatureCheck | None = None
         self.timestamps: TimestampKeeper | None = None  # the owner ticks and closes it
@@ -97,18 +117,8 @@ class Codec:
         return Sender(mav)
 
     def encode(self, cls: type, args: Sequence[Any]) -> bytes:
-        """Encode the message `cls(*args)` with the next sequence number, the same bytes as
-        `pack`, without building the message (the hot paths' frames); signed frames go
-        through `pack`."""
-        if self._check is not None:
-            return self.pack(cls(*args))
-        encoder = self._encoders.get(cls)
-        if encoder is None:
-            encoder = self._encoders[cls] = fast_encoder(cls)
-        mav = self.mav
-        data = encoder(mav.seq, mav.srcSystem, mav.srcComponent, args)
-        mav.seq = (mav.seq + 1) % 256
-        return data
+        """Sender.encode with this codec's sequence numbers."""
+        return self._sender.encode(cls, args)
 
     def parse(self, data: bytes, datagram: bool = False) -> list[Any]:
         """Decode every whole frame in `data`. On a stream a partial frame waits for the next

@@ -9,15 +9,13 @@ from typing import Any
 from firmware_model import ROTOR_COUNT, UNIT_COUNT
 
 from ..geo import GeoOrigin, isa_pressure_hpa
-from ..link import mavlink
+from ..link import Outgoing, mavlink
 from . import layout
 from .battery import PackReading
 from .frame import FrameValues
 
-__all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "Outgoing", "battery_status"]
+__all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "battery_status"]
 
-Outgoing = tuple[type, tuple[Any, ...]]
-"""A message to send, as its class and constructor arguments (`Codec.encode` takes them)."""
 
 # PX4 accepts a group only with all its bits: accel, gyro, mag, baro (abs, alt, temperature).
 _IMU_FIELDS = 0b111 | 0b111 << 3
