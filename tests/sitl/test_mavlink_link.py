@@ -157,6 +157,23 @@ def test_fast_encoding_is_pymavlinks_bytes_and_signed_frames_fall_back(vehicle):
     assert len(receiver.parse(data)) == len(outgoing) and receiver.rejected == 0
 
 
+def test_a_links_sender_encodes_pymavlinks_bytes_and_signs_on_a_signed_codec(vehicle):
+    """The FC's step streams go out through each ground-station link's own Sender."""
+    step = mavlink.MAVLink_octo_control_step_message
+    args = (5, [1.0, 0, 0, 0], [0.1] * 3, [1.0, 0, 0, 0], [0.0] * 3, [0.2] * 6, [0.3] * 6,
+            [9.0] * 4, [0.4] * 4, [0.5] * 4, [9.5] * 8, 40, 0, 3, 4, 2)  # fmt: skip
+    plain = Codec(1, 1)
+    reference, fast = plain.sender(), plain.sender()
+    assert fast.encode(step, args) == reference.pack(step(*args))
+    assert fast.mav.seq == reference.mav.seq == 1 and plain.mav.seq == 0  # its own numbers
+    key = bytes(range(32))
+    signer, receiver = Codec(1, 1, signing_key=key), Codec(1, 255, signing_key=key)
+    frame = signer.sender().encode(step, args)
+    assert frame[2] & 0x01  # MAVLINK_IFLAG_SIGNED
+    (decoded,) = receiver.parse(frame)
+    assert receiver.rejected == 0 and decoded.tilt == pytest.approx([0.5] * 4)
+
+
 def test_drain_returns_waiting_datagrams_in_order_with_their_arrival_times():
     client = MavClient()
     sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
