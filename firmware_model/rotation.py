@@ -52,18 +52,18 @@ def rot_to_quat(R: Vec) -> Vec:
     trace = r00 + r11 + r22
     if trace > 0.0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = np.array([0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s])
+        q = (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
     elif r00 > r11 and r00 > r22:
         s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
-        q = np.array([(r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s])
+        q = ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
     elif r11 > r22:
         s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
-        q = np.array([(r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s])
+        q = ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
     else:
         s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
-        q = np.array([(r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s])
-    q /= np.linalg.norm(q)
-    return q if q[0] >= 0.0 else -q
+        q = ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
+    scale = (1.0 if q[0] >= 0.0 else -1.0) / math.sqrt(sum(v * v for v in q))
+    return np.array([v * scale for v in q])
 
 
 def euler_to_rot(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Vec:

@@ -59,6 +59,31 @@ _CONTROL = (
 _PREARM = M.MAV_SYS_STATUS_PREARM_CHECK
 
 
+def _array_slices(cls: Any, names: tuple[str, ...]) -> tuple[tuple[int, int], ...]:
+    """Where each of a message's array fields `names` lies in their values laid end to end."""
+    lengths = dict(zip(cls.ordered_fieldnames, cls.array_lengths, strict=True))
+    ends = np.cumsum([lengths[name] for name in names]).tolist()
+    return tuple(zip([0, *ends[:-1]], ends, strict=True))
+
+
+_CONTROL_STEP_FIELDS = _array_slices(
+    M.MAVLink_octo_control_step_message,
+    (
+        "q",
+        "pos_ned",
+        "q_sp",
+        "pos_sp_ned",
+        "u_d",
+        "z",
+        "thrust_sp",
+        "tilt_sp",
+        "tilt",
+        "motor_thrust",
+    ),
+)
+"""OCTO_CONTROL_STEP's arrays in the order the FC lays their values out (one tolist a step)."""
+
+
 def _warning(text: str) -> Any:
     return M.MAVLink_statustext_message(M.MAV_SEVERITY_WARNING, text.encode(), 0, 0)
 
@@ -401,24 +426,29 @@ class Telemetry:
         for motor, flag in enumerate(out.motors.saturated.tolist()):
             if flag:
                 saturated |= 1 << motor
-        fields = [
-            est.q_wb,
-            est.pos_ned_m,
-            rot_to_quat(sp.R_wb),
-            sp.pos_ned_m,
-            out.wrench.u_d,
-            alloc.Z,
-            alloc.thrust_n,
-            alloc.tilt_rad,
-            est.unit_tilt_rad,
-            self.status.motor_thrust_n,
-        ]
-        if not np.abs(np.concatenate(fields)).max() <= FLOAT32_MAX:
-            # A diverged or hostile state: clip what float32 cannot carry (clip keeps NaN).
-            fields = [np.clip(values, -FLOAT32_MAX, FLOAT32_MAX) for values in fields]
+        flat = np.concatenate(
+            (
+                est.q_wb,
+                est.pos_ned_m,
+                rot_to_quat(sp.R_wb),
+                sp.pos_ned_m,
+                out.wrench.u_d,
+                alloc.Z,
+                alloc.thrust_n,
+                alloc.tilt_rad,
+                est.unit_tilt_rad,
+                self.status.motor_thrust_n,
+            )
+        )
+        if not (flat.max() <= FLOAT32_MAX and flat.min() >= -FLOAT32_MAX):
+            # A diverged or hostile state (or a NaN): clip what float32 cannot carry (clip
+            # keeps NaN).
+            flat = np.clip(flat, -FLOAT32_MAX, FLOAT32_MAX)
+        values = flat.tolist()
+        assert len(values) == _CONTROL_STEP_FIELDS[-1][1]  # each array as long as its field
         return M.MAVLink_octo_control_step_message, (
             usec(snap.time_s),
-            *(values.tolist() for values in fields),
+            *(values[start:end] for start, end in _CONTROL_STEP_FIELDS),
             out.alloc_time_us,
             int(alloc.flags),
             saturated,
