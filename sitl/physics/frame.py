@@ -87,8 +87,8 @@ def write_measured(values: np.ndarray, frame: SensorFrame) -> None:
 
 
 def write_truth(values: np.ndarray, truth: PhysicsTruth) -> None:
-    """What a measurement reads of a truth (not the rotor speeds, which it has not) into the
-    truth part of `values`; the rest is NaN."""
+    """A truth into the truth part of `values`, for its measurement; the rotor speeds, which
+    a PhysicsTruth does not hold, are NaN."""
     values[: layout.TRUTH_SIZE] = np.nan
     state = layout.STATE
     values[layout.TIME] = truth.time_s
