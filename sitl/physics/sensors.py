@@ -188,16 +188,20 @@ class SensorModel:
 
     def sample(self, physics: OctoPhysics) -> FrameValues:
         """This frame's truth and its measurements (once per frame, in order: the delays count
-        frames); under the compiled core (the physics' own) from one kernel call."""
+        frames); with the compiled core on both sides from one kernel call."""
         values = np.empty(layout.SIZE)
         values[layout.TIME] = physics.time_s
         kernels = self._kernels
         if kernels is None:
             physics.truth_into(values)
             write_measured(values, self._measure(PhysicsTruth.from_values(values)))
-        else:
+            return FrameValues(values)
+        if physics.core == "compiled":
             kernels.sample_frame(*physics.truth_kernel_args(), self._state, self._draws, values)
-            self._after_kernel(kernels)
+        else:  # the reference physics, measured by the compiled sensors
+            physics.truth_into(values)
+            kernels.measure_into(self._state, self._draws, values)
+        self._after_kernel(kernels)
         return FrameValues(values)
 
     def measure(self, truth: PhysicsTruth) -> SensorFrame:

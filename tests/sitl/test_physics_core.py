@@ -106,18 +106,23 @@ def test_sampled_frames_are_the_reference_bit_for_bit(world: str) -> None:
     vehicle, flown = load_vehicle(), load_world(world)
     dt_s = 1.0 / vehicle.rates.control_hz
     reference, compiled = _pair(world)
-    sensors = {core: SensorModel(flown, vehicle, 5, dt_s, core=core) for core in CORES}
-    for physics in (reference, compiled):
+    mixed = OctoPhysics(vehicle, 3, flown, core="reference")  # measured by compiled sensors
+    runs = [
+        (physics, SensorModel(flown, vehicle, 5, dt_s, core=core))
+        for physics, core in ((reference, "reference"), (compiled, "compiled"), (mixed, "compiled"))
+    ]
+    for physics, _ in runs:
         physics.reset_hover(np.array([0.0, 0.0, -3.0]))
     throttle = reference.hover_throttle() * 1.01
     fixes = 0
     for frame in range(700):
         values = []
-        for physics, core in ((reference, "reference"), (compiled, "compiled")):
-            sensors[core].gps_failed = 300 <= frame < 340
-            values.append(sensors[core].sample(physics).values)
+        for physics, sensors in runs:
+            sensors.gps_failed = 300 <= frame < 340
+            values.append(sensors.sample(physics).values)
             physics.advance(throttle, 4)
         np.testing.assert_array_equal(values[1], values[0])
+        np.testing.assert_array_equal(values[2], values[0])
         fixes += bool(values[0][layout.GPS_FIX])
     assert 0 < fixes < 700 - 40 and not np.isnan(values[0][: layout.GPS_POS]).any()
 
