@@ -1,11 +1,13 @@
-"""The compiled physics core: `OctoPhysics`'s RK4 frame (derivative, drag, ground) in numba.
+"""The compiled physics core: `OctoPhysics`'s RK4 frame (derivative, drag, ground), its truth
+and the sensors' measurement of it, in numba.
 
-Each kernel repeats the plain-Python reference in model.py expression by expression, in the
-same operation order and without fastmath, so both cores compute the same floats; the tests
-hold them to it. Every constant is packed once into one float array (`pack_constants`), a
-frame's inputs and outputs live in another reused frame after frame, and a frame runs in place
-on the state with preallocated work rows: nothing is allocated, and a call passes five arrays
-(numba's dispatch costs about a microsecond per argument).
+Each kernel repeats the plain-Python reference (model.py, sensors.py, noise.py) expression by
+expression, in the same operation order and without fastmath, so both cores compute the same
+floats; the tests hold them to it. Every constant is packed once into one float array
+(`pack_constants`), a frame's inputs and outputs live in another reused frame after frame, the
+sensors' state in a third (`pack_sensors`), and a frame runs in place on the state with
+preallocated work rows: nothing is allocated but the frame's values (layout.py), and a call
+passes at most six arrays (numba's dispatch costs about a microsecond per argument).
 """
 
 from __future__ import annotations

@@ -119,7 +119,8 @@ class SensorModel:
             gps_dt,
             [vel_h, vel_h, vel_v],
         )
-        self._gps_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(round(gps.latency_s / dt))
+        gps_delay_frames = round(gps.latency_s / dt)
+        self._gps_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(gps_delay_frames)
         self._tilt = SensorNoise(
             stream_rng(seed, Stream.UNIT_TILT),
             dt,
@@ -145,7 +146,7 @@ class SensorModel:
             self._state = kernels.pack_sensors(
                 self.field_ned_gauss,
                 self.gps_every,
-                round(gps.latency_s / dt),
+                gps_delay_frames,
                 unit_delay_frames,
                 [(n.active, n.decay, n.bias, n.walk, n.white) for n in streams],
             )
