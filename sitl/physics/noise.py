@@ -24,7 +24,8 @@ def per_sample_sigma(density: float, dt_s: float) -> float:
 class SensorNoise:
     """Per-axis error e = b + σ_w·n, b_{k+1} = b_k·exp(−Δt/τ) + σ_b·√Δt·n' (Gazebo's IMU model);
     b starts at a seeded Gaussian turn-on value. With every σ zero it draws nothing. The
-    compiled core steps the same model on the same blocks of draws (_compiled.measure_into)."""
+    compiled core steps the same model on the same blocks of draws
+    (_compiled_sensors.measure_into)."""
 
     def __init__(
         self,

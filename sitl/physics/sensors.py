@@ -5,7 +5,7 @@ GNSS fix and the unit IMUs are delayed by whole frames. An injected GNSS failure
 silences the receiver, as PX4 SITL's `failure gps off` does. In the `ideal` world every error
 is zero and every measured value is the truth itself. Equations and values: docs/physics.md.
 The compiled core keeps the whole model's state in one array and measures a frame in one kernel
-call (_compiled.measure_into), on the same draws as the reference's Python: the same values.
+call (_compiled_sensors.measure_into), on the same draws as the reference's Python: the same values.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from firmware_model.sensing import (
 
 from . import layout
 from ._rotation import to_body
-from .core import compiled_kernels, resolve_core
+from .core import compiled_sensor_kernels, resolve_core
 from .frame import FrameValues, measured_from, write_measured, write_truth
 from .layout import GPS_3D_FIX
 from .model import OctoPhysics, PhysicsTruth
@@ -139,7 +139,7 @@ class SensorModel:
         self._unit_delay: DelayLine[tuple[Vec, Vec]] = DelayLine(unit_delay_frames)
         self._frame = 0
         self._gps_failed = False
-        kernels = compiled_kernels() if resolve_core(core) == "compiled" else None
+        kernels = compiled_sensor_kernels() if resolve_core(core) == "compiled" else None
         self._kernels = kernels
         if kernels is not None:
             streams = self._streams()

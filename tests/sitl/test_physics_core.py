@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -201,8 +202,7 @@ def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
         [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr
-    loaded = {line.split("_compiled.")[1].split("-")[0] for line in done.stdout.splitlines()
-              if "data loaded" in line and "_compiled." in line}  # fmt: skip
+    loaded = set(re.findall(r"data loaded from .*/_compiled(?:_sensors)?\.(\w+)-", done.stdout))
     assert {
         "advance_frame",
         "truth_into",
