@@ -191,13 +191,13 @@ class SensorModel:
         """This frame's truth and its measurements (once per frame, in order: the delays count
         frames); with the compiled core on both sides from one kernel call."""
         values = np.empty(layout.SIZE)
-        values[layout.TIME] = physics.time_s
         kernels = self._kernels
         if kernels is None:
             physics.truth_into(values)
             write_measured(values, self._measure(PhysicsTruth.from_values(values)))
             return FrameValues(values)
         if physics.core == "compiled":
+            values[layout.TIME] = physics.time_s  # the one field the kernel does not write
             kernels.sample_frame(*physics.truth_kernel_args(), self._state, self._draws, values)
         else:  # the reference physics, measured by the compiled sensors
             physics.truth_into(values)
