@@ -6,12 +6,27 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["DEFAULT_HOME", "GeoOrigin", "isa_altitude_m", "isa_pressure_hpa", "origin_from_fix"]
+__all__ = [
+    "DEFAULT_HOME",
+    "EARTH_RADIUS_M",
+    "ISA_EXPONENT",
+    "ISA_K_PER_M",
+    "ISA_LAPSE_C_PER_M",
+    "ISA_SEA_LEVEL_C",
+    "SEA_LEVEL_HPA",
+    "GeoOrigin",
+    "isa_altitude_m",
+    "isa_pressure_hpa",
+    "isa_temperature_c",
+    "origin_from_fix",
+]
 
-_EARTH_RADIUS_M = 6_371_000.0
-_SEA_LEVEL_HPA = 1013.25
-_ISA_K = 2.25577e-5  # 1/m: lapse rate / sea-level temperature
-_ISA_EXPONENT = 5.25588  # g·M / (R·lapse rate)
+EARTH_RADIUS_M = 6_371_000.0
+SEA_LEVEL_HPA = 1013.25
+ISA_K_PER_M = 2.25577e-5  # lapse rate / sea-level temperature
+ISA_EXPONENT = 5.25588  # g·M / (R·lapse rate)
+ISA_SEA_LEVEL_C = 15.0
+ISA_LAPSE_C_PER_M = 0.0065
 
 
 @dataclass(frozen=True)
@@ -24,18 +39,21 @@ class GeoOrigin:
 
     def to_global(self, north_m: float, east_m: float, down_m: float) -> tuple[float, float, float]:
         """Latitude (deg), longitude (deg), altitude AMSL (m) of a local point."""
-        lat = self.lat_deg + math.degrees(north_m / _EARTH_RADIUS_M)
-        lon = self.lon_deg + math.degrees(
-            east_m / (_EARTH_RADIUS_M * math.cos(math.radians(self.lat_deg)))
-        )
+        lat = self.lat_deg + math.degrees(north_m / EARTH_RADIUS_M)
+        lon = self.lon_deg + math.degrees(east_m / self.east_m_per_rad)
         return lat, lon, self.alt_m - down_m
+
+    @property
+    def east_m_per_rad(self) -> float:
+        """Metres east per radian of longitude at the origin's latitude."""
+        return EARTH_RADIUS_M * math.cos(math.radians(self.lat_deg))
 
     def to_local(self, lat_deg: float, lon_deg: float, alt_m: float) -> tuple[float, float, float]:
         """North, east, down (m) of a geodetic point."""
-        north = math.radians(lat_deg - self.lat_deg) * _EARTH_RADIUS_M
+        north = math.radians(lat_deg - self.lat_deg) * EARTH_RADIUS_M
         east = (
             math.radians(lon_deg - self.lon_deg)
-            * _EARTH_RADIUS_M
+            * EARTH_RADIUS_M
             * math.cos(math.radians(self.lat_deg))
         )
         return north, east, self.alt_m - alt_m
@@ -56,9 +74,14 @@ def origin_from_fix(
 
 def isa_pressure_hpa(alt_m: float) -> float:
     """ISA troposphere static pressure at an altitude AMSL."""
-    return float(_SEA_LEVEL_HPA * (1.0 - _ISA_K * alt_m) ** _ISA_EXPONENT)
+    return float(SEA_LEVEL_HPA * (1.0 - ISA_K_PER_M * alt_m) ** ISA_EXPONENT)
+
+
+def isa_temperature_c(alt_m: float) -> float:
+    """ISA troposphere temperature at an altitude AMSL."""
+    return ISA_SEA_LEVEL_C - ISA_LAPSE_C_PER_M * alt_m
 
 
 def isa_altitude_m(pressure_hpa: float) -> float:
     """The altitude AMSL of an ISA pressure (inverse of isa_pressure_hpa)."""
-    return float((1.0 - (pressure_hpa / _SEA_LEVEL_HPA) ** (1.0 / _ISA_EXPONENT)) / _ISA_K)
+    return float((1.0 - (pressure_hpa / SEA_LEVEL_HPA) ** (1.0 / ISA_EXPONENT)) / ISA_K_PER_M)

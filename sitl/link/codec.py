@@ -40,6 +40,26 @@ class Sender:
     def __init__(self, mav: Any) -> None:
         self.mav = mav
 
+    @property
+    def sequence(self) -> int:
+        """The sequence number the next frame gets (an encoder outside this class that frames
+        several messages takes its numbers from here and sets the next one)."""
+        return int(self.mav.seq)
+
+    @sequence.setter
+    def sequence(self, value: int) -> None:
+        self.mav.seq = value % 256
+
+    @property
+    def ids(self) -> tuple[int, int]:
+        """The system and component id the frames carry."""
+        return self.mav.srcSystem, self.mav.srcComponent
+
+    @property
+    def signing(self) -> bool:
+        """Whether frames go out signed (then only `pack` and `encode` may frame them)."""
+        return bool(self.mav.signing.sign_outgoing)
+
     def pack(self, msg: Any) -> bytes:
         """Encode one message with the next sequence number (signed when signing)."""
         data: bytes = msg.pack(self.mav)
@@ -51,7 +71,7 @@ class Sender:
         `pack`, without building the message (the hot paths' frames); signed frames go
         through `pack`."""
         mav = self.mav
-        if mav.signing.sign_outgoing:
+        if self.signing:
             return self.pack(cls(*args))
         data = _encoder(cls)(mav.seq, mav.srcSystem, mav.srcComponent, args)
         mav.seq = (mav.seq + 1) % 256
@@ -102,6 +122,11 @@ class Codec:
     def signing(self) -> bool:
         """Whether frames are signed and checked."""
         return self._check is not None
+
+    @property
+    def main_sender(self) -> Sender:
+        """The sender whose sequence numbers `pack` and `encode` use."""
+        return self._sender
 
     def pack(self, msg: Any) -> bytes:
         """Encode one message with the next sequence number (signed when signing)."""

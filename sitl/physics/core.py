@@ -1,8 +1,8 @@
 """Which physics core integrates: the numba-compiled one, or the plain-Python reference.
 
-The reference (model.py, sensors.py) is the specification; the compiled core (_compiled.py,
-_compiled_sensors.py) is tested equal to it. Without an importable numba the reference runs,
-and says so once on stderr.
+The reference (model.py, sensors.py, hil.py) is the specification; the compiled core
+(_compiled.py, _compiled_sensors.py, _compiled_hil.py) is tested equal to it. Without an
+importable numba the reference runs, and says so once on stderr.
 """
 
 from __future__ import annotations
@@ -11,7 +11,13 @@ import functools
 import sys
 from types import ModuleType
 
-__all__ = ["PHYSICS_CORES", "compiled_kernels", "compiled_sensor_kernels", "resolve_core"]
+__all__ = [
+    "PHYSICS_CORES",
+    "compiled_hil_kernels",
+    "compiled_kernels",
+    "compiled_sensor_kernels",
+    "resolve_core",
+]
 
 PHYSICS_CORES = ("compiled", "reference")
 """The `--physics-core` choices; `compiled` is the default."""
@@ -39,6 +45,16 @@ def compiled_sensor_kernels() -> ModuleType | None:
     from . import _compiled_sensors
 
     return _compiled_sensors
+
+
+@functools.cache
+def compiled_hil_kernels() -> ModuleType | None:
+    """The compiled HIL framing's module, or None when the compiled core is not importable."""
+    if compiled_kernels() is None:
+        return None
+    from . import _compiled_hil
+
+    return _compiled_hil
 
 
 def resolve_core(name: str | None = None) -> str:

@@ -1,17 +1,24 @@
 """The simulator's messages to the FC: the truth (HIL_STATE_QUATERNION, OCTO_UNIT_STATE) and
-the measurements (OCTO_UNIT_SENSOR, HIL_GPS, HIL_SENSOR), as PX4's HIL set plus our dialect."""
+the measurements (OCTO_UNIT_SENSOR, HIL_GPS, HIL_SENSOR), as PX4's HIL set plus our dialect.
+
+`HilEncoder.encode` frames them; under the compiled core in one numba call (_compiled_hil):
+framed in Python they took most of the physics' turnaround, which the FC waits for.
+"""
 
 from __future__ import annotations
 
 import math
 from typing import Any
 
+import numpy as np
+
 from firmware_model import ROTOR_COUNT, UNIT_COUNT
 
-from ..geo import GeoOrigin, isa_pressure_hpa
-from ..link import Outgoing, mavlink
+from ..geo import GeoOrigin, isa_pressure_hpa, isa_temperature_c
+from ..link import Outgoing, Sender, mavlink
 from . import layout
 from .battery import PackReading
+from .core import compiled_hil_kernels, resolve_core
 from .frame import FrameValues
 
 __all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "battery_status"]
@@ -22,8 +29,6 @@ _IMU_FIELDS = 0b111 | 0b111 << 3
 _MAG_FIELDS = 0b111 << 6
 _BARO_FIELDS = 1 << 9 | 1 << 11 | 1 << 12
 HIL_SENSOR_FIELDS = _IMU_FIELDS | _MAG_FIELDS | _BARO_FIELDS
-_SEA_LEVEL_C = 15.0
-_LAPSE_C_PER_M = 0.0065
 _CM = 100.0
 
 
@@ -56,16 +61,70 @@ def _int16(value: float) -> int:
     return max(-32767, min(32767, round(value)))
 
 
+def _ground_speed(vn: float, ve: float) -> float:
+    """√(vn² + ve²), as the kernel computes it (CPython's and numba's math.hypot differ in the
+    last bit for 0.6 % of velocities)."""
+    return math.sqrt(vn * vn + ve * ve)
+
+
 class HilEncoder:
     """Builds one frame's messages; HIL_SENSOR id 0 goes last, as it drives the FC's clock.
 
     The messages are not built: on the lockstep's hot path a pymavlink object costs twice its
-    encoding."""
+    encoding. `core` (None: compiled when numba imports) chooses how `encode` frames them."""
 
-    def __init__(self, origin: GeoOrigin, gravity_mps2: float, with_truth: bool = True) -> None:
+    def __init__(
+        self,
+        origin: GeoOrigin,
+        gravity_mps2: float,
+        with_truth: bool = True,
+        core: str | None = None,
+    ) -> None:
         self.origin = origin
         self.gravity_mps2 = gravity_mps2
         self.with_truth = with_truth  # False: the FC gets only what it measures
+        self._kernels = compiled_hil_kernels() if resolve_core(core) == "compiled" else None
+        if self._kernels is not None:
+            self._tables = self._kernels.tables()
+            self._out = np.zeros(self._kernels.BUFFER_BYTES, dtype=np.uint8)
+            self._constants = self._kernels.frame_constants(
+                origin.lat_deg,
+                origin.lon_deg,
+                origin.alt_m,
+                origin.east_m_per_rad,
+                1000.0 / gravity_mps2,
+                HIL_SENSOR_FIELDS,
+                with_truth,
+            )
+
+    def encode(self, frame: FrameValues, sender: Sender, inserted: Outgoing | None = None) -> bytes:
+        """The frame's messages framed by `sender`, `inserted` (if any) just before HIL_SENSOR:
+        the bytes of `messages` encoded one by one, in one kernel call when compiled."""
+        kernels = self._kernels
+        if kernels is None or sender.signing:
+            return self._encode_each(frame, sender, inserted)
+        seq = sender.sequence
+        system_id, component_id = sender.ids
+        end, sensor_at, count = kernels.pack_frame(
+            frame.values, self._constants, *self._tables, seq, system_id, component_id,
+            0 if inserted is None else 1, self._out,
+        )  # fmt: skip
+        if end < 0:  # a value the kernel does not frame: the reference's error, if any
+            return self._encode_each(frame, sender, inserted)
+        out = self._out
+        if inserted is None:
+            sender.sequence = seq + count
+            return out[:end].tobytes()
+        sender.sequence = seq + count - 2  # the number the kernel left before HIL_SENSOR's
+        middle = sender.encode(*inserted)
+        sender.sequence = seq + count
+        return out[:sensor_at].tobytes() + middle + out[sensor_at:end].tobytes()
+
+    def _encode_each(self, frame: FrameValues, sender: Sender, inserted: Outgoing | None) -> bytes:
+        outgoing = self.messages(frame)
+        if inserted is not None:
+            outgoing.insert(-1, inserted)
+        return b"".join(sender.encode(cls, args) for cls, args in outgoing)
 
     def messages(self, frame: FrameValues) -> list[Outgoing]:
         """The truth messages (unless withheld), then the measured ones of the same frame."""
@@ -110,7 +169,7 @@ class HilEncoder:
                     _int16(ve * _CM),
                     _int16(vd * _CM),
                     0,
-                    min(65535, round(math.hypot(vn, ve) * _CM)),
+                    min(65535, round(_ground_speed(vn, ve) * _CM)),
                     *(
                         _int16(a * milli_g)
                         for a in v[layout.SPECIFIC_FORCE : layout.SPECIFIC_FORCE + 3]
@@ -135,7 +194,7 @@ class HilEncoder:
     def _gps(self, time_us: int, v: list[float]) -> tuple[Any, ...]:
         lat, lon, alt = self.origin.to_global(*v[layout.GPS_POS : layout.GPS_POS + 3])
         vn, ve, vd = v[layout.GPS_VEL : layout.GPS_VEL + 3]
-        ground_speed = math.hypot(vn, ve)
+        ground_speed = _ground_speed(vn, ve)
         course = math.degrees(math.atan2(ve, vn)) % 360.0
         return (
             time_us,
@@ -165,7 +224,7 @@ class HilEncoder:
             isa_pressure_hpa(pressure_alt),
             0.0,
             pressure_alt,
-            _SEA_LEVEL_C - _LAPSE_C_PER_M * pressure_alt,
+            isa_temperature_c(pressure_alt),
             HIL_SENSOR_FIELDS,
             0,
         )

@@ -146,7 +146,7 @@ class PhysicsServer:
         sensors = SensorModel(
             cfg.world, cfg.vehicle, cfg.seed, self.frame_dt_s, cfg.gps_hz, physics.core
         )
-        hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2, cfg.truth_to_fc)
+        hil = HilEncoder(cfg.home, cfg.vehicle.body.gravity_mps2, cfg.truth_to_fc, physics.core)
         pack = LipoPack(cfg.world.battery)
         battery_every = max(1, round(1.0 / (_BATTERY_HZ * self.frame_dt_s)))
         stats = RunStats()
@@ -157,16 +157,15 @@ class PhysicsServer:
         sched_from: SchedSample | None = None
         wall_start = time.perf_counter()
         frame = 0
-        encode = stream.codec.encode
+        sender = stream.codec.main_sender
         try:
             while True:
                 if cfg.duration_s is not None and physics.time_s >= cfg.duration_s - 1e-9:
                     stats.ended = "duration reached"
                     break
-                outgoing = hil.messages(sensors.sample(physics))
-                if frame % battery_every == 0:  # ahead of HIL_SENSOR, which closes the frame
-                    outgoing.insert(-1, battery_status(pack.reading))
-                payload = b"".join(encode(cls, args) for cls, args in outgoing)
+                # BATTERY_STATUS goes ahead of HIL_SENSOR, which closes the frame.
+                battery = battery_status(pack.reading) if frame % battery_every == 0 else None
+                payload = hil.encode(sensors.sample(physics), sender, battery)
                 time_us = round(physics.time_s * 1e6)
                 reply = self._exchange(stream, payload, time_us, stats, physics, sensors)
                 if reply is None:

@@ -202,13 +202,15 @@ def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
         [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr
-    loaded = set(re.findall(r"data loaded from .*/_compiled(?:_sensors)?\.(\w+)-", done.stdout))
+    pattern = r"data loaded from .*/_compiled(?:_sensors|_hil)?\.(\w+)-"
+    loaded = set(re.findall(pattern, done.stdout))
     assert {
         "advance_frame",
         "truth_into",
         "sample_frame",
         "measure_into",
         "turbulence_step",
+        "pack_frame",
     } <= loaded
     assert "data saved" not in done.stdout
 
@@ -232,6 +234,15 @@ def test_after_the_warm_up_a_flight_compiles_nothing(tmp_path: Path) -> None:
         "p.spin_down()\n"
         "p.advance([0.0] * 8, 4, 0.0)\n"
         "p.truth()\n"
+        "from sitl.geo import DEFAULT_HOME\n"
+        "from sitl.link import Codec\n"
+        "from sitl.physics.battery import LipoPack\n"
+        "from sitl.physics.hil import HilEncoder, battery_status\n"
+        "from sitl.physics.sensors import SensorModel\n"
+        "frame = SensorModel(load_world('outdoor'), v, 0, 0.004).sample(p)\n"
+        "hil = HilEncoder(DEFAULT_HOME, 9.81, with_truth=False, core='compiled')\n"
+        "reading = battery_status(LipoPack(load_world('outdoor').battery).reading)\n"
+        "hil.encode(frame, Codec(1, 1).main_sender, reading)\n"
     )
     env = {**os.environ, "NUMBA_DEBUG_CACHE": "1", "NUMBA_CACHE_DIR": str(tmp_path)}
     done = subprocess.run(
