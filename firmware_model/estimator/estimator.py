@@ -118,6 +118,13 @@ class Estimator:
         return self._tilt_aligned and self._yaw_aligned
 
     @property
+    def gps_fusion_age_s(self) -> float:
+        """Seconds since GPS was last fused (inf before the first fix)."""
+        if self._time_s is None:
+            return math.inf
+        return self._time_s - self._last_gps_fusion_s
+
+    @property
     def gyro_bias_rps(self) -> Vec:
         """The estimated gyro bias b̂_g (body FRD)."""
         return np.array(self._ekf.gyro_bias)
@@ -136,7 +143,7 @@ class Estimator:
 
     def _build_status(self) -> EstimatorStatus:
         t, P = self._tally, self._ekf.P
-        age = math.inf if self._time_s is None else self._time_s - self._last_gps_fusion_s
+        age = self.gps_fusion_age_s
         return EstimatorStatus(
             aligned=self.aligned,
             gps_fusion_age_s=age,

@@ -80,6 +80,7 @@ def bench_sitl(
     }
     compiled, reference = runs["compiled"], runs["reference"]
     log = min(remote["compiled"], key=lambda run: run[0])[1]
+    frame_us, reply_us, stages = _number(_FRAME, log, 1), _number(_FRAME, log, 2), _fc_stages(log)
     steps = round(sim_time_s * vehicle.rates.control_hz)
     core_speedup = reference["inprocess_wall_s"] / compiled["inprocess_wall_s"]
     ratio = compiled["speed_ratio"]
@@ -94,13 +95,14 @@ def bench_sitl(
         "physics_core": "compiled",  # the top-level run keys; the reference's under `reference`
         **compiled,
         "inprocess_step_us": round(1e6 * compiled["inprocess_wall_s"] / steps, 1),
-        "mavlink_frame_us": _number(_FRAME, log, 1),
-        "mavlink_fc_reply_us": _number(_FRAME, log, 2),
+        "mavlink_frame_us": frame_us,
+        "mavlink_fc_reply_us": reply_us,
+        "critical_path_us": _critical_path(frame_us, reply_us, stages),
         "physics_cpu_us": _number(_PHYSICS_CPU, log, 1),
         "physics_cpu_wait_us": _number(_PHYSICS_CPU, log, 2),
         "fc_cpu_us": _number(_FC_CPU, log, 1),
         "fc_cpu_wait_us": _number(_FC_CPU, log, 2),
-        "fc_stages_us": _fc_stages(log),
+        "fc_stages_us": stages,
         "reference": reference,
         "core_speedup": round(core_speedup, 3),
         "target_mavlink_rtf": MIN_MAVLINK_RTF,
@@ -144,6 +146,24 @@ _FC_STAGE_LINE = re.compile(
 )
 
 
+def _critical_path(
+    frame_us: float | None, reply_us: float | None, stages: dict[str, int | None]
+) -> dict[str, float | None]:
+    """A lockstep frame in series: the physics' turnaround (from the FC's reply to the next
+    frame sent), the FC's work before its reply, and the rest of the wait for the reply (the
+    two hand-overs through the kernel and the FC's loop). The FC's later work overlaps the
+    physics' turnaround."""
+    before = [stages[name] for name in FC_STAGES[: FC_STAGES.index("encode") + 1]]
+    if frame_us is None or reply_us is None or any(value is None for value in before):
+        return dict.fromkeys(("physics_turnaround", "fc_before_reply", "handover"))
+    fc_before_reply = float(sum(value for value in before if value is not None))
+    return {
+        "physics_turnaround": frame_us - reply_us,
+        "fc_before_reply": fc_before_reply,
+        "handover": reply_us - fc_before_reply,
+    }
+
+
 def _fc_stages(log: str) -> dict[str, int | None]:
     """The FC's µs per armed frame by stage, from its end-of-run line (None where absent)."""
     match = _FC_STAGE_LINE.search(log)
@@ -160,7 +180,7 @@ def format_bench(report: dict[str, Any]) -> str:
     """The human-readable lines of a bench report."""
     verdict = "meets" if report["meets_targets"] else "MISSES"
     reference = report["reference"]
-    stages = report["fc_stages_us"]
+    stages, path = report["fc_stages_us"], report["critical_path_us"]
     stage_text = (
         ", ".join(f"{name} {value}" for name, value in stages.items())
         if all(value is not None for value in stages.values())
@@ -183,6 +203,9 @@ def format_bench(report: dict[str, Any]) -> str:
             f"  per control step (compiled): in-process {report['inprocess_step_us']} us; MAVLink "
             f"frame {report['mavlink_frame_us']} us, of which {report['mavlink_fc_reply_us']} us "
             "from sending the frame to the FC's reply",
+            f"  in series (us): physics turnaround {path['physics_turnaround']}, FC before "
+            f"its reply {path['fc_before_reply']}, hand-overs and the FC's loop "
+            f"{path['handover']} (the FC's telemetry overlaps the physics' turnaround)",
             f"  per frame on a CPU / waiting for a CPU: physics {report['physics_cpu_us']} / "
             f"{report['physics_cpu_wait_us']} us, FC {report['fc_cpu_us']} / "
             f"{report['fc_cpu_wait_us']} us (both poll while the other computes)",

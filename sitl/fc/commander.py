@@ -85,9 +85,18 @@ class Commander:
         self._throttle = np.zeros(ROTOR_COUNT)
         self._touchdown_s = 0.0
         self.lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
-        self.snapshot = self._snapshot(stepped=False)
+        self._stepped = False  # FlightCore ran in the last frame
+        self._snapshot: ControlSnapshot | None = None  # built when first read
 
     # -- what others read -----------------------------------------------------------------
+    @property
+    def snapshot(self) -> ControlSnapshot:
+        """The control as the last frame (or command) left it, built at its first reading: the
+        FC reads it after its reply, so building it costs the lockstep nothing."""
+        if self._snapshot is None:
+            self._snapshot = self._build_snapshot()
+        return self._snapshot
+
     @property
     def armed(self) -> bool:
         """Motors armed."""
@@ -133,7 +142,7 @@ class Commander:
         stepped = False
         if self._accept(est) and self.clock.control_due(self.params["CTRL_RATE_HZ"]):
             stepped = self._control_step(est)
-        self.snapshot = self._snapshot(stepped)
+        self._new_snapshot(stepped)
         return self._throttle
 
     def _accept(self, est: VehicleEstimate) -> bool:
@@ -218,14 +227,18 @@ class Commander:
                 self._touchdown_s = self.clock.time_s
         self.profile.track(self.clock.flight_s())
 
-    def _snapshot(self, stepped: bool) -> ControlSnapshot:
+    def _new_snapshot(self, stepped: bool) -> None:
+        """The state changed: the next reading builds a new snapshot."""
+        self._stepped, self._snapshot = stepped, None
+
+    def _build_snapshot(self) -> ControlSnapshot:
         return ControlSnapshot(
             time_s=self.clock.time_s,
             estimate=self._estimate,
             setpoint=self._setpoint,
             output=self._output,
             throttle=self._throttle,
-            stepped=stepped,
+            stepped=self._stepped,
             allocator_id=self.core_params.allocator_id,
             profile_phase=self.profile.phase_id(self.clock.flight_s()),
             motor_limit_n=self.core.vehicle.motor_limit_n,
@@ -286,7 +299,7 @@ class Commander:
         self._mode = FlightMode.POSCTL
         self._intended = FlightMode.POSCTL
         self.report.say(SEV_INFO, "Disarmed")
-        self.snapshot = self._snapshot(stepped=False)
+        self._new_snapshot(stepped=False)
         return None
 
     def set_mode(self, mode: FlightMode, wall_now: float) -> str | None:
@@ -505,7 +518,7 @@ class Commander:
             self.disarm(force=True)
         self._estimate = None
         self._home_set = False
-        self.snapshot = self._snapshot(stepped=False)
+        self._new_snapshot(stepped=False)
 
     def simulator_resumed(self, home_known: bool) -> None:
         """Frames again after a silence, in the same run: the failsafe ends; home stays."""

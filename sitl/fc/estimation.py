@@ -4,7 +4,7 @@ parameters from the FC's, when it is ready to fly, and its health told to the gr
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, Protocol
 
 from firmware_model import Estimator, EstimatorParams, EstimatorStatus, Vehicle, VehicleEstimate
 from firmware_model.estimator.params import ESTIMATOR_PARAMETERS
@@ -14,7 +14,7 @@ from .params import EKF_TYPES, ParamStore
 from .reporter import SEV_INFO, SEV_WARNING, Reporter
 from .sensing import SensorDecoder
 
-__all__ = ["FcEstimation", "Readiness", "estimator_params"]
+__all__ = ["AidingState", "FcEstimation", "Readiness", "estimator_params"]
 
 _FRESH_GPS_S = 0.5  # GPS fused this recently counts as unbroken aiding (GPS comes at 5-10 Hz)
 _REJECTIONS = ("imu", "unit", "mag", "baro", "gps")
@@ -27,6 +27,16 @@ def estimator_params(values: Mapping[str, float]) -> EstimatorParams:
     )
 
 
+class AidingState(Protocol):
+    """What readiness reads: an EstimatorStatus, or the Estimator itself (cheaper, per frame)."""
+
+    @property
+    def aligned(self) -> bool: ...
+
+    @property
+    def gps_fusion_age_s(self) -> float: ...
+
+
 class Readiness:
     """Ready to fly once aligned with GPS fused, unbroken, for `required_s` (EKF2_REQ_GPS_H,
     as PX4's preflight check); an outage starts the count again."""
@@ -35,9 +45,9 @@ class Readiness:
         self.required_s = required_s
         self._aided_since_s: float | None = None
 
-    def update(self, time_s: float, status: EstimatorStatus) -> bool:
+    def update(self, time_s: float, state: AidingState) -> bool:
         """Whether the estimate is fit to fly on at `time_s`."""
-        aided = status.aligned and status.gps_fusion_age_s <= _FRESH_GPS_S
+        aided = state.aligned and state.gps_fusion_age_s <= _FRESH_GPS_S
         if not aided:
             self._aided_since_s = None
             return False
@@ -64,6 +74,7 @@ class FcEstimation:
         self._generation = -1
         self._readiness = Readiness(params["EKF2_REQ_GPS_H"])
         self._told: EstimatorStatus | None = None
+        self._updated = False  # an update not yet reported
 
     @property
     def active(self) -> bool:
@@ -80,19 +91,27 @@ class FcEstimation:
         self.decoder.reset()
         self._estimator = None
         self._told = None
+        self._updated = False
         self.ready = False
 
     def update(self, sensor: Any) -> VehicleEstimate | None:
-        """The estimate after the frame a HIL_SENSOR closes (None: its frame is incomplete)."""
+        """The estimate after the frame a HIL_SENSOR closes (None: its frame is incomplete),
+        and whether it is `ready`; `tell_changes` then tells the ground what changed."""
         frame = self.decoder.frame(sensor)
         if frame is None:
             return None
         estimator = self._current()
         estimate = estimator.update(frame)
-        status = estimator.status
-        self.ready = self._readiness.update(frame.time_s, status)
-        self._tell(status)
+        self.ready = self._readiness.update(frame.time_s, estimator)  # not its whole status
+        self._updated = True
         return estimate
+
+    def tell_changes(self) -> None:
+        """STATUSTEXT on what the last update changed (once; after the FC's reply, as the
+        status it reads is built for the purpose)."""
+        if self._updated and self._estimator is not None:
+            self._updated = False
+            self._tell(self._estimator.status)
 
     def _current(self) -> Estimator:
         """The estimator, rebuilt (and aligned again) if its parameters changed since it was;

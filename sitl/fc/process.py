@@ -406,20 +406,18 @@ class FlightController:
         self.status.sensor = sensor
         if sensor.fields_updated & BARO_FIELDS == BARO_FIELDS:
             self.status.baro = sensor
-        if self.estimation.active:
+        estimating = self.estimation.active
+        if estimating:
             est = self.estimation.update(sensor)
-            self.status.estimator = self.estimation.status
             self.commander.estimator_fit(self.estimation.ready)
         else:
             est = self.truth.estimate(time_us)
-            self.status.estimator = None
             self.commander.estimator_fit(True)
         stages.lap(ESTIMATOR)
         if est is None:
             throttle = self.commander.snapshot.throttle  # no state for this frame: hold, reply
         else:
             throttle = self.commander.on_estimate(time_us / 1e6, est)
-            self._find_home(est)
         stages.lap(CoreStage.CONTROLLER)  # what the commander does around FlightCore
         controls = throttle.tolist() + [0.0] * (_CONTROL_SLOTS - ROTOR_COUNT)
         mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
@@ -432,12 +430,18 @@ class FlightController:
         self.sim.send(self._actuator)
         stages.lap(ENCODE)  # the reply, encoded and sent
         self._replied_wall = time.monotonic()
+        # What the reply does not need waits for it: the physics steps meanwhile.
+        self.status.estimator = self.estimation.status if estimating else None
+        if estimating:
+            self.estimation.tell_changes()
+        if est is not None:
+            self._find_home(est)
         self.frames += 1
         if self.commander.armed:
             if self._sched_from is None:
                 self._sched_from = sched_sample()  # count from the first armed frame
             self._run_frames += 1
-        if self.commander.snapshot.stepped and self.links.wants_steps:
+        if self.links.wants_steps and self.commander.snapshot.stepped:
             self.links.send_steps(time_us, self._step_builders)
         stages.lap(TELEMETRY)
         if stages.counting:

@@ -154,7 +154,7 @@ def _align(
 ) -> None:
     """Feed the estimator the held vehicle's sensors until it is ready to fly, as the FC
     process sets home (and so allows arming) only then."""
-    while not readiness.update(physics.time_s, estimator.status):
+    while not readiness.update(physics.time_s, estimator):
         if physics.time_s > ALIGN_TIMEOUT_S:
             raise RuntimeError(f"the estimator was not ready to fly after {ALIGN_TIMEOUT_S:g} s")
         estimator.update(sensors.sample(physics).measured())

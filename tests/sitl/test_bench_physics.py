@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sitl.bench.lockstep import FC_STAGES, _fc_stages
+from sitl.bench.lockstep import FC_STAGES, _critical_path, _fc_stages
 from sitl.bench.physics import bench_physics
 from sitl.physics import OctoPhysics, load_world
 from sitl.vehicle_file import load_vehicle
@@ -45,3 +45,15 @@ def test_fc_stage_line_is_read_and_its_absence_is_none() -> None:
     )
     assert _fc_stages(log) == dict(zip(FC_STAGES, (12, 95, 40, 30, 8, 10, 25), strict=True))
     assert _fc_stages("octo fc: run ended\n") == dict.fromkeys(FC_STAGES)
+
+
+def test_the_critical_path_splits_the_frame_at_the_fcs_reply() -> None:
+    """Frame 500 us, 400 of them waiting for the reply, 300 of the FC's stages before it."""
+    stages = dict(zip(FC_STAGES, (40, 100, 80, 50, 15, 15, 60), strict=True))
+    assert _critical_path(500.0, 400.0, stages) == {
+        "physics_turnaround": 100.0,
+        "fc_before_reply": 300.0,
+        "handover": 100.0,
+    }
+    assert set(_critical_path(None, 400.0, stages).values()) == {None}
+    assert set(_critical_path(500.0, 400.0, dict.fromkeys(FC_STAGES)).values()) == {None}

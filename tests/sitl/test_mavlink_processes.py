@@ -97,6 +97,9 @@ def test_bench_sitl_reports_both_cores_real_time_factors_from_one_run():
     assert set(report["fc_stages_us"]) == {
         "decode", "estimator", "controller", "allocator", "mixer", "encode", "telemetry"
     }  # fmt: skip
+    path = report["critical_path_us"]
+    assert sum(path.values()) == pytest.approx(report["mavlink_frame_us"])
+    assert min(path.values()) > 0
     assert isinstance(report["meets_targets"], bool)  # the targets are the bench's, not CI's
 
 
