@@ -61,7 +61,8 @@ _STATE_QUATERNION, _UNIT_STATE, _UNIT_SENSOR, _GPS, _SENSOR = range(len(MESSAGES
 _KINDS = "QqIiHhBbfd"
 _SIZES = (8, 8, 4, 4, 2, 2, 1, 1, 4, 8)
 _LOW = (0.0, -(2.0**63), 0.0, -(2.0**31), 0.0, -(2.0**15), 0.0, -128.0)
-_HIGH = (2.0**64 - 1, 2.0**63 - 1, 2.0**32 - 1, 2.0**31 - 1, 65535.0, 32767.0, 255.0, 127.0)
+# The 64-bit kinds' largest doubles below 2**64 and 2**63 (2**64 - 1 rounds up to 2**64).
+_HIGH = (2.0**64 - 2048, 2.0**63 - 1024, 2.0**32 - 1, 2.0**31 - 1, 65535.0, 32767.0, 255.0, 127.0)
 _FLOAT32, _FLOAT64 = 8, 9
 _MAX_VALUES = 40  # the most values (arrays flattened) of any message above
 _HEADER = 10
