@@ -154,9 +154,9 @@ def _critical_path(
     two hand-overs through the kernel and the FC's loop). The FC's later work overlaps the
     physics' turnaround."""
     before = [stages[name] for name in FC_STAGES[: FC_STAGES.index("encode") + 1]]
-    if frame_us is None or reply_us is None or any(value is None for value in before):
+    if frame_us is None or reply_us is None or None in before:
         return dict.fromkeys(("physics_turnaround", "fc_before_reply", "handover"))
-    fc_before_reply = float(sum(value for value in before if value is not None))
+    fc_before_reply = float(sum(before))  # ints: None was ruled out above
     return {
         "physics_turnaround": frame_us - reply_us,
         "fc_before_reply": fc_before_reply,

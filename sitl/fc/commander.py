@@ -85,16 +85,17 @@ class Commander:
         self._throttle = np.zeros(ROTOR_COUNT)
         self._touchdown_s = 0.0
         self.lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
-        self._stepped = False  # FlightCore ran in the last frame
-        self._snapshot: ControlSnapshot | None = None  # built when first read
+        self._snapshot: ControlSnapshot | None = None  # built from its fields when first read
+        self._snapshot_fields: dict[str, Any] = {}
+        self._new_snapshot(stepped=False)
 
     # -- what others read -----------------------------------------------------------------
     @property
     def snapshot(self) -> ControlSnapshot:
-        """The control as the last frame (or command) left it, built at its first reading: the
-        FC reads it after its reply, so building it costs the lockstep nothing."""
+        """The control as the last frame (or command) left it. Its fields are taken then, the
+        record is built at its first reading: the FC reads it after its reply."""
         if self._snapshot is None:
-            self._snapshot = self._build_snapshot()
+            self._snapshot = ControlSnapshot(**self._snapshot_fields)
         return self._snapshot
 
     @property
@@ -228,21 +229,19 @@ class Commander:
         self.profile.track(self.clock.flight_s())
 
     def _new_snapshot(self, stepped: bool) -> None:
-        """The state changed: the next reading builds a new snapshot."""
-        self._stepped, self._snapshot = stepped, None
-
-    def _build_snapshot(self) -> ControlSnapshot:
-        return ControlSnapshot(
-            time_s=self.clock.time_s,
-            estimate=self._estimate,
-            setpoint=self._setpoint,
-            output=self._output,
-            throttle=self._throttle,
-            stepped=self._stepped,
-            allocator_id=self.core_params.allocator_id,
-            profile_phase=self.profile.phase_id(self.clock.flight_s()),
-            motor_limit_n=self.core.vehicle.motor_limit_n,
-        )
+        """The state changed: the snapshot's fields are taken now."""
+        self._snapshot = None
+        self._snapshot_fields = {
+            "time_s": self.clock.time_s,
+            "estimate": self._estimate,
+            "setpoint": self._setpoint,
+            "output": self._output,
+            "throttle": self._throttle,
+            "stepped": stepped,
+            "allocator_id": self.core_params.allocator_id,
+            "profile_phase": self.profile.phase_id(self.clock.flight_s()),
+            "motor_limit_n": self.core.vehicle.motor_limit_n,
+        }
 
     # -- arming and modes -------------------------------------------------------------------
     def prearm_failure(self) -> str | None:

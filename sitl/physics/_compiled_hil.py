@@ -27,6 +27,7 @@ from ..geo import (
     ISA_SEA_LEVEL_C,
     SEA_LEVEL_HPA,
 )
+from .hil import CM_PER_M, GPS_DOP_CENTI, GPS_SATELLITES, INT16_LIMIT, UINT16_MAX
 from .layout import (
     ACCEL,
     BARO,
@@ -64,7 +65,10 @@ _LOW = (0.0, -(2.0**63), 0.0, -(2.0**31), 0.0, -(2.0**15), 0.0, -128.0)
 # The 64-bit kinds' largest doubles below 2**64 and 2**63 (2**64 - 1 rounds up to 2**64).
 _HIGH = (2.0**64 - 2048, 2.0**63 - 1024, 2.0**32 - 1, 2.0**31 - 1, 65535.0, 32767.0, 255.0, 127.0)
 _FLOAT32, _FLOAT64 = 8, 9
-_MAX_VALUES = 40  # the most values (arrays flattened) of any message above
+_VALUE_COUNTS = (19, 30, 9, 15, 16)
+"""What the kernel fills per message (arrays flattened): a field added to one of them in the
+dialect must be added to the kernel too, or `tables` refuses to start."""
+_MAX_VALUES = max(_VALUE_COUNTS)
 _HEADER = 10
 _CRC = 2
 BUFFER_BYTES = sum(_HEADER + cls.unpacker.size + _CRC for cls in MESSAGES)
@@ -89,7 +93,7 @@ def _wire(cls: Any) -> tuple[list[int], list[int]]:
     sources = [
         start[name] + i for name in cls.ordered_fieldnames for i in range(max(lengths[name], 1))
     ]
-    if len(sources) != len(kinds) or at > _MAX_VALUES:
+    if len(sources) != len(kinds):
         raise ValueError(f"{cls.msgname}: wire layout not understood")
     return sources, kinds
 
@@ -99,8 +103,13 @@ def tables() -> Tables:
     sources: list[int] = []
     kinds: list[int] = []
     bounds = [0]
-    for cls in MESSAGES:
+    for cls, count in zip(MESSAGES, _VALUE_COUNTS, strict=True):
         message_sources, message_kinds = _wire(cls)
+        if len(message_sources) != count:
+            raise ValueError(
+                f"{cls.msgname} has {len(message_sources)} values in the dialect, the HIL "
+                f"kernel fills {count}: update sitl/physics/_compiled_hil.py"
+            )
         sources += message_sources
         kinds += message_kinds
         bounds.append(len(sources))
@@ -130,9 +139,6 @@ def frame_constants(
     )
 
 
-_CM = 100.0
-
-
 @njit(cache=True)
 def _rounded(value: float, low: float, high: float) -> float:
     """round(value) clipped to [low, high]; NaN for a non-finite value (round() raises)."""
@@ -143,7 +149,7 @@ def _rounded(value: float, low: float, high: float) -> float:
 
 @njit(cache=True)
 def _int16(value: float) -> float:
-    return _rounded(value, -32767.0, 32767.0)
+    return _rounded(value, -float(INT16_LIMIT), float(INT16_LIMIT))
 
 
 @njit(cache=True)
@@ -156,11 +162,11 @@ def _state_quaternion(v: np.ndarray, c: np.ndarray, time_us: float, out: np.ndar
     out[8] = np.rint((c[0] + math.degrees(north / EARTH_RADIUS_M)) * 1e7)
     out[9] = np.rint((c[1] + math.degrees(east / c[3])) * 1e7)
     out[10] = np.rint((c[2] - down) * 1000.0)
-    out[11] = _int16(vn * _CM)
-    out[12] = _int16(ve * _CM)
-    out[13] = _int16(vd * _CM)
+    out[11] = _int16(vn * CM_PER_M)
+    out[12] = _int16(ve * CM_PER_M)
+    out[13] = _int16(vd * CM_PER_M)
     out[14] = 0.0
-    out[15] = _rounded(math.sqrt(vn * vn + ve * ve) * _CM, -math.inf, 65535.0)
+    out[15] = _rounded(math.sqrt(vn * vn + ve * ve) * CM_PER_M, -math.inf, float(UINT16_MAX))
     for axis in range(3):
         out[16 + axis] = _int16(v[SPECIFIC_FORCE + axis] * c[4])
 
@@ -186,14 +192,14 @@ def _gps(v: np.ndarray, c: np.ndarray, time_us: float, out: np.ndarray) -> None:
     out[2] = np.rint((c[0] + math.degrees(v[GPS_POS] / EARTH_RADIUS_M)) * 1e7)
     out[3] = np.rint((c[1] + math.degrees(v[GPS_POS + 1] / c[3])) * 1e7)
     out[4] = np.rint((c[2] - v[GPS_POS + 2]) * 1000.0)
-    out[5] = out[6] = 100.0
-    out[7] = _rounded(ground_speed * _CM, -math.inf, 65535.0)
-    out[8] = _int16(vn * _CM)
-    out[9] = _int16(ve * _CM)
-    out[10] = _int16(vd * _CM)
+    out[5] = out[6] = GPS_DOP_CENTI
+    out[7] = _rounded(ground_speed * CM_PER_M, -math.inf, float(UINT16_MAX))
+    out[8] = _int16(vn * CM_PER_M)
+    out[9] = _int16(ve * CM_PER_M)
+    out[10] = _int16(vd * CM_PER_M)
     course = math.degrees(math.atan2(ve, vn)) % 360.0
-    out[11] = np.rint(course * 100.0) % 36000.0 if ground_speed > 0.1 else 65535.0
-    out[12] = 12.0
+    out[11] = np.rint(course * 100.0) % 36000.0 if ground_speed > 0.1 else float(UINT16_MAX)
+    out[12] = GPS_SATELLITES
     out[13] = out[14] = 0.0
 
 
@@ -281,8 +287,8 @@ def pack_frame(
     """The frame's messages into `out`: (bytes, where HIL_SENSOR starts, messages), or
     (-1, 0, 0) when the reference must encode it. Sequence numbers run from `seq`, with
     `skip_before_sensor` left free before HIL_SENSOR (for a message the caller inserts)."""
-    values = np.empty(_MAX_VALUES)
-    wire = np.empty(_MAX_VALUES)
+    values = np.zeros(_MAX_VALUES)
+    wire = np.zeros(_MAX_VALUES)
     one32 = np.empty(1, np.float32)
     one64 = np.empty(1, np.float64)
     time_us = np.rint(v[TIME] * 1e6)

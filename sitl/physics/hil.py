@@ -21,7 +21,16 @@ from .battery import PackReading
 from .core import compiled_hil_kernels, resolve_core
 from .frame import FrameValues
 
-__all__ = ["HIL_SENSOR_FIELDS", "HilEncoder", "battery_status"]
+__all__ = [
+    "CM_PER_M",
+    "GPS_DOP_CENTI",
+    "GPS_SATELLITES",
+    "HIL_SENSOR_FIELDS",
+    "INT16_LIMIT",
+    "UINT16_MAX",
+    "HilEncoder",
+    "battery_status",
+]
 
 
 # PX4 accepts a group only with all its bits: accel, gyro, mag, baro (abs, alt, temperature).
@@ -29,10 +38,13 @@ _IMU_FIELDS = 0b111 | 0b111 << 3
 _MAG_FIELDS = 0b111 << 6
 _BARO_FIELDS = 1 << 9 | 1 << 11 | 1 << 12
 HIL_SENSOR_FIELDS = _IMU_FIELDS | _MAG_FIELDS | _BARO_FIELDS
-_CM = 100.0
+CM_PER_M = 100.0
+INT16_LIMIT = 32767  # the int16 fields' clip, ± (−32768 left out, as PX4's encoders do)
+GPS_DOP_CENTI = 100  # HDOP and VDOP 1.0, × 100
+GPS_SATELLITES = 12
 
 
-_UINT16_MAX = 65535
+UINT16_MAX = 65535
 _INT16_MAX = 32767
 _VOLTAGE_CELLS = 10  # BATTERY_STATUS.voltages
 
@@ -40,7 +52,7 @@ _VOLTAGE_CELLS = 10  # BATTERY_STATUS.voltages
 def battery_status(reading: PackReading) -> Outgoing:
     """BATTERY_STATUS as a power module measures it: the pack voltage in cell 0 (cells not
     measured: UINT16_MAX), the current; charge, consumption and time left unknown (−1)."""
-    millivolts = min(_UINT16_MAX - 1, round(reading.voltage_v * 1000.0))
+    millivolts = min(UINT16_MAX - 1, round(reading.voltage_v * 1000.0))
     return (
         mavlink.MAVLink_battery_status_message,
         (
@@ -48,8 +60,8 @@ def battery_status(reading: PackReading) -> Outgoing:
             mavlink.MAV_BATTERY_FUNCTION_ALL,
             mavlink.MAV_BATTERY_TYPE_LIPO,
             _INT16_MAX,  # temperature unknown
-            [millivolts] + [_UINT16_MAX] * (_VOLTAGE_CELLS - 1),
-            _int16(reading.current_a * _CM),
+            [millivolts] + [UINT16_MAX] * (_VOLTAGE_CELLS - 1),
+            _int16(reading.current_a * CM_PER_M),
             -1,
             -1,
             -1,
@@ -58,7 +70,7 @@ def battery_status(reading: PackReading) -> Outgoing:
 
 
 def _int16(value: float) -> int:
-    return max(-32767, min(32767, round(value)))
+    return max(-INT16_LIMIT, min(INT16_LIMIT, round(value)))
 
 
 def _ground_speed(vn: float, ve: float) -> float:
@@ -165,11 +177,11 @@ class HilEncoder:
                     round(lat * 1e7),
                     round(lon * 1e7),
                     round(alt * 1000.0),
-                    _int16(vn * _CM),
-                    _int16(ve * _CM),
-                    _int16(vd * _CM),
+                    _int16(vn * CM_PER_M),
+                    _int16(ve * CM_PER_M),
+                    _int16(vd * CM_PER_M),
                     0,
-                    min(65535, round(_ground_speed(vn, ve) * _CM)),
+                    min(UINT16_MAX, round(_ground_speed(vn, ve) * CM_PER_M)),
                     *(
                         _int16(a * milli_g)
                         for a in v[layout.SPECIFIC_FORCE : layout.SPECIFIC_FORCE + 3]
@@ -202,14 +214,14 @@ class HilEncoder:
             round(lat * 1e7),
             round(lon * 1e7),
             round(alt * 1000.0),
-            100,  # HDOP × 100
-            100,  # VDOP × 100
-            min(65535, round(ground_speed * _CM)),
-            _int16(vn * _CM),
-            _int16(ve * _CM),
-            _int16(vd * _CM),
-            round(course * 100.0) % 36000 if ground_speed > 0.1 else 65535,
-            12,
+            GPS_DOP_CENTI,
+            GPS_DOP_CENTI,
+            min(UINT16_MAX, round(ground_speed * CM_PER_M)),
+            _int16(vn * CM_PER_M),
+            _int16(ve * CM_PER_M),
+            _int16(vd * CM_PER_M),
+            round(course * 100.0) % 36000 if ground_speed > 0.1 else UINT16_MAX,  # unknown
+            GPS_SATELLITES,
             0,
             0,
         )

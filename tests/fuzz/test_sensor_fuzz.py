@@ -63,6 +63,7 @@ def _good_frames(estimation: FcEstimation, start_us: int, count: int) -> int:
             estimation.decoder.on_gps(_gps(time_us, *_HOME_E7, _ALT_2M_MM, [0, 0, 0]))
         estimation.decoder.on_units(_units(time_us, [0.0] * 4, [0.0] * 4))
         estimation.update(_sensor(time_us, [*_STILL, _PRESSURE_2M]))
+        estimation.tell_changes()  # the status and its STATUSTEXT, as the FC after its reply
         time_us += _STEP_US
     return time_us
 
@@ -88,6 +89,7 @@ def test_hostile_sensor_samples_never_raise_and_the_estimate_stays_finite(
     estimation.decoder.on_gps(_gps(time_us, lat, lon, alt, vel))
     estimation.decoder.on_units(_units(time_us, unit_values[:4], unit_values[4:]))
     estimation.update(_sensor(time_us, sensor_values))
+    estimation.tell_changes()
     time_us = _good_frames(estimation, time_us + _STEP_US, 5)
     estimation.decoder.on_units(_units(time_us, [0.0] * 4, [0.0] * 4))
     estimate = estimation.update(_sensor(time_us, [*_STILL, _PRESSURE_2M]))

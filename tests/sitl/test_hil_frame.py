@@ -17,10 +17,22 @@ FRAMES = 700  # 3500+ messages: the sequence numbers wrap many times; GNSS frame
 
 
 def _encoders(vehicle, with_truth: bool, origin: GeoOrigin = DEFAULT_HOME):
-    return (
+    """The compiled encoder (refusing to fall back on the reference) and the reference."""
+    compiled, reference = (
         HilEncoder(origin, vehicle.body.gravity_mps2, with_truth, core=core)
         for core in ("compiled", "reference")
     )
+    return compiled, reference
+
+
+def _kernel_only(encoder: HilEncoder, monkeypatch) -> HilEncoder:
+    """The encoder, failing the test where the kernel hands a frame to the reference."""
+
+    def fell_back(*_args):
+        raise AssertionError("the kernel gave the frame to the reference")
+
+    monkeypatch.setattr(encoder, "_encode_each", fell_back)
+    return encoder
 
 
 def _senders() -> tuple[Sender, Sender]:
@@ -31,7 +43,9 @@ def _senders() -> tuple[Sender, Sender]:
 
 @pytest.mark.parametrize("world", ["ideal", "outdoor"])
 @pytest.mark.parametrize("with_truth", [True, False])
-def test_a_flights_frames_are_framed_as_the_reference_frames_them(vehicle, world, with_truth):
+def test_a_flights_frames_are_framed_as_the_reference_frames_them(
+    vehicle, world, with_truth, monkeypatch
+):
     """Every frame of a flight (climbing, pitching, GNSS frames, BATTERY_STATUS slipped in
     before HIL_SENSOR every seventh) gives the same bytes and leaves the same next sequence
     number, with and without the truth messages; a far-from-home origin too."""
@@ -39,9 +53,10 @@ def test_a_flights_frames_are_framed_as_the_reference_frames_them(vehicle, world
     physics.reset_hover(np.array([3.0, -2.0, -1.0]), 0.1, 0.05)
     sensors = SensorModel(load_world(world), vehicle, 3, 1.0 / vehicle.rates.control_hz)
     far = GeoOrigin(-33.8688, 151.2093, 12.0)
-    encoders = [
-        (*_encoders(vehicle, with_truth, origin), *_senders()) for origin in (DEFAULT_HOME, far)
-    ]
+    encoders = []
+    for origin in (DEFAULT_HOME, far):
+        compiled, reference = _encoders(vehicle, with_truth, origin)
+        encoders.append((_kernel_only(compiled, monkeypatch), reference, *_senders()))
     pack = LipoPack(load_world(world).battery)
     gnss_frames = 0
     for frame_index in range(FRAMES):
@@ -81,6 +96,34 @@ def test_the_framed_messages_parse_to_the_frames_values(vehicle):
 
 
 @pytest.mark.parametrize(
+    "extreme",
+    [
+        {layout.SPECIFIC_FORCE + 2: -400.0},  # a crash: beyond the int16 mG field, clipped
+        {layout.STATE + 3: 400.0, layout.STATE + 5: -400.0},  # beyond int16 cm/s, clipped
+        {layout.GPS_VEL: 500.0, layout.GPS_VEL + 1: 500.0},  # ground speed beyond uint16 cm/s
+        {layout.GPS_VEL: 1.0, layout.GPS_VEL + 1: -1e-9},  # a course of 359.99999…°: 0
+        {layout.GPS_VEL: 0.05, layout.GPS_VEL + 1: 0.05},  # too slow for a course: unknown
+        {layout.ACCEL: math.nan, layout.GYRO: math.inf},  # NaN and inf floats are sent as such
+    ],
+)
+def test_clipped_rounded_and_unknown_fields_are_framed_as_the_reference_frames_them(
+    vehicle, extreme, monkeypatch
+):
+    world = load_world("ideal")
+    physics = OctoPhysics(vehicle, 0, world, "compiled")
+    physics.reset_hover(np.zeros(3))
+    sensors = SensorModel(world, vehicle, 0, 1.0 / vehicle.rates.control_hz)
+    values = sensors.sample(physics).values
+    assert values[layout.GPS_FIX]  # the first frame carries a fix
+    for offset, value in extreme.items():
+        values[offset] = value
+    compiled, reference = _encoders(vehicle, True)
+    compiled_sender, reference_sender = _senders()
+    framed = _kernel_only(compiled, monkeypatch).encode(FrameValues(values), compiled_sender)
+    assert framed == reference.encode(FrameValues(values), reference_sender)
+
+
+@pytest.mark.parametrize(
     ("offset", "value", "error"),
     [
         (layout.STATE + 3, math.nan, ValueError),  # round(NaN) in a velocity field
@@ -91,8 +134,8 @@ def test_the_framed_messages_parse_to_the_frames_values(vehicle):
 def test_a_value_the_reference_cannot_frame_fails_as_the_reference_fails(
     vehicle, offset, value, error
 ):
-    """The kernel gives such a frame to the reference, which raises as it always did, and no
-    sequence number is used up by the attempt."""
+    """The kernel gives such a frame to the reference, which raises as it always did; both
+    leave the sequence numbers alike (the reference's encodes before the failing one count)."""
     world = load_world("ideal")
     physics = OctoPhysics(vehicle, 0, world, "compiled")
     physics.reset_hover(np.zeros(3))
