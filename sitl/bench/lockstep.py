@@ -151,8 +151,8 @@ def _critical_path(
 ) -> dict[str, float | None]:
     """A lockstep frame in series: the physics' turnaround (from the FC's reply to the next
     frame sent), the FC's work before its reply, and the rest of the wait for the reply (the
-    two hand-overs through the kernel and the FC's loop). The FC's later work overlaps the
-    physics' turnaround."""
+    two hand-overs through the sockets, the FC's loop, waiting for a CPU). The FC's later work
+    overlaps the physics' turnaround."""
     before = [stages[name] for name in FC_STAGES[: FC_STAGES.index("encode") + 1]]
     if frame_us is None or reply_us is None or None in before:
         return dict.fromkeys(("physics_turnaround", "fc_before_reply", "handover"))

@@ -107,8 +107,8 @@ class FcEstimation:
         return estimate
 
     def tell_changes(self) -> None:
-        """STATUSTEXT on what the last update changed (once; after the FC's reply, as the
-        status it reads is built for the purpose)."""
+        """STATUSTEXT on what the last update changed, once per update (the FC calls it after
+        its reply: the status it compares is built for it)."""
         if self._updated and self._estimator is not None:
             self._updated = False
             self._tell(self._estimator.status)

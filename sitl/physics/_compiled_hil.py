@@ -27,7 +27,7 @@ from ..geo import (
     ISA_SEA_LEVEL_C,
     SEA_LEVEL_HPA,
 )
-from .hil import CM_PER_M, GPS_DOP_CENTI, GPS_SATELLITES, INT16_LIMIT, UINT16_MAX
+from .hil import CM_PER_M, GPS_DOP_CENTI, GPS_SATELLITES, INT16_MAX, UINT16_MAX
 from .layout import (
     ACCEL,
     BARO,
@@ -149,7 +149,7 @@ def _rounded(value: float, low: float, high: float) -> float:
 
 @njit(cache=True)
 def _int16(value: float) -> float:
-    return _rounded(value, -float(INT16_LIMIT), float(INT16_LIMIT))
+    return _rounded(value, -float(INT16_MAX), float(INT16_MAX))
 
 
 @njit(cache=True)

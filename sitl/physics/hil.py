@@ -26,7 +26,7 @@ __all__ = [
     "GPS_DOP_CENTI",
     "GPS_SATELLITES",
     "HIL_SENSOR_FIELDS",
-    "INT16_LIMIT",
+    "INT16_MAX",
     "UINT16_MAX",
     "HilEncoder",
     "battery_status",
@@ -39,13 +39,12 @@ _MAG_FIELDS = 0b111 << 6
 _BARO_FIELDS = 1 << 9 | 1 << 11 | 1 << 12
 HIL_SENSOR_FIELDS = _IMU_FIELDS | _MAG_FIELDS | _BARO_FIELDS
 CM_PER_M = 100.0
-INT16_LIMIT = 32767  # the int16 fields' clip, ± (−32768 left out, as PX4's encoders do)
 GPS_DOP_CENTI = 100  # HDOP and VDOP 1.0, × 100
 GPS_SATELLITES = 12
 
 
 UINT16_MAX = 65535
-_INT16_MAX = 32767
+INT16_MAX = 32767  # the int16 fields' clip, ±; as a temperature: unknown
 _VOLTAGE_CELLS = 10  # BATTERY_STATUS.voltages
 
 
@@ -59,7 +58,7 @@ def battery_status(reading: PackReading) -> Outgoing:
             0,
             mavlink.MAV_BATTERY_FUNCTION_ALL,
             mavlink.MAV_BATTERY_TYPE_LIPO,
-            _INT16_MAX,  # temperature unknown
+            INT16_MAX,  # temperature unknown
             [millivolts] + [UINT16_MAX] * (_VOLTAGE_CELLS - 1),
             _int16(reading.current_a * CM_PER_M),
             -1,
@@ -70,7 +69,7 @@ def battery_status(reading: PackReading) -> Outgoing:
 
 
 def _int16(value: float) -> int:
-    return max(-INT16_LIMIT, min(INT16_LIMIT, round(value)))
+    return max(-INT16_MAX, min(INT16_MAX, round(value)))
 
 
 def _ground_speed(vn: float, ve: float) -> float:
