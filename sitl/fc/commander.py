@@ -85,19 +85,9 @@ class Commander:
         self._throttle = np.zeros(ROTOR_COUNT)
         self._touchdown_s = 0.0
         self.lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
-        self._snapshot: ControlSnapshot | None = None  # built from its fields when first read
-        self._snapshot_fields: dict[str, Any] = {}
-        self._new_snapshot(stepped=False)
+        self.snapshot = self._snapshot(stepped=False)
 
     # -- what others read -----------------------------------------------------------------
-    @property
-    def snapshot(self) -> ControlSnapshot:
-        """The control as the last frame (or command) left it. Its fields are taken then, the
-        record is built at its first reading: the FC reads it after its reply."""
-        if self._snapshot is None:
-            self._snapshot = ControlSnapshot(**self._snapshot_fields)
-        return self._snapshot
-
     @property
     def armed(self) -> bool:
         """Motors armed."""
@@ -143,7 +133,7 @@ class Commander:
         stepped = False
         if self._accept(est) and self.clock.control_due(self.params["CTRL_RATE_HZ"]):
             stepped = self._control_step(est)
-        self._new_snapshot(stepped)
+        self.snapshot = self._snapshot(stepped)
         return self._throttle
 
     def _accept(self, est: VehicleEstimate) -> bool:
@@ -228,20 +218,18 @@ class Commander:
                 self._touchdown_s = self.clock.time_s
         self.profile.track(self.clock.flight_s())
 
-    def _new_snapshot(self, stepped: bool) -> None:
-        """The state changed: the snapshot's fields are taken now."""
-        self._snapshot = None
-        self._snapshot_fields = {
-            "time_s": self.clock.time_s,
-            "estimate": self._estimate,
-            "setpoint": self._setpoint,
-            "output": self._output,
-            "throttle": self._throttle,
-            "stepped": stepped,
-            "allocator_id": self.core_params.allocator_id,
-            "profile_phase": self.profile.phase_id(self.clock.flight_s()),
-            "motor_limit_n": self.core.vehicle.motor_limit_n,
-        }
+    def _snapshot(self, stepped: bool) -> ControlSnapshot:
+        return ControlSnapshot(
+            time_s=self.clock.time_s,
+            estimate=self._estimate,
+            setpoint=self._setpoint,
+            output=self._output,
+            throttle=self._throttle,
+            stepped=stepped,
+            allocator_id=self.core_params.allocator_id,
+            profile_phase=self.profile.phase_id(self.clock.flight_s()),
+            motor_limit_n=self.core.vehicle.motor_limit_n,
+        )
 
     # -- arming and modes -------------------------------------------------------------------
     def prearm_failure(self) -> str | None:
@@ -298,7 +286,7 @@ class Commander:
         self._mode = FlightMode.POSCTL
         self._intended = FlightMode.POSCTL
         self.report.say(SEV_INFO, "Disarmed")
-        self._new_snapshot(stepped=False)
+        self.snapshot = self._snapshot(stepped=False)
         return None
 
     def set_mode(self, mode: FlightMode, wall_now: float) -> str | None:
@@ -517,7 +505,7 @@ class Commander:
             self.disarm(force=True)
         self._estimate = None
         self._home_set = False
-        self._new_snapshot(stepped=False)
+        self.snapshot = self._snapshot(stepped=False)
 
     def simulator_resumed(self, home_known: bool) -> None:
         """Frames again after a silence, in the same run: the failsafe ends; home stays."""
