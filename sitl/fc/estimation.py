@@ -74,7 +74,6 @@ class FcEstimation:
         self._generation = -1
         self._readiness = Readiness(params["EKF2_REQ_GPS_H"])
         self._told: EstimatorStatus | None = None
-        self._updated = False  # an update not yet reported
 
     @property
     def active(self) -> bool:
@@ -91,7 +90,6 @@ class FcEstimation:
         self.decoder.reset()
         self._estimator = None
         self._told = None
-        self._updated = False
         self.ready = False
 
     def update(self, sensor: Any) -> VehicleEstimate | None:
@@ -103,14 +101,12 @@ class FcEstimation:
         estimator = self._current()
         estimate = estimator.update(frame)
         self.ready = self._readiness.update(frame.time_s, estimator)  # not its whole status
-        self._updated = True
         return estimate
 
     def tell_changes(self) -> None:
-        """STATUSTEXT on what the last update changed, once per update (the FC calls it after
-        its reply: the status it compares is built for it)."""
-        if self._updated and self._estimator is not None:
-            self._updated = False
+        """STATUSTEXT on what changed since the last call (the FC calls it after its reply: the
+        status it compares is built for it)."""
+        if self._estimator is not None:
             self._tell(self._estimator.status)
 
     def _current(self) -> Estimator:
