@@ -2,7 +2,8 @@
 the reference physics core, timed in one run.
 
 The per-frame numbers are the fastest compiled MAVLink run's own end-of-run lines (physics and
-FC, the FC's per-stage times among them).
+FC, the FC's per-stage times among them). The lockstep's floor (floor.py: the physics answered
+by an FC that does no work) shows what of a frame is the FC's.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from ..runs import inprocess
 from ..runs.lockstep import run_mavlink
 from ..runs.scenarios import get_scenario
 from ..vehicle_file import load_vehicle
+from .floor import FLOOR_CONTENT, lockstep_floor
+from .physics import record_throttles
 
 __all__ = [
     "DEFAULT_ROUNDS",
@@ -61,6 +64,8 @@ def bench_sitl(
     scenario, vehicle = get_scenario(scenario_name), load_vehicle()
     local: dict[str, list[float]] = {core: [] for core in PHYSICS_CORES}
     remote: dict[str, list[tuple[float, str]]] = {core: [] for core in PHYSICS_CORES}
+    throttles = record_throttles(vehicle, world, scenario_name, allocator)  # the floor's
+    floor: list[float] = []
     for round_index in range(rounds):
         for core in PHYSICS_CORES if round_index % 2 == 0 else PHYSICS_CORES[::-1]:
             flown = inprocess.run(scenario, vehicle, allocator, 0, world=world, physics_core=core)
@@ -73,6 +78,7 @@ def bench_sitl(
                 remote[core].append(
                     (over_link["wall_time_s"], (Path(logs) / "sitl.log").read_text())
                 )
+        floor.append(lockstep_floor(vehicle, world, throttles, scenario.hold_pos_ned_m))
     sim_time_s, mavlink_sim_time_s = flown["sim_time_s"], over_link["sim_time_s"]
     runs = {
         core: _core_runs(sim_time_s, mavlink_sim_time_s, local[core], remote[core])
@@ -81,8 +87,11 @@ def bench_sitl(
     compiled, reference = runs["compiled"], runs["reference"]
     log = min(remote["compiled"], key=lambda run: run[0])[1]
     frame_us, reply_us, stages = _number(_FRAME, log, 1), _number(_FRAME, log, 2), _fc_stages(log)
-    steps = round(sim_time_s * vehicle.rates.control_hz)
+    hz = vehicle.rates.control_hz
+    steps = round(sim_time_s * hz)
     core_speedup = reference["inprocess_wall_s"] / compiled["inprocess_wall_s"]
+    floor_frame_us = 1e6 * min(floor) / len(throttles)
+    flown_frame_us = 1e6 * compiled["mavlink_wall_s"] / (mavlink_sim_time_s * hz)
     ratio = compiled["speed_ratio"]
     median_rtf = compiled["mavlink_median_rtf"]
     return {
@@ -98,6 +107,9 @@ def bench_sitl(
         "mavlink_frame_us": frame_us,
         "mavlink_fc_reply_us": reply_us,
         "critical_path_us": _critical_path(frame_us, reply_us, stages),
+        "floor_frame_us": round(floor_frame_us, 1),
+        "floor_rtf": round(1e6 / (hz * floor_frame_us), 2),
+        "fc_beyond_floor_us": round(flown_frame_us - floor_frame_us, 1),
         "physics_cpu_us": _number(_PHYSICS_CPU, log, 1),
         "physics_cpu_wait_us": _number(_PHYSICS_CPU, log, 2),
         "fc_cpu_us": _number(_FC_CPU, log, 1),
@@ -210,6 +222,9 @@ def format_bench(report: dict[str, Any]) -> str:
             f"{report['physics_cpu_wait_us']} us, FC {report['fc_cpu_us']} / "
             f"{report['fc_cpu_wait_us']} us (both poll while the other computes)",
             f"  FC stages per armed frame (us): {stage_text}",
+            f"  lockstep floor ({FLOOR_CONTENT}): {report['floor_frame_us']} us a frame, "
+            f"{report['floor_rtf']:.1f}x real time; the FC adds {report['fc_beyond_floor_us']} "
+            "us a frame to it",
             f"  {verdict} the targets: median >= {report['target_mavlink_rtf']:g}x through "
             f"MAVLink, >= {report['target_speed_ratio']:g} of in-process, compiled >= "
             f"{report['target_core_speedup']:g}x the reference in-process",

@@ -34,13 +34,16 @@ _SEED = 0
 _STAGES = ("sample", "advance")
 
 
-def record_throttles(vehicle: Vehicle, world: World) -> list[Vec]:
-    """The throttles of one closed-loop pitch45 flight with MN, one per control step."""
+def record_throttles(
+    vehicle: Vehicle, world: World, scenario_name: str = _SCENARIO, allocator: str = _ALLOCATOR
+) -> list[Vec]:
+    """The throttles of one closed-loop flight in-process (pitch45 with MN unless told), one
+    per control step."""
     throttles: list[Vec] = []
     inprocess.run(
-        get_scenario(_SCENARIO),
+        get_scenario(scenario_name),
         vehicle,
-        _ALLOCATOR,
+        allocator,
         _SEED,
         world=world,
         commanded=lambda throttle: throttles.append(np.array(throttle)),

@@ -15,7 +15,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, ROTOR_COUNT, CoreStage, Vehicle, VehicleEstimate
+from firmware_model import ALLOCATORS, CoreStage, Vehicle, VehicleEstimate
 
 from ..errors import SitlError
 from ..geo import DEFAULT_HOME, origin_from_fix
@@ -44,6 +44,7 @@ from .params import (
     param_table,
 )
 from .sensor_streams import BARO_FIELDS
+from .sim_link import SIM_MESSAGES, actuator_reply
 from .stages import DECODE, ENCODE, ESTIMATOR, TELEMETRY, StageTimes
 from .status import FcStatus
 from .telemetry import Telemetry
@@ -56,19 +57,10 @@ _RECONNECT_S = 0.5
 _MAX_SELECT_S = 0.02
 _FLUSH_S = 0.01  # GCS output goes out in datagrams at most this old: fewer wake-ups
 _CHORES_S = 0.002  # link checks, failsafes and wall-time streams run at most this often
-_LOCKSTEP = 1
-_CONTROL_SLOTS = 16  # HIL_ACTUATOR_CONTROLS.controls
 _FRAME_SPIN_S = 0.001  # poll for the next frame while frames follow replies this closely
 # With a key, only these may come unsigned (as ArduPilot): a GCS heartbeat feeds the GCS-loss
 # failsafe and a parameter request answers with a burst, so neither is taken from a stranger.
 _UNSIGNED_OK = frozenset({M.MAVLINK_MSG_ID_RADIO_STATUS})
-_SIM_MESSAGES = (
-    M.MAVLINK_MSG_ID_HIL_SENSOR,
-    M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION,
-    M.MAVLINK_MSG_ID_OCTO_UNIT_STATE,
-    M.MAVLINK_MSG_ID_OCTO_UNIT_SENSOR,
-    M.MAVLINK_MSG_ID_HIL_GPS,
-)
 
 
 class FcConfigError(SitlError):
@@ -288,7 +280,7 @@ class FlightController:
         sock = connect_tcp(self.config.sim, timeout_s=0.2)
         if sock is None:
             return
-        codec = Codec(self.config.system_id, self.config.component_id, fast=_SIM_MESSAGES)
+        codec = Codec(self.config.system_id, self.config.component_id, fast=SIM_MESSAGES)
         self.sim = TcpStream(sock, codec)
         self.truth.reset()  # nothing of the previous run is this run's state
         self.estimation.reset()
@@ -419,10 +411,8 @@ class FlightController:
         else:
             throttle = self.commander.on_estimate(time_us / 1e6, est)
         stages.lap(CoreStage.CONTROLLER)  # what the commander does around FlightCore
-        controls = throttle.tolist() + [0.0] * (_CONTROL_SLOTS - ROTOR_COUNT)
-        mode = M.MAV_MODE_FLAG_SAFETY_ARMED if self.commander.armed else 0
-        self._actuator = self.sim.codec.encode(
-            M.MAVLink_hil_actuator_controls_message, (time_us, controls, mode, _LOCKSTEP)
+        self._actuator = actuator_reply(
+            self.sim.codec, time_us, throttle.tolist(), self.commander.armed
         )
         outbox = self.commander.take_sim_messages()
         if outbox:  # an injected failure reaches the physics ahead of this frame's reply

@@ -87,10 +87,12 @@ def run_mavlink(
                     _octogcs_profile(scenario, vehicle, allocator, log_file, gcs_port),
                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=child_env(),
                 )  # fmt: skip
-            result = _fly(client, scenario, vehicle, allocator, world, seed, arm=log_file is None)
+            flight = _fly(client, scenario, vehicle, arm=log_file is None)
             if gcs is not None:
                 _wait_gcs(gcs)
-            return result
+        # Scored once the processes have stopped: scoring shares their CPUs, and would slow the
+        # frames their end-of-run lines (the bench's per-frame figures) count.
+        return _score(flight, scenario, vehicle, allocator, world, seed)
     finally:
         if gcs is not None and gcs.poll() is None:
             gcs.kill()
@@ -183,20 +185,13 @@ def _prepare(client: MavClient, scenario: Scenario, vehicle: Vehicle) -> None:
     client.send_position_target(scenario.hold_pos_ned_m)
 
 
-def _fly(
-    client: MavClient,
-    scenario: Scenario,
-    vehicle: Vehicle,
-    allocator: str,
-    world: World,
-    seed: int,
-    arm: bool,
-) -> dict[str, Any]:
-    """Arm (unless the ground station does), read the flight, then score it.
+def _fly(client: MavClient, scenario: Scenario, vehicle: Vehicle, arm: bool) -> _Datagrams:
+    """Arm (unless the ground station does) and read the flight's datagrams until it is over.
 
     A scorer sharing the two CPUs would slow the flight it times, so during the flight it
     wakes only every _DRAIN_S and decodes the newest datagram, to see whether the flight is
-    over; the steps are decoded and scored after it, timed by their kernel arrival times."""
+    over; the steps are decoded and scored after it (`_score`), timed by their kernel arrival
+    times."""
     dt = 1.0 / vehicle.rates.control_hz
     steps = round(scenario.duration_s * vehicle.rates.control_hz)
     if arm:
@@ -224,6 +219,20 @@ def _fly(
         assert first is not None  # `latest` is one
         if _lost(latest) or _step_index(latest, first, dt) >= steps - 1:
             break
+    return stream
+
+
+def _score(
+    stream: _Datagrams,
+    scenario: Scenario,
+    vehicle: Vehicle,
+    allocator: str,
+    world: World,
+    seed: int,
+) -> dict[str, Any]:
+    """The flight's scores (`octo scenario --json`) from its datagrams."""
+    dt = 1.0 / vehicle.rates.control_hz
+    steps = round(scenario.duration_s * vehicle.rates.control_hz)
     flown, arrivals = stream.flight(dt, steps)
     truths = stream.truths()
     metrics = FlightMetrics(scenario, vehicle, world.name)

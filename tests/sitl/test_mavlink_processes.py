@@ -98,6 +98,8 @@ def test_bench_sitl_reports_both_cores_real_time_factors_from_one_run():
         "decode", "estimator", "controller", "allocator", "mixer", "encode", "telemetry"
     }  # fmt: skip
     assert min(report["critical_path_us"].values()) > 0  # the FC's stages were read
+    # An FC that does no work is faster than the real one, on any host.
+    assert report["floor_rtf"] > report["mavlink_rtf"] and report["fc_beyond_floor_us"] > 0
     assert isinstance(report["meets_targets"], bool)  # the targets are the bench's, not CI's
 
 
