@@ -21,7 +21,7 @@ from ..runs.lockstep import run_mavlink
 from ..runs.scenarios import get_scenario
 from ..vehicle_file import load_vehicle
 from .floor import FLOOR_CONTENT, lockstep_floor
-from .physics import record_throttles
+from .physics import record_throttles, replay
 
 __all__ = [
     "DEFAULT_ROUNDS",
@@ -31,6 +31,8 @@ __all__ = [
     "MIN_SPEED_RATIO",
     "bench_sitl",
     "format_bench",
+    "overhead_allowed_us",
+    "ratio_at_target_rtf",
 ]
 
 MIN_MAVLINK_RTF = 20.0
@@ -66,6 +68,7 @@ def bench_sitl(
     remote: dict[str, list[tuple[float, str]]] = {core: [] for core in PHYSICS_CORES}
     throttles = record_throttles(vehicle, world, scenario_name, allocator)  # the floor's
     floor: list[float] = []
+    physics_s: list[float] = []  # the compiled core alone, replaying the floor's throttles
     for round_index in range(rounds):
         for core in PHYSICS_CORES if round_index % 2 == 0 else PHYSICS_CORES[::-1]:
             flown = inprocess.run(scenario, vehicle, allocator, 0, world=world, physics_core=core)
@@ -79,6 +82,9 @@ def bench_sitl(
                     (over_link["wall_time_s"], (Path(logs) / "sitl.log").read_text())
                 )
         floor.append(lockstep_floor(vehicle, world, throttles, scenario.hold_pos_ned_m))
+        physics_s.append(
+            sum(replay(vehicle, world, "compiled", throttles, scenario_name)[0].values())
+        )
     sim_time_s, mavlink_sim_time_s = flown["sim_time_s"], over_link["sim_time_s"]
     runs = {
         core: _core_runs(sim_time_s, mavlink_sim_time_s, local[core], remote[core])
@@ -91,7 +97,9 @@ def bench_sitl(
     steps = round(sim_time_s * hz)
     core_speedup = reference["inprocess_wall_s"] / compiled["inprocess_wall_s"]
     floor_frame_us = 1e6 * min(floor) / len(throttles)
+    physics_frame_us = 1e6 * min(physics_s) / len(throttles)
     flown_frame_us = 1e6 * compiled["mavlink_wall_s"] / (mavlink_sim_time_s * hz)
+    step_us = 1e6 * compiled["inprocess_wall_s"] / steps
     ratio = compiled["speed_ratio"]
     median_rtf = compiled["mavlink_median_rtf"]
     return {
@@ -103,13 +111,18 @@ def bench_sitl(
         "mavlink_sim_time_s": mavlink_sim_time_s,
         "physics_core": "compiled",  # the top-level run keys; the reference's under `reference`
         **compiled,
-        "inprocess_step_us": round(1e6 * compiled["inprocess_wall_s"] / steps, 1),
+        "inprocess_step_us": round(step_us, 1),
         "mavlink_frame_us": frame_us,
         "mavlink_fc_reply_us": reply_us,
         "critical_path_us": _critical_path(frame_us, reply_us, stages),
         "floor_frame_us": round(floor_frame_us, 1),
         "floor_rtf": round(1e6 / (hz * floor_frame_us), 2),
         "fc_beyond_floor_us": round(flown_frame_us - floor_frame_us, 1),
+        "physics_frame_us": round(physics_frame_us, 1),
+        "floor_overhead_us": round(floor_frame_us - physics_frame_us, 1),
+        "mavlink_overhead_us": round(flown_frame_us - step_us, 1),
+        "ratio_at_target_rtf": round(ratio_at_target_rtf(flown_frame_us - step_us, hz), 3),
+        "overhead_allowed_us": round(overhead_allowed_us(hz), 1),
         "physics_cpu_us": _number(_PHYSICS_CPU, log, 1),
         "physics_cpu_wait_us": _number(_PHYSICS_CPU, log, 2),
         "fc_cpu_us": _number(_FC_CPU, log, 1),
@@ -124,6 +137,20 @@ def bench_sitl(
         and ratio >= MIN_SPEED_RATIO
         and core_speedup >= MIN_CORE_SPEEDUP,
     }
+
+
+def overhead_allowed_us(hz: float) -> float:
+    """The most the lockstep may add to the in-process step when both targets hold: a frame
+    at the target real-time factor, less the target ratio of it."""
+    return (1.0 - MIN_SPEED_RATIO) * 1e6 / (hz * MIN_MAVLINK_RTF)
+
+
+def ratio_at_target_rtf(overhead_us: float, hz: float) -> float:
+    """The speed ratio a lockstep at the target real-time factor would have if the FC got
+    faster and the lockstep kept adding `overhead_us` a frame (as it does to an FC that does
+    no work: the floor's overhead over the physics alone)."""
+    frame_us = 1e6 / (hz * MIN_MAVLINK_RTF)
+    return max(0.0, 1.0 - overhead_us / frame_us)
 
 
 def _core_runs(
@@ -225,6 +252,11 @@ def format_bench(report: dict[str, Any]) -> str:
             f"  lockstep floor ({FLOOR_CONTENT}): {report['floor_frame_us']} us a frame, "
             f"{report['floor_rtf']:.1f}x real time; the FC adds {report['fc_beyond_floor_us']} "
             "us a frame to it",
+            f"  the lockstep adds {report['mavlink_overhead_us']} us a frame to the in-process "
+            f"step (to the physics alone, {report['physics_frame_us']} us, the floor adds "
+            f"{report['floor_overhead_us']} us); at {report['target_mavlink_rtf']:g}x real "
+            f"time that alone would leave {report['ratio_at_target_rtf']:.2f} of in-process "
+            f"(both targets need it <= {report['overhead_allowed_us']} us)",
             f"  {verdict} the targets: median >= {report['target_mavlink_rtf']:g}x through "
             f"MAVLink, >= {report['target_speed_ratio']:g} of in-process, compiled >= "
             f"{report['target_core_speedup']:g}x the reference in-process",

@@ -23,7 +23,14 @@ from ..runs import inprocess
 from ..runs.inprocess import INITIAL_ATT_SIGMA_RAD, INITIAL_POS_SIGMA_M
 from ..runs.scenarios import get_scenario
 
-__all__ = ["FRAME_CONTENT", "MIN_SPEEDUP", "bench_physics", "format_physics", "record_throttles"]
+__all__ = [
+    "FRAME_CONTENT",
+    "MIN_SPEEDUP",
+    "bench_physics",
+    "format_physics",
+    "record_throttles",
+    "replay",
+]
 
 MIN_SPEEDUP = 20.0
 """Target (issue 17): the compiled frame at least this many times faster than the reference."""
@@ -51,12 +58,13 @@ def record_throttles(
     return throttles
 
 
-def _replay(
-    vehicle: Vehicle, world: World, core: str, throttles: list[Vec]
+def replay(
+    vehicle: Vehicle, world: World, core: str, throttles: list[Vec], scenario_name: str = _SCENARIO
 ) -> tuple[dict[str, float], np.ndarray]:
-    """Seconds per stage over the whole replay, and the final state."""
+    """The throttles replayed open loop on `core` from the scenario's hover start: seconds per
+    stage over the whole replay, and the final state."""
     physics = OctoPhysics(vehicle, _SEED, world, core)
-    scenario = get_scenario(_SCENARIO)
+    scenario = get_scenario(scenario_name)
     physics.reset_hover(
         np.array(scenario.hold_pos_ned_m), INITIAL_POS_SIGMA_M, INITIAL_ATT_SIGMA_RAD
     )
@@ -92,7 +100,7 @@ def bench_physics(
     finals: dict[str, np.ndarray] = {}
     for round_index in range(rounds):
         for core in cores if round_index % 2 == 0 else cores[::-1]:
-            spent, finals[core] = _replay(vehicle, world, core, throttles)
+            spent, finals[core] = replay(vehicle, world, core, throttles)
             total = sum(spent.values())
             if not totals[core] or total < min(totals[core]):
                 stages[core] = spent

@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sitl.bench.lockstep import FC_STAGES, _critical_path, _fc_stages
+from sitl.bench.lockstep import (
+    FC_STAGES,
+    _critical_path,
+    _fc_stages,
+    overhead_allowed_us,
+    ratio_at_target_rtf,
+)
 from sitl.bench.physics import bench_physics
 from sitl.physics import OctoPhysics, load_world
 from sitl.vehicle_file import load_vehicle
@@ -57,3 +63,11 @@ def test_the_critical_path_splits_the_frame_at_the_fcs_reply() -> None:
     }
     assert set(_critical_path(None, 400.0, stages).values()) == {None}
     assert set(_critical_path(500.0, 400.0, dict.fromkeys(FC_STAGES)).values()) == {None}
+
+
+def test_both_lockstep_targets_leave_the_lockstep_40_us_a_frame_at_250_hz() -> None:
+    """20x real time is 200 us a 4 ms frame; 0.8 of in-process leaves a fifth of it."""
+    assert overhead_allowed_us(250.0) == pytest.approx(40.0)
+    assert ratio_at_target_rtf(40.0, 250.0) == pytest.approx(0.8)
+    assert ratio_at_target_rtf(85.0, 250.0) == pytest.approx(0.575)
+    assert ratio_at_target_rtf(250.0, 250.0) == 0.0  # an overhead beyond the frame: none left

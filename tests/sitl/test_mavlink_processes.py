@@ -100,6 +100,12 @@ def test_bench_sitl_reports_both_cores_real_time_factors_from_one_run():
     assert min(report["critical_path_us"].values()) > 0  # the FC's stages were read
     # An FC that does no work is faster than the real one, on any host.
     assert report["floor_rtf"] > report["mavlink_rtf"] and report["fc_beyond_floor_us"] > 0
+    # The floor is the physics plus the link, so it costs more than the physics alone.
+    assert 0 < report["physics_frame_us"] < report["floor_frame_us"]
+    frame_us = 1e6 * report["mavlink_wall_s"] / (report["mavlink_sim_time_s"] * 250)
+    step_us = 1e6 * report["inprocess_wall_s"] / (report["sim_time_s"] * 250)
+    assert report["mavlink_overhead_us"] == pytest.approx(frame_us - step_us, abs=0.1)
+    assert report["overhead_allowed_us"] == pytest.approx(40.0)
     assert isinstance(report["meets_targets"], bool)  # the targets are the bench's, not CI's
 
 
