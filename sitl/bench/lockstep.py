@@ -100,6 +100,7 @@ def bench_sitl(
     physics_frame_us = 1e6 * min(physics_s) / len(throttles)
     flown_frame_us = 1e6 * compiled["mavlink_wall_s"] / (mavlink_sim_time_s * hz)
     step_us = 1e6 * compiled["inprocess_wall_s"] / steps
+    overhead_us = flown_frame_us - step_us  # what the lockstep adds to the in-process step
     ratio = compiled["speed_ratio"]
     median_rtf = compiled["mavlink_median_rtf"]
     return {
@@ -120,8 +121,8 @@ def bench_sitl(
         "fc_beyond_floor_us": round(flown_frame_us - floor_frame_us, 1),
         "physics_frame_us": round(physics_frame_us, 1),
         "floor_overhead_us": round(floor_frame_us - physics_frame_us, 1),
-        "mavlink_overhead_us": round(flown_frame_us - step_us, 1),
-        "ratio_at_target_rtf": round(ratio_at_target_rtf(flown_frame_us - step_us, hz), 3),
+        "mavlink_overhead_us": round(overhead_us, 1),
+        "ratio_at_target_rtf": round(ratio_at_target_rtf(overhead_us, hz), 3),
         "overhead_allowed_us": round(overhead_allowed_us(hz), 1),
         "physics_cpu_us": _number(_PHYSICS_CPU, log, 1),
         "physics_cpu_wait_us": _number(_PHYSICS_CPU, log, 2),
