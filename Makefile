@@ -1,10 +1,11 @@
-# One command each: `make sim` flies it, `make test` tests it. Both create .venv first.
+# One command each: `make sim` flies it, `make test` tests it, `make check` is the quick tier.
+# All create .venv first.
 PY ?= python3.11
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test fuzz sim lint format clean dialect
+.PHONY: install test check paper fuzz sim lint format types clean dialect
 
 install: $(STAMP)
 
@@ -16,11 +17,19 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-test: $(STAMP)
-	$(BIN)/ruff check .
-	$(BIN)/ruff format --check .
-	$(BIN)/mypy
-	$(BIN)/pytest
+# Every core (-n auto); tests marked xdist_group share a worker. The 25 slowest are printed.
+PYTEST_PARALLEL := -n auto --dist loadgroup
+
+test: lint types
+	$(BIN)/pytest $(PYTEST_PARALLEL) --durations=25
+
+# The inner loop: lint, format, types and every test that starts no process.
+check: lint types
+	$(BIN)/pytest $(PYTEST_PARALLEL) -m "not processes"
+
+# `octo paper`'s test on every flight it flies by default (make test flies a subset).
+paper: $(STAMP)
+	OCTO_PAPER=full $(BIN)/pytest tests/e2e/test_paper.py --durations=0
 
 # The fuzz suite in its long mode: 20 times the examples `make test` throws (tests/fuzz).
 fuzz: $(STAMP)
@@ -36,6 +45,9 @@ dialect: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+
+types: $(STAMP)
+	$(BIN)/mypy
 
 format: $(STAMP)
 	$(BIN)/ruff format .

@@ -10,6 +10,9 @@ from firmware_model import Effectiveness, Vehicle
 from octogcs.link.signing_store import STATE_DIR_ENV
 from sitl.vehicle_file import load_vehicle
 
+# The `processes` marker and its guard; the fuzz totals, added up over xdist workers.
+pytest_plugins = ["tests.process_guard", "tests.fuzz.tally"]
+
 
 @pytest.fixture(scope="session", autouse=True)
 def state_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:

@@ -21,6 +21,7 @@ from ..link import Endpoint, check_exposure, parse_endpoint
 from ..physics.core import PHYSICS_CORES
 from ..physics.sensors import GpsOutage
 from ..physics.world import WORLD_NAMES, World, WorldFileError, load_world
+from ..sweep.executors import CONNECT_TIMEOUT_S
 
 __all__ = [
     "CliError",
@@ -146,11 +147,19 @@ def address(kind: str) -> Callable[[str], Endpoint]:
 
 
 def add_cluster(parser: argparse.ArgumentParser) -> None:
-    """`--cluster tcp://HOST:PORT`: run the campaign's tasks on a Dask scheduler."""
+    """`--cluster tcp://HOST:PORT`: run the campaign's tasks on a Dask scheduler, tried for
+    `--cluster-timeout` seconds before giving up."""
     parser.add_argument(
         "--cluster",
         metavar="tcp://HOST:PORT",
         help="a Dask scheduler to run the tasks on (needs octogcs[cluster]; default: local)",
+    )
+    parser.add_argument(
+        "--cluster-timeout",
+        metavar="S",
+        type=positive,
+        default=CONNECT_TIMEOUT_S,
+        help=f"how long to try reaching the scheduler (default: {CONNECT_TIMEOUT_S:g} s)",
     )
 
 

@@ -114,7 +114,9 @@ def _cmd_paper(args: argparse.Namespace) -> int:
             say(f"octo paper: wrote {path}")
         return 0
     plan = SeedPlan(flown, args.seeds, args.allocators, args.fc_allocators)
-    with campaign_executor(args.cluster, args.workers) as executor:
+    with campaign_executor(
+        args.cluster, args.workers, cluster_timeout_s=args.cluster_timeout
+    ) as executor:
         report = run_paper_seeds(plan, vehicle, out, executor, say)
     say(f"octo paper: wrote {report} and {report.with_suffix('.json')}")
     return 0

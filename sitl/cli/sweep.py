@@ -73,7 +73,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     spec = load_spec(args.spec)
     out_dir = args.out or Path(f"sweep-{spec_path(args.spec).stem}")
-    with campaign_executor(args.cluster, args.workers) as executor:
+    with campaign_executor(
+        args.cluster, args.workers, cluster_timeout_s=args.cluster_timeout
+    ) as executor:
         outcome = run_sweep(spec, out_dir, executor, resume=args.resume)
     print(
         f"octo sweep: {outcome.flown} flown ({outcome.errors} failed to run), "

@@ -96,6 +96,7 @@ def _cmd_train_nn(args: argparse.Namespace) -> int:
             seed=args.seed,
             jobs=args.jobs,
             cluster=args.cluster,
+            cluster_timeout_s=args.cluster_timeout,
             write_default=args.default,
             world=args.world,
         )

@@ -15,7 +15,7 @@ import numpy as np
 from firmware_model.allocators.mn import MlpWeights
 
 from ..physics.world import World, ideal_world
-from ..sweep.executors import campaign_executor
+from ..sweep.executors import CONNECT_TIMEOUT_S, campaign_executor
 from ..vehicle_file import load_vehicle
 from .dataset import Dataset, generate, print_progress
 from .report import evaluate, outside_box_wrenches
@@ -46,6 +46,7 @@ class TrainOptions:
     seed: int = 0
     jobs: int | None = None  # local processes (None: every core); None with `cluster`
     cluster: str | None = None  # a Dask scheduler, tcp://HOST:PORT
+    cluster_timeout_s: float = CONNECT_TIMEOUT_S  # how long to try reaching it
     write_default: bool = False
     world: World = field(default_factory=ideal_world)  # where the dataset's flights fly
 
@@ -71,7 +72,9 @@ def train_nn(options: TrainOptions) -> dict[str, Any]:
         file=sys.stderr,
     )
     # spawn: torch is loaded here, and a forked copy of its thread pools can hang.
-    with campaign_executor(options.cluster, options.jobs, start_method="spawn") as executor:
+    with campaign_executor(
+        options.cluster, options.jobs, "spawn", options.cluster_timeout_s
+    ) as executor:
         dataset = generate(
             executor,
             options.vehicle_path,

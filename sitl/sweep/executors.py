@@ -14,9 +14,9 @@ from octogcs.host import die_with
 
 from ..errors import SitlError
 
-__all__ = ["ClusterError", "campaign_executor"]
+__all__ = ["CONNECT_TIMEOUT_S", "ClusterError", "campaign_executor"]
 
-_CONNECT_TIMEOUT_S = 20.0
+CONNECT_TIMEOUT_S = 20.0  # how long a campaign tries to reach its Dask scheduler, by default
 _STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
 
 
@@ -34,12 +34,15 @@ class ClusterError(SitlError):
 
 @contextmanager
 def campaign_executor(
-    cluster: str | None = None, workers: int | None = None, start_method: str | None = None
+    cluster: str | None = None,
+    workers: int | None = None,
+    start_method: str | None = None,
+    cluster_timeout_s: float = CONNECT_TIMEOUT_S,
 ) -> Iterator[Executor]:
     """A process pool of `workers` (all cores when None; `start_method` None: the platform's),
-    or with `cluster` (tcp://HOST:PORT) the Dask scheduler's executor; shut down on the way
-    out, cancelling what has not run. A local worker dies with this process, however that
-    was killed."""
+    or with `cluster` (tcp://HOST:PORT) the Dask scheduler's executor, reached within
+    `cluster_timeout_s`; shut down on the way out, cancelling what has not run. A local worker
+    dies with this process, however that was killed."""
     if cluster is not None and workers is not None:
         raise ValueError("--workers sizes the local pool; a cluster has its own workers")
     if cluster is None:
@@ -61,7 +64,7 @@ def campaign_executor(
             "--cluster needs Dask: pip install 'octogcs[cluster]' (dask, distributed)"
         ) from None
     try:
-        client = Client(cluster, timeout=_CONNECT_TIMEOUT_S)
+        client = Client(cluster, timeout=cluster_timeout_s)
     except (OSError, TimeoutError, ValueError) as exc:
         raise ClusterError(f"cannot reach the Dask scheduler at {cluster}: {exc}") from None
     try:

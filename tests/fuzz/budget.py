@@ -1,7 +1,7 @@
 """How hard the fuzz suite pushes: a bounded "ci" run by default, `OCTO_FUZZ=long` for more.
 
 Every fuzz test counts the inputs it threw and how many the target survived (answered as the
-protocol says, kept its loop); conftest prints the totals, which docs/developers.md's Fuzzing
+protocol says, kept its loop); `tally.py` prints the totals, which docs/developers.md's Fuzzing
 section quotes.
 """
 

@@ -32,8 +32,10 @@ def test_bench_estimator_times_the_estimator_against_fd_on_one_hover():
     assert done.returncode == 0, done.stderr
     result = json.loads(done.stdout)
     assert result["world"] == "outdoor" and result["frames"] == result["fd_calls"] == 2500
-    assert 0 < result["fd_mean_us"] <= result["fd_p99_us"]
-    assert 0 < result["estimator_mean_us"] <= result["estimator_p99_us"]
+    # A mean may pass p99 (a few preempted calls on a loaded host); a median may not.
+    for timed in ("fd", "estimator"):
+        assert result[f"{timed}_mean_us"] > 0
+        assert 0 < result[f"{timed}_p50_us"] <= result[f"{timed}_p99_us"]
     ratio = result["estimator_mean_us"] / result["fd_mean_us"]
     assert abs(result["ratio_to_fd"] - ratio) < 0.01
     assert result["meets_target"] == (result["ratio_to_fd"] <= 5.0)

@@ -97,7 +97,9 @@ def test_a_cluster_nobody_listens_on_is_one_line(tmp_path, command):
     address = f"tcp://127.0.0.1:{_free_tcp_port()}"
     args = {"sweep": [str(write_spec(tmp_path))], "paper": ["--seeds", "1"], "train-nn": []}
     out = str(tmp_path / "out")
-    done = octo(command, *args[command], "--out", out, "--cluster", address)
+    done = octo(
+        command, *args[command], "--out", out, "--cluster", address, "--cluster-timeout", "1"
+    )
     assert done.returncode == 1, done.stderr
     assert "cannot reach the Dask scheduler" in done.stderr.splitlines()[-1]
 
