@@ -91,12 +91,20 @@ def test_slow_nullspace_allocators_restart_their_z_when_the_unit_is_back(vehicle
 
 
 def test_healthy_units_leave_every_allocator_as_it_was(vehicle, eff):
+    """With every unit healthy each method answers with its own solve, step for step: F and Z
+    as a twin allocator's `_solve` gives them, not the units-out path's unique W_h⁺ u_d (which
+    at 20° pitch differs from every nullspace method's Z but NS's, zero this far from the
+    limit)."""
     u_d = _hover_wrench(vehicle, 20.0)
     for name in sorted(ALLOCATORS):
-        plain = make_allocator(name, eff, vehicle).allocate(
-            u_d, AllocationInput(0.0, np.zeros(4), np.full(4, 20.0), vehicle.unit_limit_n)
-        )
-        assert not plain.flags & AllocationFlags.UNIT_OUT
+        flown, twin = make_allocator(name, eff, vehicle), make_allocator(name, eff, vehicle)
+        for k in range(20):  # NS and MM move their Z at the slow rate: more than one step
+            inp = AllocationInput(k * 0.004, np.zeros(4), np.full(4, 20.0), vehicle.unit_limit_n)
+            plain = flown.allocate(u_d, inp)
+            F, Z, _flags = twin._solve(u_d, inp)
+            assert not plain.flags & AllocationFlags.UNIT_OUT, name
+            np.testing.assert_array_equal(plain.F, F, err_msg=name)
+            np.testing.assert_array_equal(plain.Z, Z, err_msg=name)
 
 
 def test_flight_core_shuts_both_rotors_of_a_unit_out(vehicle):
