@@ -2,16 +2,20 @@
 
 What `octo fc` does with each frame's HIL_GPS, OCTO_UNIT_SENSOR and HIL_SENSOR when EKF_TYPE is
 ekf: decode them into a SensorFrame and update the estimator. Whatever the values, it never
-raises and its estimate stays finite; the faulty samples are counted.
+raises, every estimate it returns (the hostile frame's own and each after it) is finite, and
+the faulty samples are counted.
 """
 
 from __future__ import annotations
 
 import io
+from dataclasses import fields
 
+import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from firmware_model import VehicleEstimate
 from sitl.fc.estimation import FcEstimation
 from sitl.fc.params import ParamStore, param_table
 from sitl.fc.reporter import Reporter
@@ -55,14 +59,23 @@ def _units(time_us: int, tilt: list[float], rate: list[float]) -> object:
     return M.MAVLink_octo_unit_sensor_message(time_us, tilt, rate)
 
 
+def _assert_finite(estimate: VehicleEstimate | None) -> None:
+    """A complete frame always gives an estimate, and every number in it is finite (checked
+    field by field, not through the estimate's own `finite`)."""
+    assert estimate is not None
+    for name in (f.name for f in fields(estimate)):
+        assert np.all(np.isfinite(getattr(estimate, name))), (name, getattr(estimate, name))
+
+
 def _good_frames(estimation: FcEstimation, start_us: int, count: int) -> int:
-    """A still vehicle 2 m up at home, GPS at 10 Hz; returns the next frame's time."""
+    """A still vehicle 2 m up at home, GPS at 10 Hz, every estimate finite; returns the next
+    frame's time."""
     time_us = start_us
     for k in range(count):
         if k % 25 == 0:
             estimation.decoder.on_gps(_gps(time_us, *_HOME_E7, _ALT_2M_MM, [0, 0, 0]))
         estimation.decoder.on_units(_units(time_us, [0.0] * 4, [0.0] * 4))
-        estimation.update(_sensor(time_us, [*_STILL, _PRESSURE_2M]))
+        _assert_finite(estimation.update(_sensor(time_us, [*_STILL, _PRESSURE_2M])))
         estimation.tell_changes()  # the status and its STATUSTEXT, as the FC after its reply
         time_us += _STEP_US
     return time_us
@@ -88,11 +101,7 @@ def test_hostile_sensor_samples_never_raise_and_the_estimate_stays_finite(
     lat, lon, alt, vel = gps_values
     estimation.decoder.on_gps(_gps(time_us, lat, lon, alt, vel))
     estimation.decoder.on_units(_units(time_us, unit_values[:4], unit_values[4:]))
-    estimation.update(_sensor(time_us, sensor_values))
+    _assert_finite(estimation.update(_sensor(time_us, sensor_values)))  # the hostile frame's own
     estimation.tell_changes()
-    time_us = _good_frames(estimation, time_us + _STEP_US, 5)
-    estimation.decoder.on_units(_units(time_us, [0.0] * 4, [0.0] * 4))
-    estimate = estimation.update(_sensor(time_us, [*_STILL, _PRESSURE_2M]))
-    assert estimate is not None
-    assert estimate.finite
+    _good_frames(estimation, time_us + _STEP_US, 6)  # and each one after it
     survived("fc-sensors", 3)
