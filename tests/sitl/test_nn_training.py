@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import numpy as np
 import torch
@@ -13,7 +14,7 @@ from firmware_model.allocators.mn import MlpWeights
 from sitl.nn.dataset import Dataset, envelope_wrenches, targets_for
 from sitl.nn.train import _Mlp, train
 
-from ..blas_kernels import on_x86_64, run_python
+from ..blas_kernels import KERNELS, on_x86_64, run_python
 
 
 def _provenance(vehicle):
@@ -27,7 +28,8 @@ def _tiny_dataset(vehicle, count=300):
 
 
 _PIPELINE = """
-import json, sys
+import ctypes, json, sys
+from pathlib import Path
 import numpy as np
 import torch
 from firmware_model import Effectiveness
@@ -46,20 +48,31 @@ dataset = Dataset(u_d, targets_for(u_d, "mmx", vehicle), np.full(len(u_d), -1), 
 held_out = np.arange(len(u_d)) % 4 == 0
 weights = train(dataset, held_out, epochs=8, seed=9).weights
 theta = [v for layer in weights["layers"] for key in ("W", "b") for v in np.ravel(layer[key])]
-print(json.dumps({"u_d": u_d.tolist(), "Z": dataset.Z.tolist(), "theta": theta}))
+(openblas,) = Path(np.__path__[0] + ".libs").glob("libscipy_openblas*.so")
+corename = ctypes.CDLL(str(openblas)).scipy_openblas_get_corename64_
+corename.restype = ctypes.c_char_p
+kernel = corename().decode()
+print(json.dumps({"kernel": kernel, "u_d": u_d.tolist(), "Z": dataset.Z.tolist(), "theta": theta}))
 """
 
 
-def _pipeline(threads: int, kernel: str | None) -> dict[str, np.ndarray]:
+def _pipeline(threads: int, kernel: str | None) -> dict[str, Any]:
+    """The pipeline's outputs as arrays, and "kernel": the OpenBLAS core numpy ran on."""
     out = json.loads(run_python(["-c", _PIPELINE, str(threads)], kernel))
-    return {key: np.array(value) for key, value in out.items()}
+    return {key: value if key == "kernel" else np.array(value) for key, value in out.items()}
 
 
 @on_x86_64
 def test_dataset_and_training_agree_across_blas_kernels_and_thread_counts():
     """What travels between hosts: a flight's wrenches, their Z* and an LM run agree to rounding
-    (not bit for bit: BLAS kernels round differently) under another kernel and thread count."""
-    here, there = _pipeline(2, None), _pipeline(1, "Haswell")
+    (not bit for bit: BLAS kernels round differently) under another kernel and thread count.
+
+    "Another kernel" is one this host does not pick for itself, as OpenBLAS itself reports it
+    (a fixed choice such as Haswell is an AVX2 host's own default)."""
+    here = _pipeline(2, None)
+    other = next(k for k in KERNELS if k.lower() != here["kernel"].lower())
+    there = _pipeline(1, other)
+    assert there["kernel"] != here["kernel"], (other, here["kernel"])
     np.testing.assert_allclose(there["u_d"], here["u_d"], rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(there["Z"], here["Z"], rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(there["theta"], here["theta"], rtol=1e-9, atol=1e-9)
