@@ -22,19 +22,28 @@ TARGET = HERE / "octo.py"
 _STANDARD_XML = ("common.xml", "standard.xml", "minimal.xml")
 
 
+def generate_unformatted(scratch: Path) -> Path | None:
+    """Run mavgen on octo.xml (and the installed pymavlink's common.xml it includes) in the
+    directory `scratch`; the generated module's path, or None if mavgen failed."""
+    definitions = Path(pymavlink.__file__).parent / "dialects" / "v20"
+    for name in _STANDARD_XML:
+        shutil.copy(definitions / name, scratch)
+    xml = scratch / SOURCE.name
+    shutil.copy(SOURCE, xml)
+    opts = mavgen.Opts(str(scratch / "octo"), wire_protocol="2.0", language="Python3")
+    if not mavgen.mavgen(opts, [str(xml)]):
+        return None
+    return scratch / "octo.py"
+
+
 def main() -> int:
     """Generate, format and mark the dialect module; returns the exit code."""
-    definitions = Path(pymavlink.__file__).parent / "dialects" / "v20"
     with tempfile.TemporaryDirectory() as scratch:
-        for name in _STANDARD_XML:
-            shutil.copy(definitions / name, scratch)
-        xml = Path(scratch) / SOURCE.name
-        shutil.copy(SOURCE, xml)
-        opts = mavgen.Opts(str(Path(scratch) / "octo"), wire_protocol="2.0", language="Python3")
-        if not mavgen.mavgen(opts, [str(xml)]):
+        module = generate_unformatted(Path(scratch))
+        if module is None:
             print("mavgen failed", file=sys.stderr)
             return 1
-        generated = (Path(scratch) / "octo.py").read_text()
+        generated = module.read_text()
     header = (
         "# ruff: noqa\n"
         f"# Generated from octo.xml by octogcs/dialect/_generate.py (pymavlink "
