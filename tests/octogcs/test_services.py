@@ -18,7 +18,7 @@ from octogcs.session import GcsSession
 from octogcs.vehicle import decode_param, encode_param
 from octogcs.vehicle.params import ParamEncoding
 
-from .fake_vehicle import FakeVehicle
+from .fake_vehicle import FakeVehicle, M
 
 
 def test_int32_params_travel_bytewise() -> None:
@@ -49,14 +49,31 @@ def test_integer_param_refuses_fraction_before_sending(session: GcsSession) -> N
         session.params.set("CA_METHOD", 1.5)
 
 
-def test_param_file_round_trip_and_load(session: GcsSession, tmp_path: Path) -> None:
+def test_param_file_round_trip_and_load(
+    session: GcsSession, vehicle: FakeVehicle, tmp_path: Path
+) -> None:
+    """Every value the vehicle holds comes back from the file with its type, the bytewise
+    int32 among them (3, not the 4e-45 a float cast of its wire bits would give), and a loaded
+    file changes the vehicle's own values (as the scripted vehicle decodes them)."""
+    held = {p.name: p for p in vehicle.params}
+    held["CA_METHOD"].value = 3  # nonzero: 0 has the same bits as an int32 and as a float
     values = session.params.fetch_all(timeout_s=5.0).values()
     path = tmp_path / "params.txt"
     assert write_param_file(path, values) == 3
-    assert read_param_file(path)["MOT_CAP_KGF"] == pytest.approx(1.7)
+    expected = {name: pytest.approx(p.value, rel=1e-7) for name, p in held.items()}
+    assert read_param_file(path) == expected
+    rows = [line.split("\t") for line in path.read_text().splitlines() if not line.startswith("#")]
+    assert {row[2]: (row[3], int(row[4])) for row in rows} == {
+        "CA_METHOD": ("3", M.MAV_PARAM_TYPE_INT32),
+        "MIS_TAKEOFF_ALT": ("2.5", M.MAV_PARAM_TYPE_REAL32),
+        "MOT_CAP_KGF": ("1.7", M.MAV_PARAM_TYPE_REAL32),
+    }
     path.write_text("MIS_TAKEOFF_ALT 4.0\nCA_METHOD 1\n")
     assert sorted(session.params.load(path)) == ["CA_METHOD", "MIS_TAKEOFF_ALT"]
     assert session.model.params["MIS_TAKEOFF_ALT"].value == 4.0
+    assert session.model.params["CA_METHOD"].value == 1.0
+    assert (held["CA_METHOD"].value, held["MIS_TAKEOFF_ALT"].value) == (1.0, 4.0)
+    assert held["MOT_CAP_KGF"].value == 1.7  # a value the file does not name is left alone
 
 
 def test_bad_param_file_line_is_one_readable_error(tmp_path: Path) -> None:
