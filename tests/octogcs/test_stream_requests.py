@@ -11,6 +11,7 @@ from octogcs.services.streams import OFF, RECHECK_S, StreamRequests
 
 M = mavlink
 STEP = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
+TRUTH = M.MAVLINK_MSG_ID_OCTO_GROUND_TRUTH
 
 
 class _FakeLink:
@@ -90,18 +91,30 @@ def test_the_shortest_wanted_interval_wins_and_a_released_stream_goes_off(setup)
 
 
 def test_after_a_silent_vehicle_everything_is_asked_again(setup):
+    """Every stream asked of the vehicle, at its own interval, and the one turned off too (a
+    restarted vehicle streams it at its default again): none is left confirmed."""
     link, clock, streams = setup
     link.target = (1, 1)
+    wanted = {STEP: 1, M.MAVLINK_MSG_ID_ATTITUDE: 50_000, TRUTH: OFF}
     streams.want("recorder", STEP, 1)
-    link.hear(M.MAVLink_message_interval_message(STEP, 1))
-    assert streams.confirmed(STEP)
+    streams.want("model", M.MAVLINK_MSG_ID_ATTITUDE, 50_000)
+    streams.want("truth", TRUTH, 20_000)
+    streams.release("truth")
+    for msg_id, interval_us in wanted.items():
+        link.hear(M.MAVLink_message_interval_message(msg_id, interval_us))
+        assert streams.confirmed(msg_id)
     link.asked()
-    clock.now_s = 10.0  # the vehicle restarted (a new run): it forgot the interval
+    clock.now_s = 10.0  # the vehicle restarted (a new run): it forgot the intervals
     link.hear(_heartbeat())
+    link.asked()  # the confirmed streams' regular check
     clock.now_s = 20.0
     link.hear(_heartbeat())
-    assert not streams.confirmed(STEP)
-    assert (M.MAV_CMD_SET_MESSAGE_INTERVAL, STEP, 1.0) in link.asked()
+    assert not any(streams.confirmed(msg_id) for msg_id in wanted)
+    asked = link.asked()
+    assert sorted(asked) == sorted(
+        [(M.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, float(us)) for msg_id, us in wanted.items()]
+        + [(M.MAV_CMD_GET_MESSAGE_INTERVAL, msg_id, 0.0) for msg_id in wanted]
+    )
 
 
 def test_a_confirmed_stream_is_checked_now_and_then_and_asked_again_if_forgotten(setup):
