@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import pytest
 
+from firmware_model import AllocationFlags, AllocationInput, Effectiveness, make_allocator
+from sitl.runs import inprocess
+from sitl.runs.scenarios import get_scenario
+from sitl.runs.step import StepSample
+
 from .octo_cli import scenario
 
 UNITS_1_3, UNITS_2_4 = (0, 2), (1, 3)
@@ -43,14 +48,36 @@ def test_at_30deg_min_max_lowers_the_peak_and_mm_tracks_mmx():
 
 
 @pytest.mark.parametrize("name", ["pitch45", "roll35"])
-def test_mn_network_answers_every_step_below_every_limit_within_1pct_of_mmx(name):
+def test_mn_network_answers_every_step_below_every_limit_within_1pct_of_mmx(name, vehicle):
+    """Every control step of MN's flight: the network answered (no fallback), its peak unit
+    thrust is below the unit limit and within 1 % of the exact min–max's (MMX, itself checked
+    against Clarabel) for the same u_d; and over the whole flight, and its hold, MN's measured
+    peak is within 1 % of MMX's own flight's."""
     mn = scenario(name, "--allocator", "mn")
     mmx = scenario(name, "--allocator", "mmx")
     assert not mn["diverged"]
     assert (mn["mn_fallback_steps"], mn["mn_fallback_s"]) == (0, 0)
     assert (mmx["mn_fallback_steps"], mmx["mn_fallback_s"]) == (None, None)
     assert max(mn["motor_saturated_s"]) == 0
+    assert max(mn["max_motor_thrust_kgf"]) < mn["motor_limit_kgf"]
+    assert max(mn["max_unit_thrust_kgf"]) <= 1.01 * max(mmx["max_unit_thrust_kgf"])
     assert max(mn["hold_unit_thrust_kgf"]) <= 1.01 * max(mmx["hold_unit_thrust_kgf"])
+    flown = vehicle.with_motor_cap(get_scenario(name).motor_cap_kgf)
+    exact = make_allocator("mmx", Effectiveness.from_geometry(flown.geometry), flown)
+    steps: list[tuple[float, float, float]] = []  # (time, MN's peak, MMX's peak)
+
+    def compare(sample: StepSample) -> None:
+        assert not sample.flags & AllocationFlags.FALLBACK, sample.time_s
+        inp = AllocationInput(
+            sample.time_s, sample.tilt_rad, sample.thrust_sp_n, flown.unit_limit_n
+        )
+        reference = exact.allocate(sample.u_d, inp).thrust_n.max()
+        steps.append((sample.time_s, float(sample.thrust_sp_n.max()), float(reference)))
+
+    inprocess.run(get_scenario(name), vehicle, "mn", observer=compare)
+    assert len(steps) == round(get_scenario(name).duration_s * vehicle.rates.control_hz)
+    over = [s for s in steps if not s[1] <= min(1.01 * s[2], flown.unit_limit_n)]
+    assert not over, over[:5]
 
 
 def test_mn_flies_the_roll35_test_without_saturating_where_fd_does():
