@@ -89,13 +89,16 @@ def test_logged_mavlink_scenario_analyses_like_its_own_scores(pitch45, vehicle):
     assert entry["scored_on"] == "truth"
     pos_err, att_err = _profile_errors(log)
     logged = len(pos_err)
-    assert logged == round(22.0 * control_hz)  # 5 + 12 + 5 s of profile, every step
+    flown = get_scenario("pitch45")
+    assert flown.profile is not None
+    profile_s = flown.profile.ramp_up_s + flown.profile.hold_s + flown.profile.ramp_down_s
+    assert logged == round(profile_s * control_hz)  # every step of the profile was logged
     np.testing.assert_allclose(entry["pos_rmse_m"], np.sqrt(np.mean(pos_err**2, axis=0)), atol=1e-5)
     np.testing.assert_allclose(
         entry["att_rmse_deg"], np.sqrt(np.mean(att_err**2, axis=0)), atol=1e-4
     )
     np.testing.assert_allclose(entry["att_max_err_deg"], np.abs(att_err).max(axis=0), atol=1e-4)
-    scored = round((scores["sim_time_s"] - get_scenario("pitch45").score_from_s) * control_hz)
+    scored = round((scores["sim_time_s"] - flown.score_from_s) * control_hz)
     for key, max_key, rounding in [
         ("pos_rmse_m", "pos_max_err_m", 1e-5),
         ("att_rmse_deg", "att_max_err_deg", 1e-4),
