@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Iterator
+from typing import Any
 
+import numpy as np
 import pytest
 
 from firmware_model import Effectiveness, Vehicle
@@ -21,6 +24,22 @@ def state_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     patch.setenv(STATE_DIR_ENV, str(tmp_path_factory.mktemp("state")))
     yield
     patch.undo()
+
+
+_FIRST_STATES: dict[tuple[str, str], dict[str, Any]] = {}
+
+
+@pytest.fixture(autouse=True)
+def _module_generators_restart(request: pytest.FixtureRequest) -> None:
+    """A module's `rng = np.random.default_rng(SEED)` restarts for each of its tests, so what
+    a test draws does not depend on which tests ran before it on its xdist worker."""
+    module = getattr(request, "module", None)
+    for name, value in vars(module).items() if module is not None else ():
+        if isinstance(value, np.random.Generator):
+            first = _FIRST_STATES.setdefault(
+                (module.__name__, name), copy.deepcopy(value.bit_generator.state)
+            )
+            value.bit_generator.state = copy.deepcopy(first)
 
 
 @pytest.fixture(scope="session")

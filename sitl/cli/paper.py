@@ -37,9 +37,17 @@ def allocators(text: str) -> tuple[str, ...]:
     return tuple(dict.fromkeys(names))
 
 
+def table2_allocators(text: str) -> tuple[str, ...]:
+    """A `--roll35-allocators` value: allocators that include Table 2's FD and MN."""
+    names = allocators(text)
+    if not {"fd", "mn"} <= set(names):
+        raise argparse.ArgumentTypeError(f"must include fd and mn (Table 2), got {text!r}")
+    return names
+
+
 def add_paper(sub: Any) -> None:
     """`octo paper [--seeds N] [--world W]… [--workers K] [--allocators L] [--fc-allocators L]
-    [--mavlink [--seed N]] [--out DIR] [--vehicle FILE]`."""
+    [--mavlink [--seed N] [--roll35-allocators L]] [--out DIR] [--vehicle FILE]`."""
     parser = sub.add_parser(
         "paper",
         help="judge the paper's section 6 over seeded flights per world; write report.md/json",
@@ -94,6 +102,14 @@ def add_paper(sub: Any) -> None:
         metavar="DIR",
         help="where report.md, report.json and figures go (default logs/paper)",
     )
+    parser.add_argument(
+        "--roll35-allocators",
+        type=table2_allocators,
+        default=_DEFAULT_ALLOCATORS,
+        metavar="LIST",
+        help="with --mavlink: roll35's allocators; Table 2 and section 6.2 judge fd and mn, "
+        f"which it must hold (default {_DEFAULT_ALLOCATORS})",
+    )
     add_seed(parser, help="seed of the --mavlink flights (default 0)")
     add_vehicle(parser)
     parser.set_defaults(handler=_cmd_paper)
@@ -110,7 +126,9 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     say = partial(print, flush=True)
     if args.mavlink:
         for each in flown:
-            path = run_paper(vehicle, out / f"mavlink-{each.name}", args.seed, each, say)
+            path = run_paper(
+                vehicle, out / f"mavlink-{each.name}", args.seed, each, say, args.roll35_allocators
+            )
             say(f"octo paper: wrote {path}")
         return 0
     plan = SeedPlan(flown, args.seeds, args.allocators, args.fc_allocators)

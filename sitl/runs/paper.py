@@ -84,17 +84,20 @@ def run_paper(
     seed: int = 0,
     world: World | None = None,
     say: Callable[[str], None] = print,
+    roll35_allocators: tuple[str, ...] = PAPER_ALLOCATORS,
 ) -> Path:
     """Fly in `world` (None: the ideal one), record, analyse and write `out_dir/report.md`;
-    returns its path."""
+    returns its path. pitch45 flies every allocator, roll35 `roll35_allocators` (Table 2 and
+    §6.2 read FD and MN)."""
     world = world or ideal_world()
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "figures").mkdir(exist_ok=True)
     started = time.perf_counter()
     runs: list[PaperRun] = []
-    for scenario_name in ("pitch45", "roll35"):
+    flown = {"pitch45": PAPER_ALLOCATORS, "roll35": roll35_allocators}
+    for scenario_name, scenario_allocators in flown.items():
         scenario = get_scenario(scenario_name)
-        for allocator in PAPER_ALLOCATORS:
+        for allocator in scenario_allocators:
             log = out_dir / f"{scenario_name}-{allocator}.mcap"
             say(f"octo paper: {scenario_name} with {allocator} → {log}")
             run_mavlink(

@@ -23,6 +23,8 @@ from tests.octogcs.test_recorder import (
     test_foxglove_channels_validate_against_foxglove_schemas as check_foxglove,
 )
 
+pytestmark = pytest.mark.processes
+
 
 @pytest.fixture(scope="module")
 def pitch45(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any]]:

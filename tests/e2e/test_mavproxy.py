@@ -18,7 +18,7 @@ from sitl.fc.params import param_table
 from sitl.link import MavClient
 from sitl.processes.launcher import SitlProcesses, free_udp_port
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 MAVPROXY = Path(sys.executable).with_name("mavproxy.py")
 
 

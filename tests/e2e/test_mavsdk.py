@@ -14,7 +14,7 @@ from mavsdk.plugins.telemetry import Telemetry
 from .mavsdk_helpers import mavsdk_system as _mavsdk_system
 from .mavsdk_helpers import until as _until
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 
 
 @pytest.fixture

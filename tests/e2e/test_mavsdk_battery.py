@@ -15,7 +15,7 @@ from sitl.physics.world import load_world
 
 from .mavsdk_helpers import mavsdk_system, until
 
-pytestmark = pytest.mark.timeout(150)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(150)]
 
 
 def _small_pack_world(tmp_path: Path):

@@ -16,7 +16,7 @@ from sitl.geo import DEFAULT_HOME
 
 from .mavsdk_helpers import mavsdk_system, until
 
-pytestmark = pytest.mark.timeout(150)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(150)]
 
 
 def _ned(telemetry: Telemetry) -> tuple[float, float, float]:

@@ -13,7 +13,7 @@ from mavsdk.plugins.telemetry import FlightMode, Telemetry
 
 from .mavsdk_helpers import mavsdk_system, until
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 
 
 def _stream(manual: ManualControl, sticks: list[float], stop: threading.Event) -> None:

@@ -14,7 +14,7 @@ from sitl.geo import DEFAULT_HOME
 
 from .mavsdk_helpers import mavsdk_system, until
 
-pytestmark = pytest.mark.timeout(180)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(180)]
 
 _WAYPOINTS_NE_M = ((5.0, 0.0), (5.0, 4.0))
 _HEIGHT_M = 3.0

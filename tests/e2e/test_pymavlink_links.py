@@ -22,7 +22,7 @@ from octogcs.dialect import EVERY_STEP_US
 from octogcs.dialect import mavlink as octo
 from sitl.processes.launcher import SitlProcesses, free_udp_port
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(300)]
 M = octo
 HOVER_SIM_S = 60.0  # the bar: a hovering minute
 _SPEED = "2"  # sim seconds per wall second: the minute takes 30 s of wall time here

@@ -6,8 +6,11 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from ..blas_kernels import KERNELS, on_x86_64, run_python
+
+pytestmark = pytest.mark.processes
 
 _PROBE = """
 import json, math

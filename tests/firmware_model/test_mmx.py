@@ -41,7 +41,10 @@ def _clarabel_minmax(p, blocks):
         settings,
     )
     solution = solver.solve()
-    assert str(solution.status) == "Solved"
+    # About one problem in 1500 ends AlmostSolved (the reduced tolerances) at these 1e-10
+    # settings; its t still agreed with ours to 1e-9 in every case seen, and the callers'
+    # 1e-6 comparison is what judges it.
+    assert str(solution.status) in ("Solved", "AlmostSolved")
     return solution.x[2]
 
 

@@ -17,7 +17,7 @@ from .budget import survived, thrown
 from .live import answers_timesync, sim_time_s
 
 M = mavlink
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 _FLOOD_S = 2.0
 
 

@@ -67,6 +67,7 @@ def test_params_get_set_and_save(
     assert "refused" in capsys.readouterr().err
 
 
+@pytest.mark.processes
 def test_headless_profile_exits_zero_and_records(
     vehicle: FakeVehicle, gcs_port: int, tmp_path: Path
 ) -> None:
@@ -84,6 +85,7 @@ def test_headless_profile_exits_zero_and_records(
     assert log.stat().st_size > 1000
 
 
+@pytest.mark.processes
 def test_headless_profile_refused_exits_nonzero_with_reason(
     vehicle: FakeVehicle, gcs_port: int
 ) -> None:
@@ -106,6 +108,7 @@ def test_tui_with_a_bad_url_is_one_line(capsys: pytest.CaptureFixture[str]) -> N
     assert "cannot open" in _one_line_error(capsys, ["--connect", "nonsense"], 1)
 
 
+@pytest.mark.processes
 def test_record_finishes_the_file_on_sigterm(
     vehicle: FakeVehicle, gcs_port: int, tmp_path: Path
 ) -> None:

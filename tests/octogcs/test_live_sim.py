@@ -24,7 +24,7 @@ from .foxglove_schemas import BY_NAME
 from .tui_helpers import run_app, screen_text, wait_for
 
 launcher = pytest.importorskip("sitl.processes.launcher")
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 _CHECKED_PER_CHANNEL = 300
 
 

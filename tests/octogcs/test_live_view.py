@@ -66,6 +66,7 @@ def _enough(received: dict[str, list[dict[str, Any]]]) -> bool:
     return all(received.values()) and frames >= _TF_FRAMES
 
 
+@pytest.mark.processes
 def test_a_foxglove_client_gets_valid_live_pose_tf_and_urdf(
     vehicle: FakeVehicle, gcs_port: int, tmp_path: Path
 ) -> None:

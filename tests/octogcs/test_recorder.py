@@ -132,6 +132,7 @@ def test_metadata_and_profile_events(flight: Path) -> None:
     assert profile[-1][1]["result"] == "ACCEPTED"
 
 
+@pytest.mark.processes
 def test_sigkill_loses_at_most_the_last_second(
     vehicle: FakeVehicle, gcs_port: int, tmp_path: Path
 ) -> None:

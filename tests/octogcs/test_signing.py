@@ -56,6 +56,7 @@ def _wait(condition, timeout_s: float) -> bool:
     return False
 
 
+@pytest.mark.processes
 def test_with_the_key_octogcs_arms_the_signed_fc_and_logs_only_that_signing_is_on(
     signed_sim: tuple[str, Path], tmp_path: Path
 ) -> None:
@@ -83,6 +84,7 @@ def test_with_the_key_octogcs_arms_the_signed_fc_and_logs_only_that_signing_is_o
     assert not any(secret in blob for secret in secrets for blob in contents)
 
 
+@pytest.mark.processes
 def test_without_the_key_octogcs_says_the_vehicle_signs(
     signed_sim: tuple[str, Path], capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -93,6 +95,7 @@ def test_without_the_key_octogcs_says_the_vehicle_signs(
     assert "the vehicle signs its MAVLink messages" in err and "--signing-key-file" in err
 
 
+@pytest.mark.processes
 def test_without_the_key_octogcs_still_records_what_a_signed_fc_sends(
     signed_sim: tuple[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -105,6 +108,7 @@ def test_without_the_key_octogcs_still_records_what_a_signed_fc_sends(
     assert any(isinstance(record, Message) for record in iter_raw(log))
 
 
+@pytest.mark.processes
 def test_with_another_key_octogcs_says_the_signatures_fail(
     signed_sim: tuple[str, Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -118,6 +122,7 @@ def test_with_another_key_octogcs_says_the_signatures_fail(
     assert "failed the signature check (first: wrongly signed" in err
 
 
+@pytest.mark.processes
 def test_headless_params_with_the_key_file(
     signed_sim: tuple[str, Path], capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -133,6 +138,7 @@ def test_listening_beyond_loopback_needs_allow_remote(capsys: pytest.CaptureFixt
     assert err.count("\n") == 1 and "add --allow-remote" in err
 
 
+@pytest.mark.processes
 def test_the_tui_without_the_key_says_the_vehicle_signs(signed_sim: tuple[str, Path]) -> None:
     from octogcs.tui import OctoGcsApp
 

@@ -13,7 +13,7 @@ from octogcs.dialect import mavlink
 
 from .fake_vehicle import FakeVehicle
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 
 
 def _frames(path: Path) -> list[tuple[int, bytes]]:

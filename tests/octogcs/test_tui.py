@@ -13,7 +13,7 @@ from octogcs.session import GcsSession
 from octogcs.tui import OctoGcsApp
 
 from .fake_vehicle import FakeVehicle
-from .tui_helpers import frozen_session, run_app, screen_text, wait_for
+from .tui_helpers import frozen_session, paste, run_app, screen_text, wait_for
 
 SNAPSHOT = Path(__file__).parent / "snapshots" / "tui_80x24.txt"
 SIZE = (80, 24)
@@ -98,7 +98,8 @@ def test_params_screen_lists_and_sets(session: GcsSession, tmp_path: Path) -> No
         await pilot.press("m")
         await wait_for(pilot, app, lambda t: "MOT_CAP_KGF" in t, 5.0)
         await pilot.click("#edit")
-        await pilot.press(*"MOT_CAP_KGF=9", "enter")
+        await paste(pilot, app, "MOT_CAP_KGF=9")
+        await pilot.press("enter")
         await pilot.press("escape")
         await wait_for(pilot, app, lambda t: "outside [1.2, 1.7]" in t, 4.0)
 

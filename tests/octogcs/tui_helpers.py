@@ -9,6 +9,7 @@ from typing import Any
 from xml.etree import ElementTree
 
 from rich.cells import cell_len
+from textual import events
 from textual.pilot import Pilot
 
 from octogcs.dialect import mavlink
@@ -57,6 +58,16 @@ async def wait_for(
         await pilot.pause(0.1)
         text = screen_text(app)
     return text
+
+
+async def paste(pilot: Pilot[Any], app: OctoGcsApp, text: str) -> None:
+    """Paste `text` into the focused widget, as a terminal's bracketed paste delivers it. Typing
+    it key by key costs about a second a key beside a live link: the pilot waits for the
+    process to go idle after each key, and the link's threads keep it busy."""
+    focused = app.focused
+    assert focused is not None, "nothing has the focus to paste into"
+    focused.post_message(events.Paste(text))
+    await pilot.pause()
 
 
 def run_app(

@@ -11,6 +11,8 @@ from sitl.runs.step import StepSample
 
 from .octo_cli import scenario
 
+pytestmark = pytest.mark.processes
+
 UNITS_1_3, UNITS_2_4 = (0, 2), (1, 3)
 
 

@@ -8,6 +8,8 @@ import pytest
 from sitl.bench.floor import lockstep_floor
 from sitl.physics import load_world
 
+pytestmark = pytest.mark.processes
+
 
 def _physics_processes() -> list[str]:
     listed = subprocess.run(["ps", "-eo", "args"], capture_output=True, text=True).stdout

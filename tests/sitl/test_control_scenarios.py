@@ -13,6 +13,8 @@ from sitl.runs.scenarios import get_scenario
 
 from .octo_cli import PAPER_CONTROL, scenario
 
+pytestmark = pytest.mark.processes
+
 FF_ONLY = ("--param", "UC_MIX_SAT=0")  # feed-forward on, the paper's clipping mixer
 
 

@@ -11,7 +11,7 @@ from sitl.physics.world import load_world
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = pytest.mark.timeout(150)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(150)]
 _FINAL = re.compile(r"true position at the end ([-\d.]+), ([-\d.]+), ([-\d.]+) m")
 
 

@@ -40,6 +40,7 @@ def test_laps_count_only_while_counting_and_report_per_frame(monkeypatch):
     assert report.endswith("mixer 0, encode 5500, telemetry 0")
 
 
+@pytest.mark.processes
 @pytest.mark.timeout(120)
 def test_a_lockstep_run_ends_with_one_line_of_plausible_stage_times(tmp_path):
     """A short outdoor MN hover through the real processes: every stage took time, none a

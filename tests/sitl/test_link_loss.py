@@ -15,7 +15,7 @@ from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 _HEARTBEAT_PERIOD_S = 0.25
 _LOSS_S = 2.0  # COM_DL_LOSS_T in these tests
 _FAIL_ACT_S = 1.0  # COM_FAIL_ACT_T

@@ -13,7 +13,7 @@ from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 
 
 def _is(name):

@@ -15,7 +15,7 @@ from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = pytest.mark.timeout(90)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(90)]
 
 
 def test_sim_headless_says_where_to_connect_and_flies_for_its_duration():

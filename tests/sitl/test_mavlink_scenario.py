@@ -10,7 +10,7 @@ import pytest
 
 from .octo_cli import PAPER_CONTROL
 
-pytestmark = pytest.mark.timeout(240)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(240)]
 
 
 def _octo(*args: str) -> subprocess.CompletedProcess[str]:

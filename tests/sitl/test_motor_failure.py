@@ -54,6 +54,7 @@ def test_no_allocator_holds_where_the_static_bound_exceeds_the_unit_limit(vehicl
         assert feasible or not result.held, allocator
 
 
+@pytest.mark.processes
 def test_motor_failure_through_the_processes_matches_the_in_process_flight(vehicle):
     inproc = fly_inprocess(vehicle, "mn", 3)
     through = fly_processes(vehicle, "mn", 3)
@@ -73,6 +74,7 @@ def _text(fragment):
     return lambda m: m.get_type() == "STATUSTEXT" and fragment in m.text
 
 
+@pytest.mark.processes
 def test_inject_failure_reaches_the_physics_and_ok_restores_the_rotor(tmp_path):
     client = MavClient()
     fc_args = ["--allocator", "mn", "--udp-out", f"127.0.0.1:{client.port}"]

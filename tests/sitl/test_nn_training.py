@@ -6,6 +6,7 @@ import json
 from typing import Any
 
 import numpy as np
+import pytest
 import torch
 from torch.func import jacrev
 
@@ -62,6 +63,7 @@ def _pipeline(threads: int, kernel: str | None) -> dict[str, Any]:
     return {key: value if key == "kernel" else np.array(value) for key, value in out.items()}
 
 
+@pytest.mark.processes
 @on_x86_64
 def test_dataset_and_training_agree_across_blas_kernels_and_thread_counts():
     """What travels between hosts: a flight's wrenches, their Z* and an LM run agree to rounding

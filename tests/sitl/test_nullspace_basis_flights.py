@@ -49,6 +49,7 @@ def test_mn_flights_give_the_same_json_in_a_rotated_or_reflected_basis(monkeypat
         assert _scores(name, vehicle) == reference
 
 
+@pytest.mark.processes
 @on_x86_64
 @pytest.mark.parametrize("name", ["pitch45", "roll35"])
 def test_mn_flights_give_the_same_json_under_the_haswell_blas_kernel(vehicle, name):

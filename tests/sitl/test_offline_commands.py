@@ -6,10 +6,13 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from firmware_model.allocators.mn import WEIGHTS_FORMAT
 
 from .octo_cli import octo
+
+pytestmark = pytest.mark.processes
 
 
 def test_bench_alloc_reports_every_allocator_against_fd_and_mmx():

@@ -56,6 +56,7 @@ def test_mean_std_is_the_sample_deviation():
     assert mean_std([4.0]) == (4.0, 0.0)
 
 
+@pytest.mark.processes
 def test_report_json_carries_a_rate_on_every_claim_and_table_2(tmp_path):
     report = _paper(tmp_path, "fdmn", "--allocators", "fd,mn", "--fc-allocators", "fd")
     assert set(report) >= {"claims", "table2", "seeds", "wall_time_s"}
@@ -82,6 +83,7 @@ def test_report_json_carries_a_rate_on_every_claim_and_table_2(tmp_path):
         assert 0.0 <= stat["mean_frac"] <= stat["max_frac"] <= 1.0
 
 
+@pytest.mark.processes
 def test_the_report_does_not_depend_on_the_worker_count(tmp_path):
     flags = ("--allocators", "fd", "--fc-allocators", "")
     one = _paper(tmp_path, "one", *flags, "--workers", "1")

@@ -190,6 +190,7 @@ def test_pitch45_flight_is_the_reference_at_every_frame(
     np.testing.assert_allclose(compiled, reference, rtol=RTOL, atol=0.0)
 
 
+@pytest.mark.processes
 def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
     """cache=True: after the module's first compile, a new process compiles nothing."""
     script = (  # what `octo physics` runs before it listens: every kernel once
@@ -215,6 +216,7 @@ def test_a_second_process_loads_the_kernels_from_the_cache() -> None:
     assert "data saved" not in done.stdout
 
 
+@pytest.mark.processes
 def test_after_the_warm_up_a_flight_compiles_nothing(tmp_path: Path) -> None:
     """The physics process warms up before it listens: from an empty cache, warm_up compiles
     every kernel a flight calls, so none compiles inside a lockstep (the FC would fail safe)."""
@@ -259,6 +261,7 @@ def test_unknown_core_is_refused() -> None:
         resolve_core("fast")
 
 
+@pytest.mark.processes
 def test_without_numba_the_reference_runs_and_says_so_once(tmp_path: Path) -> None:
     (tmp_path / "sitecustomize.py").write_text(
         "import sys\n"

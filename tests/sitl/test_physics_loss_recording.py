@@ -15,7 +15,7 @@ from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses, free_udp_port
 
 M = mavlink
-pytestmark = pytest.mark.timeout(90)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(90)]
 _RECORD_S = 8.0
 
 

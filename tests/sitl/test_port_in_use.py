@@ -54,16 +54,19 @@ def _held_by_us(protocol: str, port: int) -> re.Pattern[str]:
     )
 
 
+@pytest.mark.processes
 def test_physics_names_the_tcp_port_and_its_holder(tcp_port: int, tmp_path: Path) -> None:
     line = _one_line("sitl", "physics", "--listen", f"tcpin:127.0.0.1:{tcp_port}", cwd=tmp_path)
     assert _held_by_us("TCP", tcp_port).match(line), line
 
 
+@pytest.mark.processes
 def test_octo_sim_passes_the_physics_line_on(tcp_port: int, tmp_path: Path) -> None:
     line = _one_line("sitl", "sim", "--headless", "--sim-port", str(tcp_port), cwd=tmp_path)
     assert _held_by_us("TCP", tcp_port).match(line), line
 
 
+@pytest.mark.processes
 def test_fc_names_the_udp_port_and_its_holder(udp_port: int, tmp_path: Path) -> None:
     args = [
         "fc",
@@ -78,6 +81,7 @@ def test_fc_names_the_udp_port_and_its_holder(udp_port: int, tmp_path: Path) -> 
     assert _held_by_us("UDP", udp_port).match(line), line
 
 
+@pytest.mark.processes
 def test_octo_sim_with_the_tui_fails_before_starting_anything(
     udp_port: int, tmp_path: Path
 ) -> None:
@@ -88,6 +92,7 @@ def test_octo_sim_with_the_tui_fails_before_starting_anything(
     assert not (tmp_path / "logs").exists(), "the processes were started"
 
 
+@pytest.mark.processes
 def test_ground_station_names_the_udp_port_and_its_holder(udp_port: int, tmp_path: Path) -> None:
     url = f"udpin:127.0.0.1:{udp_port}"
     line = _one_line(

@@ -8,6 +8,8 @@ import pytest
 
 from .octo_cli import PAPER_CONTROL, octo, scenario
 
+pytestmark = pytest.mark.processes
+
 REQUIRED_KEYS = {
     "scenario": str,
     "allocator": str,

@@ -27,6 +27,7 @@ def _armed(gcs: MavClient) -> bool:
     return bool(gcs.wait_heartbeat(5).base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED)
 
 
+@pytest.mark.processes
 def test_a_frame_captured_before_an_fc_restart_is_refused_after_it(tmp_path: Path) -> None:
     key_file = tmp_path / "fc.key"
     key_file.write_text(KEY.hex() + "\n")

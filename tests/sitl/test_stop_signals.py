@@ -20,7 +20,7 @@ import pytest
 
 from sitl.processes.launcher import free_udp_port, octo_command
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 _GONE_WITHIN_S = 3.0
 _BANNER = re.compile(r"physics on tcp 127\.0\.0\.1:(\d+)")
 

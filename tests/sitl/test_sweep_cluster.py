@@ -19,6 +19,8 @@ from sitl.sweep.store import ResultStore
 from .octo_cli import octo
 from .sweep_helpers import untimed, write_spec
 
+pytestmark = pytest.mark.processes
+
 distributed = pytest.importorskip("distributed")
 
 _START_TIMEOUT_S = 60.0

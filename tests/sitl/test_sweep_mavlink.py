@@ -12,6 +12,8 @@ from sitl.sweep.store import ResultStore
 from .octo_cli import octo
 from .sweep_helpers import write_spec
 
+pytestmark = pytest.mark.processes
+
 SPEC = """\
 mode = "mavlink"
 world = "ideal"

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import pytest
+
 from sitl.sweep.report import envelope, rates_by
 from sitl.sweep.spec import load_spec
 from sitl.sweep.store import ResultStore
@@ -51,6 +53,7 @@ def test_the_envelope_stops_at_the_first_amplitude_below_95_percent(tmp_path):
     assert envelope(below) == {"fd": None}
 
 
+@pytest.mark.processes
 def test_the_report_is_markdown_with_its_plots_beside_it(tmp_path):
     out = tmp_path / "out"
     store = ResultStore(out)
@@ -69,6 +72,7 @@ def test_the_report_is_markdown_with_its_plots_beside_it(tmp_path):
         assert f"]({png})" in report
 
 
+@pytest.mark.processes
 def test_a_directory_without_results_is_one_line(tmp_path):
     done = octo("sweep", "report", str(tmp_path))
     assert done.returncode == 2

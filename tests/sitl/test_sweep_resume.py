@@ -20,6 +20,8 @@ from sitl.sweep.store import ResultStore
 from .octo_cli import octo
 from .sweep_helpers import write_spec
 
+pytestmark = pytest.mark.processes
+
 _WAIT_S = 240.0
 _WORKERS_DIE_S = 10.0
 

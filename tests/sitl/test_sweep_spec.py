@@ -27,6 +27,7 @@ def test_the_shipped_specs_expand_to_their_documented_sizes():
     assert sorted({t.motor_cap_kgf for t in margin}) == [1.4, 1.45, 1.5, 1.55, 1.6, 1.7]
 
 
+@pytest.mark.processes
 @pytest.mark.parametrize(
     ("text", "message"),
     [

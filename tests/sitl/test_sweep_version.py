@@ -12,6 +12,8 @@ import pytest
 
 from sitl.sweep.version import code_version
 
+pytestmark = pytest.mark.processes
+
 _PRINT_VERSION = (
     "import sys; sys.path.insert(0, sys.argv[1]); import sitl; "
     "from sitl.sweep.version import code_version; print(sitl.__file__); print(code_version())"
