@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test check paper fuzz sim lint format types clean dialect
+.PHONY: install test check paper fuzz sim lint format types warm clean dialect
 
 install: $(STAMP)
 
@@ -20,11 +20,11 @@ $(STAMP): pyproject.toml
 # Every core (-n auto); tests marked xdist_group share a worker. The 25 slowest are printed.
 PYTEST_PARALLEL := -n auto --dist loadgroup
 
-test: lint types
+test: lint types warm
 	$(BIN)/pytest $(PYTEST_PARALLEL) --durations=25
 
 # The inner loop: lint, format, types and every test that starts no process.
-check: lint types
+check: lint types warm
 	$(BIN)/pytest $(PYTEST_PARALLEL) -m "not processes"
 
 # `octo paper`'s test on every flight it flies by default (make test flies a subset).
@@ -41,6 +41,11 @@ sim: $(STAMP)
 # The MAVLink dialect module, from octogcs/dialect/octo.xml (commit the result).
 dialect: $(STAMP)
 	$(BIN)/python -m octogcs.dialect._generate
+
+# numba's cache of the compiled physics, filled once: else every worker and every process it
+# starts on a fresh clone compiles the same kernels (≈15 s of CPU each) until one has written it.
+warm: $(STAMP)
+	$(BIN)/python -m sitl.physics.warmup
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

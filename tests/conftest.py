@@ -1,8 +1,10 @@
-"""Shared fixtures: the shipped vehicle and its effectiveness; a scratch state directory."""
+"""Shared fixtures: the shipped vehicle and its effectiveness; scratch state, and a directory
+every xdist worker of the session shares; module-level generators restarted for each test."""
 
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Iterator
 from typing import Any
 
@@ -13,6 +15,8 @@ from firmware_model import Effectiveness, Vehicle
 from octogcs.link.signing_store import STATE_DIR_ENV
 from sitl.vehicle_file import load_vehicle
 
+from .sitl.octo_cli import SHARED_DIR_ENV
+
 # The `processes` marker and its guard; the fuzz totals, added up over xdist workers.
 pytest_plugins = ["tests.process_guard", "tests.fuzz.tally"]
 
@@ -22,6 +26,18 @@ def state_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """Signing timestamps (ours and the processes' we start) stay out of the user's home."""
     patch = pytest.MonkeyPatch()
     patch.setenv(STATE_DIR_ENV, str(tmp_path_factory.mktemp("state")))
+    yield
+    patch.undo()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def shared_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """A directory this session's xdist workers share (the parent of their own temporary
+    directories; without xdist, the session's own), for results one worker computes for all."""
+    base = tmp_path_factory.getbasetemp()
+    shared = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    patch = pytest.MonkeyPatch()
+    patch.setenv(SHARED_DIR_ENV, str(shared / "shared"))
     yield
     patch.undo()
 

@@ -41,3 +41,11 @@ def warm_up(vehicle: Vehicle, core: str | None = None) -> bool:
     substeps = round(vehicle.rates.physics_hz / vehicle.rates.control_hz)
     physics.advance(np.full(ROTOR_COUNT, 0.5), substeps, ground_z_m=0.0)
     return True
+
+
+if __name__ == "__main__":
+    # `python -m sitl.physics.warmup`: fill numba's cache once, before parallel test workers
+    # and the processes they start would each compile the same kernels (`make test`).
+    from ..vehicle_file import load_vehicle
+
+    warm_up(load_vehicle())

@@ -17,8 +17,9 @@ from sitl.processes.launcher import SitlProcesses
 M = mavlink
 pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
 _HEARTBEAT_PERIOD_S = 0.25
-_LOSS_S = 2.0  # COM_DL_LOSS_T in these tests
-_FAIL_ACT_S = 1.0  # COM_FAIL_ACT_T
+_LOSS_S = 1.0  # COM_DL_LOSS_T in these tests: its least value, still four heartbeats
+_FAIL_ACT_S = 1.0  # COM_FAIL_ACT_T: long enough to see the hold before the landing
+_CANCEL_ACT_S = 2.0  # COM_FAIL_ACT_T where the link comes back before the landing
 
 
 class _Gcs:
@@ -66,7 +67,7 @@ def _mode(mode: FlightMode) -> Callable[[Any], bool]:
 
 @pytest.fixture
 def flying():
-    """Physics at --speed 0.5 + FC, a heartbeating GCS, the vehicle hovering at 2 m. Half speed
+    """Physics at --speed 0.5 + FC, a heartbeating GCS, the vehicle hovering at 1 m. Half speed
     is a ratio any host keeps (a slow one only lowers it), so sim and wall time stay apart."""
     client = MavClient()
     processes = SitlProcesses(
@@ -90,7 +91,8 @@ def flying():
 
 def _take_off(client: MavClient, gcs: _Gcs) -> None:
     assert client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-    assert client.command(M.MAV_CMD_NAV_TAKEOFF, *[0] * 6, 2.0).result == M.MAV_RESULT_ACCEPTED
+    # 1 m: the failsafes act on any height; the landing from there takes half the time.
+    assert client.command(M.MAV_CMD_NAV_TAKEOFF, *[0] * 6, 1.0).result == M.MAV_RESULT_ACCEPTED
     gcs.wait(_text("Takeoff complete"), 20, "takeoff")
 
 
@@ -117,16 +119,17 @@ def test_gcs_loss_holds_then_lands_after_wall_seconds_not_sim_seconds(flying):
 def test_gcs_back_before_the_landing_cancels_it_and_keeps_holding(flying):
     client, gcs = flying
     _set_int(client, "NAV_DLL_ACT", 3)
-    assert client.set_param("COM_FAIL_ACT_T", 5.0, REAL32).param_value == pytest.approx(5.0)
+    echo = client.set_param("COM_FAIL_ACT_T", _CANCEL_ACT_S, REAL32).param_value
+    assert echo == pytest.approx(_CANCEL_ACT_S)
     _take_off(client, gcs)
     gcs.beating = False
-    gcs.wait(_text("GCS link lost: holding, landing in 5 s"), 10, "the GCS-loss failsafe")
+    gcs.wait(_text("GCS link lost: holding, landing in 2 s"), 10, "the GCS-loss failsafe")
     gcs.beating = True
     gcs.wait(_text("GCS link regained: holding, landing cancelled"), 3, "the link regained")
     heartbeat = gcs.wait(_mode(FlightMode.LOITER), 2, "LOITER")
     assert heartbeat.base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED
     with pytest.raises(TimeoutError):
-        gcs.wait(_text("Landing"), 5.5, "no landing")
+        gcs.wait(_text("Landing"), _CANCEL_ACT_S + 0.5, "no landing")
 
 
 def test_offboard_loss_holds_within_com_of_loss_t_wall(flying):
