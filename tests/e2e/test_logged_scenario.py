@@ -23,7 +23,7 @@ from tests.octogcs.test_recorder import (
     test_foxglove_channels_validate_against_foxglove_schemas as check_foxglove,
 )
 
-pytestmark = pytest.mark.processes
+pytestmark = [pytest.mark.processes, pytest.mark.xdist_group("test_logged_scenario")]
 
 
 @pytest.fixture(scope="module")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import select
+import socket
 import time
 import zlib
 from collections import Counter
@@ -25,6 +26,7 @@ from sitl.processes.launcher import SitlProcesses, free_udp_port
 pytestmark = [pytest.mark.processes, pytest.mark.timeout(300)]
 M = octo
 HOVER_SIM_S = 60.0  # the bar: a hovering minute
+_RECEIVE_BUFFER_BYTES = 4 << 20  # net.core.rmem_max here (the kernel clamps a larger ask to it)
 _SPEED = "2"  # sim seconds per wall second: the minute takes 30 s of wall time here
 ATTITUDE = M.MAVLINK_MSG_ID_ATTITUDE
 STEP = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
@@ -41,6 +43,10 @@ class Peer:
             source_component=M.MAV_COMP_ID_MISSIONPLANNER,
             dialect="common",
         )
+        # Room for seconds of the streams: the loss counted is the FC's, not this process's
+        # falling behind on a host whose cores every parallel test shares (the default 208 KiB
+        # holds half a second of them).
+        self.conn.port.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, _RECEIVE_BUFFER_BYTES)
         if project_dialect:  # as octogcs does: the generated module of octo.xml
             self.conn.mav = octo.MAVLink(
                 self.conn, srcSystem=system_id, srcComponent=M.MAV_COMP_ID_MISSIONPLANNER

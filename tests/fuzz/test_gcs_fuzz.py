@@ -25,6 +25,9 @@ from .strategies import (
     hostile_message,
 )
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_gcs_fuzz")
+
 M = mavlink
 _OTHERS = st.sampled_from([2, 42, 254, 255])
 _COMMAND_IDS = (M.MAVLINK_MSG_ID_COMMAND_LONG, M.MAVLINK_MSG_ID_COMMAND_INT)

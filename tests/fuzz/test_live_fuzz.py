@@ -22,7 +22,11 @@ from .live import RESYNC, SimFrames, StreamPeer, answers_timesync, sim_time_s
 from .strategies import broken_bytes, gcs_message, hostile_floats, hostile_message
 
 M = mavlink
-pytestmark = [pytest.mark.processes, pytest.mark.timeout(timeout_s(120))]
+pytestmark = [
+    pytest.mark.processes,
+    pytest.mark.timeout(timeout_s(120)),
+    pytest.mark.xdist_group("test_live_fuzz"),
+]
 _SIM_IDS = (
     M.MAVLINK_MSG_ID_HIL_SENSOR,
     M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION,

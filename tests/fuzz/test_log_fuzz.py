@@ -21,6 +21,9 @@ from octogcs.cli import main
 from ..octogcs.bad_logs import flight_log
 from .budget import examples, survived, thrown
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_log_fuzz")
+
 
 @pytest.fixture(scope="module")
 def good(tmp_path_factory: pytest.TempPathFactory) -> bytes:

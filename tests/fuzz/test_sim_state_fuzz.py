@@ -26,7 +26,10 @@ _SIZES = {
     "unit_rate_rps": 4,
 }
 _STEP_S = 0.004
-pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")  # NaN arithmetic, expected
+pytestmark = [
+    pytest.mark.filterwarnings("ignore::RuntimeWarning"),  # NaN arithmetic, expected
+    pytest.mark.xdist_group("test_sim_state_fuzz"),  # its module fixture, built on one worker
+]
 
 
 @pytest.fixture(scope="module")

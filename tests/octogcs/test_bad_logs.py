@@ -11,6 +11,9 @@ from octogcs.cli import main
 
 from .bad_logs import flight_log, foreign_mcap
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_bad_logs")
+
 _STEP = "/mavlink/OCTO_CONTROL_STEP"
 
 

@@ -24,7 +24,11 @@ from .foxglove_schemas import BY_NAME
 from .tui_helpers import run_app, screen_text, wait_for
 
 launcher = pytest.importorskip("sitl.processes.launcher")
-pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
+pytestmark = [
+    pytest.mark.processes,
+    pytest.mark.timeout(120),
+    pytest.mark.xdist_group("test_live_sim"),
+]
 _CHECKED_PER_CHANNEL = 300
 
 

@@ -15,6 +15,9 @@ from octogcs.model3d import FrameGeometry, octocopter_urdf, shipped_urdf
 from octogcs.recorder import FoxgloveBridge
 from sitl.vehicle_file import default_vehicle_path, load_vehicle
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_model3d")
+
 _SHIPPED = Path(__file__).parents[2] / "octogcs" / "model3d" / "octocopter.urdf"
 
 

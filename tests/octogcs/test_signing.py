@@ -19,7 +19,7 @@ from octogcs.session import GcsSession
 from .conftest import free_udp_port
 
 launcher = pytest.importorskip("sitl.processes.launcher")
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.timeout(120), pytest.mark.xdist_group("test_signing")]
 PASSPHRASE = "tilt rotors, not servos"
 KEY = hashlib.sha256(PASSPHRASE.encode()).digest()
 

@@ -8,7 +8,7 @@ from sitl.physics.world import load_world
 from sitl.runs import inprocess
 from sitl.runs.scenarios import get_scenario
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.timeout(300), pytest.mark.xdist_group("test_gps_outage")]
 
 
 @pytest.fixture(scope="module")

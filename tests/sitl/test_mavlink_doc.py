@@ -14,6 +14,9 @@ from sitl.link import mavlink
 
 from ..fuzz.harness import InProcessFc
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_mavlink_doc")
+
 M = mavlink
 _DOC = Path(__file__).parents[2] / "docs" / "mavlink.md"
 _MESSAGES = {

@@ -13,7 +13,11 @@ from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
+pytestmark = [
+    pytest.mark.processes,
+    pytest.mark.timeout(120),
+    pytest.mark.xdist_group("test_mavlink_fc"),
+]
 
 
 def _is(name):

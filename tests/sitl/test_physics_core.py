@@ -17,7 +17,10 @@ from sitl.runs import inprocess
 from sitl.runs.scenarios import get_scenario
 from sitl.vehicle_file import load_vehicle
 
-pytestmark = pytest.mark.timeout(600)  # a fresh clone compiles the kernels once
+pytestmark = [
+    pytest.mark.timeout(600),  # a fresh clone compiles the kernels once
+    pytest.mark.xdist_group("test_physics_core"),  # its module fixture, built on one worker
+]
 
 RTOL = 1e-12
 """The issue's bound; the cores compute in the same order, so they agree bit for bit."""

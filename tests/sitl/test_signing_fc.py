@@ -15,7 +15,11 @@ from sitl.link import Codec, MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 
 M = mavlink
-pytestmark = [pytest.mark.processes, pytest.mark.timeout(120)]
+pytestmark = [
+    pytest.mark.processes,
+    pytest.mark.timeout(120),
+    pytest.mark.xdist_group("test_signing_fc"),
+]
 KEY = bytes(range(100, 132))
 NO_ACK_S = 1.5  # an accepted command is ACKed within milliseconds
 _ARM = M.MAV_CMD_COMPONENT_ARM_DISARM

@@ -16,6 +16,9 @@ from sitl.runs.scenarios import get_scenario
 from sitl.runs.step import StepSample
 from sitl.vehicle_file import load_vehicle
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_step_sample")
+
 M = mavlink
 _VECTORS = (
     "q_wb",

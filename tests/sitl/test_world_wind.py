@@ -11,6 +11,9 @@ from scipy.signal import welch
 from sitl.physics import load_world
 from sitl.physics.wind import WindField, dryden_scales, one_minus_cosine
 
+# Its module-scoped fixture is built once, on one worker.
+pytestmark = pytest.mark.xdist_group("test_world_wind")
+
 OUTDOOR = load_world("outdoor").wind
 TURBULENCE_ONLY = dataclasses.replace(OUTDOOR, gust_amplitude_mps=0.0)
 DT_S = 0.05  # the filters are discretised exactly: any step gives the same process
