@@ -25,11 +25,14 @@ def until(predicate: Callable[[], Any], timeout_s: float, what: str) -> Any:
 
 
 @contextlib.contextmanager
-def mavsdk_system(world: World | None = None, fc_args: tuple[str, ...] = ()) -> Iterator[Any]:
-    """Physics (2× real time) and FC streaming to MAVSDK; both stopped on the way out."""
+def mavsdk_system(
+    world: World | None = None, fc_args: tuple[str, ...] = (), speed: str = "max"
+) -> Iterator[Any]:
+    """Physics at `speed` (as fast as it goes unless the test's input is paced) and FC
+    streaming to MAVSDK; both stopped on the way out."""
     port = free_udp_port()
     processes = SitlProcesses(
-        ["--speed", "2"], ["--udp-out", f"127.0.0.1:{port}", *fc_args], world=world
+        ["--speed", speed], ["--udp-out", f"127.0.0.1:{port}", *fc_args], world=world
     )
     mavsdk = None
     try:
