@@ -12,7 +12,7 @@ import numpy as np
 from firmware_model import Effectiveness, Estimator, Vehicle, make_allocator
 from firmware_model.sensing import SensorFrame
 
-from ..fc.estimation import estimator_params
+from ..fc.estimation.estimator import estimator_params
 from ..physics.world import World
 from ..runs import inprocess
 from ..runs.scenarios import get_scenario

@@ -17,7 +17,7 @@ from pathlib import Path
 from firmware_model import Vehicle
 from firmware_model.rotation import Vec
 
-from ..fc.sim_link import SIM_MESSAGES, actuator_reply
+from ..fc.simulator.sim_link import SIM_MESSAGES, actuator_reply
 from ..link import Codec, Endpoint, TcpStream, connect_tcp, mavlink, wait_readable
 from ..physics.world import World
 from ..processes.launcher import SitlProcesses

@@ -16,7 +16,7 @@ from firmware_model import ALLOCATORS
 from octogcs.link import load_signing_key
 
 from ..errors import SitlError
-from ..fc.params import default_allocator
+from ..fc.control.allocators import default_allocator
 from ..link import Endpoint, check_exposure, parse_endpoint
 from ..physics.core import PHYSICS_CORES
 from ..physics.sensors import GpsOutage

@@ -12,7 +12,8 @@ from typing import Any
 from firmware_model import ALLOCATORS
 
 from ..fc import FcConfig, FlightController
-from ..fc.params import ALLOCATOR_IDS, EKF_TYPES, default_allocator
+from ..fc.control.allocators import ALLOCATOR_IDS, default_allocator
+from ..fc.estimation.params import EKF_TYPES
 from ..link import Endpoint, check_exposure
 from ..physics.process import PhysicsConfig, PhysicsServer
 from ..physics.world import World

@@ -12,7 +12,7 @@ from typing import Any
 
 from firmware_model import ControlOptions
 
-from ..fc.params import control_from, control_params
+from ..fc.control.params import control_from, control_params
 from ..runs import inprocess
 from ..runs.live import LiveView
 from ..runs.lockstep import run_mavlink

@@ -15,7 +15,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import ALLOCATORS, CoreStage, Vehicle, VehicleEstimate
+from firmware_model import CoreStage, Vehicle, VehicleEstimate
 
 from ..errors import SitlError
 from ..geo import DEFAULT_HOME, origin_from_fix
@@ -30,25 +30,21 @@ from ..link import (
     wait_readable,
 )
 from ..processes.schedstat import SchedSample, sched_sample
-from .battery import FcBattery
-from .commander import Commander
-from .estimation import FcEstimation
-from .gcs import GcsHandler
-from .links import GcsLink, GcsLinks, StepBuilders
-from .params import (
-    ALLOCATOR_IDS,
-    ALLOCATOR_NAMES,
-    EKF_TYPES,
-    ParamSpec,
-    ParamStore,
-    param_table,
-)
-from .sensor_streams import BARO_FIELDS
-from .sim_link import SIM_MESSAGES, actuator_reply
+from .commander.battery import FcBattery
+from .commander.commander import Commander
+from .control.allocators import ALLOCATOR_IDS
+from .estimation.estimator import FcEstimation
+from .estimation.params import EKF_TYPES
+from .mavlink.gcs import GcsHandler
+from .mavlink.links import GcsLink, GcsLinks, StepBuilders
+from .mavlink.sensor_streams import BARO_FIELDS
+from .mavlink.telemetry import Telemetry
+from .param_table import param_table, param_validator
+from .params import ParamStore
+from .simulator.sim_link import SIM_MESSAGES, actuator_reply
+from .simulator.truth import SimTruth
 from .stages import DECODE, ENCODE, ESTIMATOR, TELEMETRY, StageTimes
-from .status import FcStatus
-from .telemetry import Telemetry
-from .truth import SimTruth
+from .topics.status import FcStatus
 
 __all__ = ["FcConfig", "FcConfigError", "FlightController"]
 
@@ -116,7 +112,7 @@ class FlightController:
             unsigned_ok=_UNSIGNED_OK,
         )
         self.reporter = _Reporter(log)
-        self.params = ParamStore(param_table(config.vehicle), self._validate)
+        self.params = ParamStore(param_table(config.vehicle), param_validator(config.vehicle))
         if config.allocator is not None:
             self.params.values["CA_METHOD"] = float(ALLOCATOR_IDS[config.allocator])
         initial = list(config.params)
@@ -166,19 +162,6 @@ class FlightController:
         self._told_rejected = False
         self._sim_dropped_before = 0  # dropped on the simulator links of earlier runs
         self.setup_signing_refused = 0
-
-    def _validate(self, spec: ParamSpec, value: float) -> str | None:
-        if spec.name == "CA_METHOD":
-            name = ALLOCATOR_NAMES[int(value)]
-            if name not in ALLOCATORS:
-                return f"allocator {name} is not built into this FC yet"
-        if spec.name == "EKF_TYPE" and value not in EKF_TYPES.values():
-            return "EKF_TYPE must be " + " or ".join(f"{v} ({n})" for n, v in EKF_TYPES.items())
-        if spec.name == "COM_LOW_BAT_ACT" and value == 1:
-            return "COM_LOW_BAT_ACT 1 is not used (as in PX4): 0 warn, 2 land, 3 return"
-        if spec.name == "CTRL_RATE_HZ" and self.config.vehicle.rates.control_hz % value:
-            return f"CTRL_RATE_HZ must divide {self.config.vehicle.rates.control_hz:g} Hz"
-        return None
 
     def _flush(self, wall: float) -> None:
         if wall >= self._next_flush_wall:

@@ -21,8 +21,9 @@ from firmware_model import (
 from firmware_model.rotation import Vec
 from firmware_model.sensing import SensorFrame
 
-from ..fc.estimation import Readiness, estimator_params
-from ..fc.params import GPS_REQUIRED_S, default_control
+from ..fc.control.params import default_control
+from ..fc.estimation.estimator import Readiness, estimator_params
+from ..fc.estimation.params import GPS_REQUIRED_S
 from ..physics import OctoPhysics, PhysicsTruth
 from ..physics.sensors import SensorModel
 from ..physics.world import World, ideal_world

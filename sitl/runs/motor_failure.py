@@ -29,7 +29,7 @@ from firmware_model import (
 from firmware_model.rotation import quat_to_rot
 from octogcs.dialect import EVERY_STEP_US
 
-from ..fc.params import default_control
+from ..fc.control.params import default_control
 from ..link import MavClient, expect, is_control_step, mavlink
 from ..physics import OctoPhysics
 from ..processes.launcher import SitlProcesses

@@ -27,7 +27,7 @@ from octogcs.analysis.plots import plot_log
 from octogcs.analysis.series import LogError
 
 from ..bench.alloc import PAPER_MS, bench_alloc, record
-from ..fc.params import control_assignments
+from ..fc.control.params import control_assignments
 from ..physics.world import World, ideal_world
 from .lockstep import run_mavlink
 from .motor_failure import (

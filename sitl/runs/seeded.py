@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from firmware_model import ControlOptions, Vehicle
 from firmware_model.rotation import quat_to_rot, rot_to_euler
 
-from ..fc.params import control_assignments, default_control
+from ..fc.control.params import control_assignments, default_control
 from ..physics.world import World
 from . import inprocess
 from .scenarios import get_scenario

@@ -18,7 +18,7 @@ from firmware_model import (
 )
 from firmware_model.rotation import Vec, quat_to_rot
 
-from ..fc.params import ALLOCATOR_NAMES
+from ..fc.control.allocators import ALLOCATOR_NAMES
 from ..link import mavlink
 from ..physics import PhysicsTruth
 

@@ -14,7 +14,7 @@ from typing import Any
 
 from firmware_model import Vehicle
 
-from ..fc.params import control_assignments
+from ..fc.control.params import control_assignments
 from ..physics.world import World, load_world
 from ..runs import inprocess
 from ..runs.lockstep import run_mavlink

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from sitl.fc.params import param_table
+from sitl.fc.param_table import param_table
 from sitl.link import MavClient
 from sitl.processes.launcher import SitlProcesses, free_udp_port
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from firmware_model import Vehicle, VehicleEstimate
 from sitl.fc import FcConfig, FlightController
-from sitl.fc.streams import LinkStreams
+from sitl.fc.mavlink.streams import LinkStreams
 from sitl.geo import DEFAULT_HOME
 from sitl.link import Codec, Endpoint, mavlink
 

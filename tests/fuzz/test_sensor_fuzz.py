@@ -12,9 +12,10 @@ import io
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sitl.fc.estimation import FcEstimation
-from sitl.fc.params import ParamStore, param_table
-from sitl.fc.reporter import Reporter
+from sitl.fc.estimation.estimator import FcEstimation
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
+from sitl.fc.topics.reporter import Reporter
 from sitl.geo import DEFAULT_HOME, isa_pressure_hpa
 from sitl.link import mavlink
 

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from firmware_model import UNIT_COUNT, VehicleEstimate
-from sitl.fc.modes import FlightMode
+from sitl.fc.topics.modes import FlightMode
 
 
 class Said:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import octogcs.dialect
 from firmware_model import ALLOCATORS
-from sitl.fc.params import ALLOCATOR_IDS, ALLOCATOR_NAMES, default_allocator
+from sitl.fc.control.allocators import ALLOCATOR_IDS, ALLOCATOR_NAMES, default_allocator
 from sitl.link import mavlink
 
 _XML = Path(octogcs.dialect.__file__).with_name("octo.xml")

@@ -5,8 +5,8 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 from firmware_model.battery import BatteryWarning
-from sitl.fc.battery import FcBattery
-from sitl.fc.modes import FlightMode
+from sitl.fc.commander.battery import FcBattery
+from sitl.fc.topics.modes import FlightMode
 
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)
 

@@ -6,9 +6,11 @@ import dataclasses
 
 import pytest
 
-from sitl.fc.commander import Commander
-from sitl.fc.modes import FlightMode
-from sitl.fc.params import ALLOCATOR_IDS, ParamStore, param_table
+from sitl.fc.commander.commander import Commander
+from sitl.fc.control.allocators import ALLOCATOR_IDS
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
+from sitl.fc.topics.modes import FlightMode
 
 from .commander_helpers import Said, level_at
 

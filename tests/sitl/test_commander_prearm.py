@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from sitl.fc.commander import Commander
-from sitl.fc.params import ParamStore, param_table
+from sitl.fc.commander.commander import Commander
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
 
 from .commander_helpers import Said, level_at
 

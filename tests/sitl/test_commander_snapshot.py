@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from firmware_model import ROTOR_COUNT
-from sitl.fc.commander import Commander
-from sitl.fc.params import ALLOCATOR_IDS, ParamStore, param_table
+from sitl.fc.commander.commander import Commander
+from sitl.fc.control.allocators import ALLOCATOR_IDS
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
 from sitl.link import mavlink
 
 from .commander_helpers import Said, level_at

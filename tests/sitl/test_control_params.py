@@ -7,18 +7,14 @@ import numpy as np
 import pytest
 
 from firmware_model import ControlOptions, MixerPolicy, TrapezoidProfile
-from sitl.fc.manual import ManualSticks
-from sitl.fc.modes import FlightMode
-from sitl.fc.offboard import OffboardTargets
-from sitl.fc.params import (
-    ParamStore,
-    control_from,
-    control_params,
-    default_control,
-    param_table,
-)
-from sitl.fc.profile_run import ProfileRun
-from sitl.fc.setpoints import Setpoints
+from sitl.fc.control.params import control_from, control_params, default_control
+from sitl.fc.navigator.manual import ManualSticks
+from sitl.fc.navigator.offboard import OffboardTargets
+from sitl.fc.navigator.profile_run import ProfileRun
+from sitl.fc.navigator.setpoints import Setpoints
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
+from sitl.fc.topics.modes import FlightMode
 
 from .commander_helpers import Said, level_at
 

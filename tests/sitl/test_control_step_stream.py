@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from sitl.fc.battery import FcBattery
-from sitl.fc.status import FcStatus
-from sitl.fc.telemetry import Telemetry
+from sitl.fc.commander.battery import FcBattery
+from sitl.fc.mavlink.telemetry import Telemetry
+from sitl.fc.topics.status import FcStatus
 from sitl.geo import DEFAULT_HOME
 from sitl.link import Codec
 

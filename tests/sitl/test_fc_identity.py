@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from sitl.fc.identity import FOLLOWS_PX4, PRODUCT_ID, VENDOR_ID, autopilot_version
+from sitl.fc.mavlink.identity import FOLLOWS_PX4, PRODUCT_ID, VENDOR_ID, autopilot_version
 from sitl.link import mavlink
 
 from ..fuzz.harness import InProcessFc

@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from sitl.fc.sensor_streams import gps_raw_int
-from sitl.fc.streams import LinkStreams
+from sitl.fc.mavlink.sensor_streams import gps_raw_int
+from sitl.fc.mavlink.streams import LinkStreams
 from sitl.geo import DEFAULT_HOME
 from sitl.link import mavlink
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from firmware_model import EstimatorStatus
-from sitl.fc.estimation import Readiness
-from sitl.fc.sensing import SensorDecoder
+from sitl.fc.estimation.estimator import Readiness
+from sitl.fc.estimation.sensing import SensorDecoder
 from sitl.geo import GeoOrigin, isa_altitude_m, isa_pressure_hpa
 from sitl.link import mavlink
 from sitl.physics.hil import HIL_SENSOR_FIELDS

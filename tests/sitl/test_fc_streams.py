@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from sitl.fc.streams import DEFAULT_HZ, OFF, LinkStreams
+from sitl.fc.mavlink.streams import DEFAULT_HZ, OFF, LinkStreams
 from sitl.link import mavlink
 
 from ..fuzz.harness import CapturedLink, InProcessFc

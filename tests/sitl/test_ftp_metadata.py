@@ -9,9 +9,9 @@ import zlib
 
 import pytest
 
-from sitl.fc.ftp import FtpServer
-from sitl.fc.metadata import GENERAL_PATH, PARAMETER_PATH, ComponentMetadata
-from sitl.fc.params import param_table
+from sitl.fc.mavlink.ftp import FtpServer
+from sitl.fc.mavlink.metadata import GENERAL_PATH, PARAMETER_PATH, ComponentMetadata
+from sitl.fc.param_table import param_table
 from sitl.link import mavlink
 
 M = mavlink

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from sitl.fc.drops import DROP_WINDOW_S
+from sitl.fc.mavlink.drops import DROP_WINDOW_S
 from sitl.fc.params import REAL32
 from sitl.link import mavlink
 

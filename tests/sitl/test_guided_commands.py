@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from sitl.fc.battery import FcBattery
-from sitl.fc.commands import handle_command
-from sitl.fc.modes import FlightMode
-from sitl.fc.status import FcStatus
-from sitl.fc.telemetry import Telemetry
+from sitl.fc.commander.battery import FcBattery
+from sitl.fc.mavlink.commands import handle_command
+from sitl.fc.mavlink.telemetry import Telemetry
+from sitl.fc.topics.modes import FlightMode
+from sitl.fc.topics.status import FcStatus
 from sitl.geo import DEFAULT_HOME
 from sitl.link import mavlink
 

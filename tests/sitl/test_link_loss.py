@@ -9,8 +9,8 @@ from typing import Any
 
 import pytest
 
-from sitl.fc.modes import FlightMode
 from sitl.fc.params import INT32, REAL32
+from sitl.fc.topics.modes import FlightMode
 from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sitl.fc.modes import FlightMode
+from sitl.fc.topics.modes import FlightMode
 
 from .commander_helpers import follow_setpoints
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)

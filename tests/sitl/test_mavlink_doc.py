@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from sitl.fc.commands import _HANDLERS
-from sitl.fc.modes import FlightMode
+from sitl.fc.mavlink.commands import _HANDLERS
+from sitl.fc.topics.modes import FlightMode
 from sitl.link import mavlink
 
 from ..fuzz.harness import InProcessFc

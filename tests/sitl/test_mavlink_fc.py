@@ -7,7 +7,8 @@ import time
 
 import pytest
 
-from sitl.fc.params import INT32, REAL32, encode_value, param_table
+from sitl.fc.param_table import param_table
+from sitl.fc.params import INT32, REAL32, encode_value
 from sitl.geo import DEFAULT_HOME
 from sitl.link import MavClient, mavlink
 from sitl.processes.launcher import SitlProcesses

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from pymavlink.dialects.v10 import common as mavlink1
 
-from sitl.fc.params import INT32, REAL32, ParamStore, decode_value, encode_value, param_table
+from sitl.fc.param_table import param_table
+from sitl.fc.params import INT32, REAL32, ParamStore, decode_value, encode_value
 from sitl.geo import DEFAULT_HOME, origin_from_fix
 from sitl.link import Codec, MavClient, mavlink, parse_endpoint
 from sitl.physics import OctoPhysics

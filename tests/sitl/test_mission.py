@@ -8,11 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from sitl.fc.commander import Commander
-from sitl.fc.mission import MissionState
-from sitl.fc.mission_items import PROFILE_COMMAND, MissionItemError, item_from_message
-from sitl.fc.modes import FlightMode
-from sitl.fc.params import ParamStore, param_table
+from sitl.fc.commander.commander import Commander
+from sitl.fc.navigator.mission import MissionState
+from sitl.fc.navigator.mission_items import PROFILE_COMMAND, MissionItemError, item_from_message
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
+from sitl.fc.topics.modes import FlightMode
 from sitl.geo import DEFAULT_HOME
 from sitl.link import mavlink
 

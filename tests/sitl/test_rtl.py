@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sitl.fc.commander import Commander
-from sitl.fc.modes import FlightMode
-from sitl.fc.params import ParamStore, param_table
-from sitl.fc.rtl import RtlPhase
+from sitl.fc.commander.commander import Commander
+from sitl.fc.navigator.rtl import RtlPhase
+from sitl.fc.param_table import param_table
+from sitl.fc.params import ParamStore
+from sitl.fc.topics.modes import FlightMode
 
 from .commander_helpers import Said, follow_setpoints, level_at
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)

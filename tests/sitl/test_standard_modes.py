@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from sitl.fc.modes import FlightMode
+from sitl.fc.topics.modes import FlightMode
 from sitl.link import mavlink
 
 from ..fuzz.harness import InProcessFc

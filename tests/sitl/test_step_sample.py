@@ -9,7 +9,7 @@ import pytest
 
 from firmware_model import AllocationFlags, ProfilePhase
 from firmware_model.rotation import rot_to_quat
-from sitl.fc.params import ALLOCATOR_IDS
+from sitl.fc.control.allocators import ALLOCATOR_IDS
 from sitl.link import Codec, mavlink
 from sitl.runs import inprocess
 from sitl.runs.scenarios import get_scenario

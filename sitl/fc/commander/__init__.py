@@ -1,0 +1,1 @@
+"""Commander: arming, modes, failsafes, battery, injected failures and the flight clock."""

@@ -1,0 +1,1 @@
+"""Control: the FlightCore the parameters describe, its parameters and the allocator registry."""

@@ -1,0 +1,103 @@
+"""Streams of the FC's estimate and its frame: VFR_HUD, ALTITUDE, ODOMETRY, GPS_GLOBAL_ORIGIN,
+and the plain fact SYSTEM_TIME."""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from firmware_model import VehicleEstimate
+from firmware_model.rotation import rot_to_euler
+
+from ...geo import GeoOrigin
+from ...link import mavlink
+from ._fields import INT32, clamped, f32, finite
+
+__all__ = [
+    "altitude",
+    "gps_global_origin",
+    "heading_deg",
+    "odometry",
+    "system_time",
+    "vfr_hud",
+]
+
+M = mavlink
+_UNKNOWN = math.nan  # ALTITUDE's terrain and clearance: no terrain data, no distance sensor
+_COVARIANCE_UNKNOWN = [math.nan] + [0.0] * 20  # ODOMETRY: NaN first means "unknown"
+
+
+def heading_deg(est: VehicleEstimate) -> float:
+    """Yaw of the estimate in [0, 360) degrees (0 when it is not finite)."""
+    yaw = float(rot_to_euler(est.R_wb)[2])
+    return math.degrees(yaw) % 360.0 if math.isfinite(yaw) else 0.0
+
+
+def vfr_hud(est: VehicleEstimate, alt_amsl_m: float, throttle_share: float) -> Any:
+    """VFR_HUD: ground speed, airspeed (= ground speed: this FC has no airspeed sensor and no
+    wind estimate), heading, collective throttle (% of the motor limit), altitude AMSL, climb."""
+    vn, ve, vd = (float(v) for v in est.vel_ned_mps)
+    ground_speed = math.hypot(vn, ve)
+    throttle_pct = round(100.0 * min(1.0, max(0.0, throttle_share)))
+    speed = f32(ground_speed)
+    heading = round(heading_deg(est)) % 360
+    return M.MAVLink_vfr_hud_message(speed, speed, heading, throttle_pct, f32(alt_amsl_m), f32(-vd))
+
+
+def altitude(est: VehicleEstimate, time_us: int, home: GeoOrigin, home_down_m: float) -> Any:
+    """ALTITUDE from the estimate: AMSL (also the monotonic one: the FC never resets it),
+    local (up from the local origin), relative (above home); terrain and clearance unknown."""
+    down_m = float(est.pos_ned_m[2])
+    amsl_m = f32(home.alt_m - down_m)
+    return M.MAVLink_altitude_message(
+        time_us, amsl_m, amsl_m, f32(-down_m), f32(home_down_m - down_m), _UNKNOWN, _UNKNOWN
+    )
+
+
+def odometry(est: VehicleEstimate, time_us: int) -> Any:
+    """ODOMETRY: pose in local NED, velocity and rates in body FRD (its child frame), as
+    PX4's autopilot estimate; covariances unknown."""
+    x, y, z = (f32(float(v)) for v in est.pos_ned_m)
+    vx, vy, vz = (f32(float(v)) for v in est.R_wb.T @ est.vel_ned_mps)
+    p, q, r = (f32(float(v)) for v in est.rates_body_rps)
+    return M.MAVLink_odometry_message(
+        time_us,
+        M.MAV_FRAME_LOCAL_NED,
+        M.MAV_FRAME_BODY_FRD,
+        x,
+        y,
+        z,
+        [f32(float(v)) for v in est.q_wb],
+        vx,
+        vy,
+        vz,
+        p,
+        q,
+        r,
+        _COVARIANCE_UNKNOWN,
+        _COVARIANCE_UNKNOWN,
+        0,
+        M.MAV_ESTIMATOR_TYPE_AUTOPILOT,
+        0,  # quality unknown
+    )
+
+
+def gps_global_origin(origin: GeoOrigin, time_us: int) -> Any | None:
+    """GPS_GLOBAL_ORIGIN: the geodetic point of the local frame's (0, 0, 0)."""
+    where = (origin.lat_deg, origin.lon_deg, origin.alt_m)
+    if not finite(np.array(where)):
+        return None
+    return M.MAVLink_gps_global_origin_message(
+        clamped(origin.lat_deg * 1e7, INT32),
+        clamped(origin.lon_deg * 1e7, INT32),
+        clamped(origin.alt_m * 1000.0, INT32),
+        time_us,
+    )
+
+
+def system_time(time_boot_ms: int) -> Any:
+    """SYSTEM_TIME: the host's Unix time (the simulated GPS gives none) and sim time."""
+    return M.MAVLink_system_time_message(time.time_ns() // 1000, time_boot_ms)

@@ -1,0 +1,1 @@
+"""Navigator: where each mode flies to (setpoints, RTL, missions, offboard, sticks, profiles)."""
