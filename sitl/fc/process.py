@@ -323,7 +323,7 @@ class FlightController:
                 self.estimation.decoder.on_gps(msg)
                 self.status.gps = msg
             elif msg_id == M.MAVLINK_MSG_ID_BATTERY_STATUS:
-                self.battery.on_reading(msg, self.commander.clock.time_s, self.commander)
+                self.battery.on_reading(msg, self.commander.sim_time_s, self.commander)
             elif msg_id == M.MAVLINK_MSG_ID_HIL_SENSOR and msg.id == 0:
                 self._on_frame(msg, wall)
             elif msg_id == M.MAVLINK_MSG_ID_UNKNOWN:

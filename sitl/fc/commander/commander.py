@@ -28,7 +28,7 @@ from firmware_model.rotation import quat_to_rot
 from ...geo import GeoOrigin
 from ...link import mavlink
 from ..navigator.mission import MissionEnd
-from ..params import ParamStore
+from ..params import ParamSpec, ParamStore
 from ..topics.modes import FlightMode
 from ..topics.reporter import SEV_CRITICAL, SEV_INFO, Reporter
 from ..topics.snapshot import ControlSnapshot
@@ -60,11 +60,20 @@ class Commander(FlightModes):
 
     # -- what others read -----------------------------------------------------------------
     @property
+    def sim_time_s(self) -> float:
+        """Sim time of the last sensor frame."""
+        return self.clock.time_s
+
+    @property
     def failsafe(self) -> str | None:
         """Why the simulator is lost (None: it is not)."""
         return self._failsafe
 
     # -- parameters -------------------------------------------------------------------------
+    def param_specs(self) -> list[ParamSpec]:
+        """The parameter table, in PARAM_VALUE order (for the metadata files)."""
+        return self.params.specs
+
     def param_changed(self, name: str) -> None:
         """Apply a parameter: the allocator switches live, the rest on the next arming."""
         self.core_params.changed(name)
@@ -241,7 +250,7 @@ class Commander(FlightModes):
         mission.reached.clear()
         if mission.changed:
             mission.changed = False
-            msgs.append(mission.current_message(self._mode is FlightMode.MISSION))
+            msgs.append(self.mission_current())
         if self._reported != (self._mode, self._intended):
             msgs.append(self.current_mode())
         return msgs

@@ -7,6 +7,8 @@ mode flies to is the navigator's (setpoints, RTL, mission, offboard, sticks, pro
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from firmware_model import FlightCore, TrapezoidProfile, Vehicle
@@ -177,6 +179,22 @@ class FlightModes:
     def replace_mission(self, items: tuple[MissionItem, ...]) -> None:
         """A new (or cleared) mission, flown from its first item."""
         self.mission.replace(items)
+
+    def mission_items(self) -> tuple[MissionItem, ...]:
+        """The stored mission."""
+        return self.mission.items
+
+    def mission_seq(self) -> int:
+        """The item flown next (or now)."""
+        return self.mission.current
+
+    def set_mission_current(self, seq: int) -> str | None:
+        """Fly from item `seq` next; why not, or None."""
+        return self.mission.set_current(seq)
+
+    def mission_current(self) -> Any:
+        """MISSION_CURRENT: the item, the count, the state, and whether AUTO.MISSION flies it."""
+        return self.mission.current_message(self._mode is FlightMode.MISSION)
 
     def reposition(self, target_ned_m: np.ndarray, speed_mps: float | None) -> str | None:
         """DO_REPOSITION: glide to the target in LOITER and hold there (PX4's "go to")."""

@@ -17,12 +17,12 @@ import numpy as np
 
 from ...link import mavlink
 from ..commander.commander import Commander
-from ..params import ParamStore, encode_value
+from ..params import ParamStore
 from .commands import handle_command
 from .ftp import FtpServer
 from .links import Origin
 from .mission_transfer import MissionTransfer
-from .modes import mode_from_custom
+from .param_protocol import ParamProtocol
 from .telemetry import Telemetry
 
 __all__ = ["GcsHandler"]
@@ -34,7 +34,6 @@ _YAW_IGNORED = 1 << 10
 _STATUSTEXT_BYTES = 50
 NOTE_S = 10.0  # at most one STATUSTEXT per kind of dropped message in this much wall time
 _MAX_TARGET_M = 10_000.0  # no offboard position target is farther from home than this
-PARAM_LIST_S = 0.5  # one PARAM_REQUEST_LIST answered per this much wall time (its reply is ~60x)
 
 
 class GcsHandler:
@@ -57,13 +56,9 @@ class GcsHandler:
         self.last_heard_wall: float | None = None
         self._text_id = 0
         self._noted_wall: dict[str, float] = {}
-        self._param_list_wall: float | None = None
         self.ftp = FtpServer(telemetry.metadata.files)
         self.dispatch: dict[int, Callable[[Any, float, Origin], None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
-            M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST: self._param_list,
-            M.MAVLINK_MSG_ID_PARAM_REQUEST_READ: self._param_read,
-            M.MAVLINK_MSG_ID_PARAM_SET: self._param_set,
             M.MAVLINK_MSG_ID_COMMAND_LONG: self._command_long,
             M.MAVLINK_MSG_ID_COMMAND_INT: self._command_int,
             M.MAVLINK_MSG_ID_SET_MODE: self._set_mode,
@@ -73,6 +68,7 @@ class GcsHandler:
             M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET: self._attitude_target,
             M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED: self._position_target,
             M.MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL: self._ftp,
+            **ParamProtocol(commander, params, self.say, self._drop, self._broadcast).handlers(),
             **MissionTransfer(commander, self.say, self._drop).handlers(),
         }
 
@@ -122,6 +118,10 @@ class GcsHandler:
         for seq, chunk in enumerate(chunks):
             self.send(M.MAVLink_statustext_message(severity, chunk, self._text_id, seq))
 
+    def _broadcast(self, msg: Any) -> None:
+        """On every GCS link, through `send` as it is now (a harness may replace it)."""
+        self.send(msg)
+
     def ack(self, command: int, result: int, progress: int = 0) -> None:
         """COMMAND_ACK."""
         self.send(M.MAVLink_command_ack_message(command, result, progress, 0, 0, 0))
@@ -154,73 +154,6 @@ class GcsHandler:
                     0, msg.get_srcSystem(), msg.get_srcComponent(), payload
                 )
             )
-
-    # -- parameters --------------------------------------------------------------------
-    def param_value(self, index: int) -> Any:
-        """PARAM_VALUE of one index."""
-        spec = self.params.specs[index]
-        return M.MAVLink_param_value_message(
-            spec.name.encode(),
-            encode_value(spec, self.params[spec.name]),
-            spec.type,
-            len(self.params.specs),
-            index,
-        )
-
-    def _param_list(self, msg: Any, wall: float, origin: Origin) -> None:
-        last = self._param_list_wall
-        if last is not None and wall - last < PARAM_LIST_S:
-            # A flood of requests must not become a flood sixty times its size; a peer
-            # missing some values asks for them by index (PARAM_REQUEST_READ).
-            self._drop(msg, wall, f"a parameter list went out less than {PARAM_LIST_S:g} s ago")
-            return
-        self._param_list_wall = wall
-        for index in range(len(self.params.specs)):
-            origin.send(self.param_value(index))
-
-    def _param_error(self, msg: Any, origin: Origin, index: int, error: int) -> None:
-        """PARAM_ERROR to the peer whose request failed (MAV_PARAM_ERROR `error`)."""
-        origin.send(
-            M.MAVLink_param_error_message(
-                msg.get_srcSystem(),
-                msg.get_srcComponent(),
-                _name(msg.param_id).encode(),
-                index,
-                error,
-            )
-        )
-
-    def _param_read(self, msg: Any, wall: float, origin: Origin) -> None:
-        name = _name(msg.param_id)
-        index = msg.param_index if msg.param_index >= 0 else self.params.index.get(name)
-        if index is None or not 0 <= index < len(self.params.specs):
-            self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name or msg.param_index}")
-            self._param_error(msg, origin, msg.param_index, M.MAV_PARAM_ERROR_DOES_NOT_EXIST)
-            return
-        origin.send(self.param_value(index))
-
-    def _param_set(self, msg: Any, wall: float, origin: Origin) -> None:
-        """Set and echo; a refusal also gets PARAM_ERROR (so a peer need not time out) and a
-        STATUSTEXT with the reason, and the echo carries the unchanged value (QGC shows it)."""
-        name = _name(msg.param_id)
-        index = self.params.index.get(name)
-        if index is None:
-            self.say(M.MAV_SEVERITY_WARNING, f"Unknown parameter {name}")
-            self._param_error(msg, origin, -1, M.MAV_PARAM_ERROR_DOES_NOT_EXIST)
-            return
-        refusal = self.cmd.refuse_param(name)
-        reason = refusal or self.params.set(name, msg.param_value, msg.param_type)
-        if reason is not None:
-            self.say(M.MAV_SEVERITY_WARNING, f"Param refused: {reason}")
-            error = (
-                M.MAV_PARAM_ERROR_PERMISSION_DENIED
-                if refusal is not None
-                else M.MAV_PARAM_ERROR_VALUE_OUT_OF_RANGE
-            )
-            self._param_error(msg, origin, index, error)
-        else:
-            self.cmd.param_changed(name)
-        self.send(self.param_value(index))  # the echo: the new value, or the unchanged one
 
     # -- commands -----------------------------------------------------------------------
     def _command_long(self, msg: Any, wall: float, origin: Origin) -> None:
@@ -255,10 +188,16 @@ class GcsHandler:
             origin.send(reply)
 
     def _set_mode(self, msg: Any, wall: float, origin: Origin) -> None:
-        mode = mode_from_custom((msg.custom_mode >> 16) & 0xFF, (msg.custom_mode >> 24) & 0xFF)
-        reason = "unknown mode" if mode is None else self.cmd.set_mode(mode, wall)
-        if reason is not None:
-            self.say(M.MAV_SEVERITY_WARNING, f"Mode change refused: {reason}")
+        """SET_MODE as PX4's receiver takes it: the DO_SET_MODE it stands for, decoded there;
+        SET_MODE has no ACK, so a refusal is only said. Its custom mode is always read."""
+        main, sub = (msg.custom_mode >> 16) & 0xFF, (msg.custom_mode >> 24) & 0xFF
+        base = msg.base_mode | M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+        params = [float(base), float(main), float(sub), *[math.nan] * 4]
+        result = handle_command(
+            self.cmd, M.MAV_CMD_DO_SET_MODE, params, wall, self.tel, origin.streams
+        )
+        if result.reason is not None:
+            self.say(M.MAV_SEVERITY_WARNING, f"Mode change refused: {result.reason}")
 
     def _manual_control(self, msg: Any, wall: float, origin: Origin) -> None:
         """MANUAL_CONTROL for this vehicle (a joystick, QGC's virtual one, MAVSDK)."""
@@ -284,8 +223,3 @@ class GcsHandler:
             return
         yaw = None if msg.type_mask & _YAW_IGNORED or not math.isfinite(msg.yaw) else msg.yaw
         self.cmd.offboard_position(pos, yaw, wall)
-
-
-def _name(raw: Any) -> str:
-    text = raw.decode(errors="replace") if isinstance(raw, bytes) else str(raw)
-    return text.split("\x00", 1)[0]

@@ -16,8 +16,7 @@ from firmware_model.rotation import rot_to_euler
 
 from ...errors import SitlError
 from ...link import mavlink
-from ..commander.commander import Commander
-from .telemetry import Telemetry
+from .command_context import CommandContext
 
 __all__ = ["GuidedCommandError", "change_speed", "condition_yaw", "reposition_target"]
 
@@ -44,11 +43,10 @@ def _coordinate(value: float, scale: float, what: str, limit: float) -> float | 
     return degrees
 
 
-def reposition_target(
-    cmd: Commander, p: list[float], frame: int | None, tel: Telemetry
-) -> tuple[np.ndarray, float | None, float | None]:
+def reposition_target(c: CommandContext) -> tuple[np.ndarray, float | None, float | None]:
     """The local NED target, speed (None: cruise) and heading (None: keep) of DO_REPOSITION."""
-    home, est = tel.status.home, cmd.snapshot.estimate
+    p, frame, status = c.params, c.frame, c.tel.status
+    home, est = status.home, c.cmd.snapshot.estimate
     if home is None or est is None:
         raise GuidedCommandError("DO_REPOSITION: no home position yet")
     if frame is not None and frame not in (*_AMSL_FRAMES, *_RELATIVE_FRAMES):
@@ -69,12 +67,12 @@ def reposition_target(
     if math.isnan(alt):
         alt = here_alt
     elif frame in _RELATIVE_FRAMES:  # above home, whose AMSL altitude is home's point
-        alt += home.to_global(*tel.status.home_local_m)[2]
+        alt += home.to_global(*status.home_local_m)[2]
     north, east, down = home.to_local(
         here_lat if lat is None else lat, here_lon if lon is None else lon, alt
     )
     target = np.array([north, east, down])
-    home_ned = np.array(tel.status.home_local_m)
+    home_ned = np.array(status.home_local_m)
     if float(np.linalg.norm(target[:2] - home_ned[:2])) > _MAX_RANGE_M:
         raise GuidedCommandError(f"DO_REPOSITION target is more than {_MAX_RANGE_M:g} m from home")
     height_m = float(home_ned[2]) - down
@@ -83,34 +81,34 @@ def reposition_target(
     return target, speed, yaw
 
 
-def change_speed(cmd: Commander, p: list[float]) -> None:
+def change_speed(c: CommandContext) -> None:
     """DO_CHANGE_SPEED: param1 speed type (ground or air: the same here), param2 m/s
     (−1 no change, −2 back to MPC_XY_CRUISE)."""
-    kind, speed = p[0], p[1]
+    kind, speed = c.params[0], c.params[1]
     if kind not in (0.0, 1.0):
         raise GuidedCommandError(f"DO_CHANGE_SPEED type {kind:g}: only 0 air and 1 ground speed")
     if speed == -1.0:
         return
     if speed == -2.0:
-        cmd.change_speed(None)
+        c.cmd.change_speed(None)
         return
     if not (math.isfinite(speed) and 0.0 < speed <= _MAX_SPEED_MPS):
         raise GuidedCommandError(
             f"DO_CHANGE_SPEED speed must be in (0, {_MAX_SPEED_MPS:g}] m/s, -1 or -2"
         )
-    cmd.change_speed(speed)
+    c.cmd.change_speed(speed)
 
 
-def condition_yaw(cmd: Commander, p: list[float]) -> str | None:
+def condition_yaw(c: CommandContext) -> str | None:
     """CONDITION_YAW: param1 heading (deg, 0..360), param3 direction (−1 ccw, 1 cw, 0 shortest),
     param4 0 absolute / 1 relative to the current heading. The rate (param2) is the
     controller's own here."""
-    angle, direction, relative = p[0], p[2], p[3]
+    angle, direction, relative = c.params[0], c.params[2], c.params[3]
     if not (math.isfinite(angle) and 0.0 <= angle <= 360.0):
         raise GuidedCommandError(f"CONDITION_YAW angle must be 0..360 deg, got {angle:g}")
     if relative not in (0.0, 1.0) or direction not in (-1.0, 0.0, 1.0):
         raise GuidedCommandError("CONDITION_YAW param3 must be -1, 0 or 1 and param4 0 or 1")
-    est = cmd.snapshot.estimate
+    est = c.cmd.snapshot.estimate
     if est is None:
         return "no heading yet"
     heading = float(rot_to_euler(est.R_wb)[2])
@@ -118,4 +116,4 @@ def condition_yaw(cmd: Commander, p: list[float]) -> str | None:
         yaw = heading + math.radians(angle) * (-1.0 if direction == -1.0 else 1.0)
     else:
         yaw = math.radians(angle)
-    return cmd.face(math.atan2(math.sin(yaw), math.cos(yaw)))
+    return c.cmd.face(math.atan2(math.sin(yaw), math.cos(yaw)))

@@ -16,7 +16,6 @@ from typing import Any
 from ...link import mavlink
 from ..commander.commander import Commander
 from ..navigator.mission_items import MissionItem, MissionItemError, item_from_message, item_message
-from ..topics.modes import FlightMode
 from .links import Origin
 
 __all__ = ["MAX_MISSION_ITEMS", "MissionTransfer"]
@@ -171,7 +170,7 @@ class MissionTransfer:
         if not self._known_type(msg, wall, origin):
             return
         mission = msg.mission_type == M.MAV_MISSION_TYPE_MISSION
-        count = len(self.cmd.mission.items) if mission else 0
+        count = len(self.cmd.mission_items()) if mission else 0
         origin.send(
             M.MAVLink_mission_count_message(
                 msg.get_srcSystem(), msg.get_srcComponent(), count, msg.mission_type
@@ -181,12 +180,12 @@ class MissionTransfer:
     def _request(self, msg: Any, wall: float, origin: Origin) -> None:
         if not self._known_type(msg, wall, origin):
             return
-        items = self.cmd.mission.items if msg.mission_type == M.MAV_MISSION_TYPE_MISSION else ()
+        items = self.cmd.mission_items() if msg.mission_type == M.MAV_MISSION_TYPE_MISSION else ()
         if not 0 <= msg.seq < len(items):
             self._refuse(msg, M.MAV_MISSION_INVALID_SEQUENCE, f"no item {msg.seq} to send", origin)
             return
         peer = (msg.get_srcSystem(), msg.get_srcComponent())
-        reply = item_message(items[msg.seq], peer, self.cmd.mission.current)
+        reply = item_message(items[msg.seq], peer, self.cmd.mission_seq())
         if msg.get_msgId() == M.MAVLINK_MSG_ID_MISSION_REQUEST:
             reply = _float_item(reply)
         origin.send(reply)
@@ -205,11 +204,11 @@ class MissionTransfer:
 
     def _set_current(self, msg: Any, wall: float, origin: Origin) -> None:
         """MISSION_SET_CURRENT (deprecated for DO_SET_MISSION_CURRENT): MISSION_CURRENT answers."""
-        reason = self.cmd.mission.set_current(msg.seq)
+        reason = self.cmd.set_mission_current(msg.seq)
         if reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, f"Mission: {reason}")
             return
-        origin.send(self.cmd.mission.current_message(self.cmd.mode is FlightMode.MISSION))
+        origin.send(self.cmd.mission_current())
 
     def _ack_received(self, msg: Any, wall: float, origin: Origin) -> None:
         """A peer's MISSION_ACK: a download is over, or the peer gave up an upload."""

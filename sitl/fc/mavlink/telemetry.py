@@ -19,7 +19,6 @@ from firmware_model.rotation import rot_to_euler, rot_to_quat
 from ...link import Outgoing, mavlink
 from ..commander.battery import FcBattery
 from ..commander.commander import Commander
-from ..topics.modes import FlightMode
 from ..topics.status import FcStatus
 from ._fields import FLOAT32_MAX, INT16, INT32, UINT16, clamped, finite, usec
 from .battery_streams import battery_status, sys_status_battery
@@ -99,7 +98,7 @@ class Telemetry:
         self.status = status
         self.battery = battery
         self.drops = DropWindow()
-        self.metadata = ComponentMetadata(commander.params.specs)
+        self.metadata = ComponentMetadata(commander.param_specs())
         self.builders: dict[int, Callable[[], Any | None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
             M.MAVLINK_MSG_ID_SYS_STATUS: self.sys_status,
@@ -125,9 +124,7 @@ class Telemetry:
             M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
             M.MAVLINK_MSG_ID_SYSTEM_TIME: lambda: system_time(self._time_boot_ms),
             M.MAVLINK_MSG_ID_CURRENT_MODE: self.cmd.current_mode,
-            M.MAVLINK_MSG_ID_MISSION_CURRENT: lambda: self.cmd.mission.current_message(
-                self.cmd.mode is FlightMode.MISSION
-            ),
+            M.MAVLINK_MSG_ID_MISSION_CURRENT: self.cmd.mission_current,
             M.MAVLINK_MSG_ID_BATTERY_STATUS: lambda: battery_status(
                 battery.estimate, battery.warning
             ),
