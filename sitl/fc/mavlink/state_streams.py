@@ -1,5 +1,6 @@
-"""Streams of the FC's estimate and its frame: VFR_HUD, ALTITUDE, ODOMETRY, GPS_GLOBAL_ORIGIN,
-and the plain fact SYSTEM_TIME."""
+"""Streams of the FC's estimate and its frame: ATTITUDE, ATTITUDE_QUATERNION,
+LOCAL_POSITION_NED, GLOBAL_POSITION_INT, HOME_POSITION, VFR_HUD, ALTITUDE, ODOMETRY,
+GPS_GLOBAL_ORIGIN, and the plain fact SYSTEM_TIME."""
 
 from __future__ import annotations
 
@@ -14,12 +15,17 @@ from firmware_model.rotation import rot_to_euler
 
 from ...geo import GeoOrigin
 from ...link import mavlink
-from ._fields import INT32, clamped, f32, finite
+from ._fields import INT16, INT32, clamped, f32, finite
 
 __all__ = [
     "altitude",
+    "attitude",
+    "attitude_quaternion",
+    "global_position",
     "gps_global_origin",
     "heading_deg",
+    "home_position",
+    "local_position",
     "odometry",
     "system_time",
     "vfr_hud",
@@ -34,6 +40,75 @@ def heading_deg(est: VehicleEstimate) -> float:
     """Yaw of the estimate in [0, 360) degrees (0 when it is not finite)."""
     yaw = float(rot_to_euler(est.R_wb)[2])
     return math.degrees(yaw) % 360.0 if math.isfinite(yaw) else 0.0
+
+
+def attitude(est: VehicleEstimate, time_boot_ms: int) -> Any:
+    """ATTITUDE (Euler ZYX)."""
+    roll, pitch, yaw = (float(v) for v in rot_to_euler(est.R_wb))
+    p, q, r = (float(v) for v in est.rates_body_rps)
+    return M.MAVLink_attitude_message(time_boot_ms, roll, pitch, yaw, p, q, r)
+
+
+def attitude_quaternion(est: VehicleEstimate, time_boot_ms: int) -> Any:
+    """ATTITUDE_QUATERNION."""
+    w, x, y, z = (float(v) for v in est.q_wb)
+    p, q, r = (float(v) for v in est.rates_body_rps)
+    return M.MAVLink_attitude_quaternion_message(time_boot_ms, w, x, y, z, p, q, r, [0.0] * 4)
+
+
+def local_position(est: VehicleEstimate, time_boot_ms: int) -> Any:
+    """LOCAL_POSITION_NED."""
+    return M.MAVLink_local_position_ned_message(
+        time_boot_ms,
+        *(float(v) for v in est.pos_ned_m),
+        *(float(v) for v in est.vel_ned_mps),
+    )
+
+
+def global_position(
+    est: VehicleEstimate, where: tuple[float, float, float], home_down_m: float, time_boot_ms: int
+) -> Any:
+    """GLOBAL_POSITION_INT at `where` (latitude, longitude, AMSL altitude); the relative
+    altitude is above home (`home_down_m` in the local frame)."""
+    lat, lon, alt = where
+    vn, ve, vd = (float(v) for v in est.vel_ned_mps)
+    relative_alt_m = home_down_m - float(est.pos_ned_m[2])
+    return M.MAVLink_global_position_int_message(
+        time_boot_ms,
+        clamped(lat * 1e7, INT32),
+        clamped(lon * 1e7, INT32),
+        clamped(alt * 1000.0, INT32),
+        clamped(relative_alt_m * 1000.0, INT32) if math.isfinite(relative_alt_m) else 0,
+        clamped(vn * 100.0, INT16),
+        clamped(ve * 100.0, INT16),
+        clamped(vd * 100.0, INT16),
+        round(heading_deg(est) * 100.0) % 36000,
+    )
+
+
+def home_position(
+    home: GeoOrigin, home_local_m: tuple[float, float, float], time_us: int
+) -> Any | None:
+    """HOME_POSITION of home at `home_local_m` in the frame whose origin is `home` (None when
+    it has no finite place on the globe)."""
+    x, y, z = home_local_m
+    where = home.to_global(x, y, z)
+    if not finite(where, home_local_m):
+        return None
+    lat, lon, alt = where
+    return M.MAVLink_home_position_message(
+        clamped(lat * 1e7, INT32),
+        clamped(lon * 1e7, INT32),
+        clamped(alt * 1000.0, INT32),
+        x,
+        y,
+        z,
+        [1.0, 0.0, 0.0, 0.0],
+        0.0,
+        0.0,
+        0.0,
+        time_us,
+    )
 
 
 def vfr_hud(est: VehicleEstimate, alt_amsl_m: float, throttle_share: float) -> Any:
