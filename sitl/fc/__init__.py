@@ -1,5 +1,6 @@
 """The FC process: scheduler, modes, parameters, failsafes and MAVLink around FlightCore."""
 
-from .process import FcConfig, FlightController
+from .config import FcConfig
+from .process import FlightController
 
 __all__ = ["FcConfig", "FlightController"]

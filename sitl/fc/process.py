@@ -10,18 +10,15 @@ from __future__ import annotations
 import gc
 import sys
 import time
-from dataclasses import dataclass, field
 from typing import Any, TextIO
 
 import numpy as np
 
-from firmware_model import CoreStage, Vehicle, VehicleEstimate
+from firmware_model import CoreStage, VehicleEstimate
 
-from ..errors import SitlError
 from ..geo import DEFAULT_HOME, origin_from_fix
 from ..link import (
     Codec,
-    Endpoint,
     TcpStream,
     UdpLink,
     connect_tcp,
@@ -32,21 +29,19 @@ from ..link import (
 from ..processes.schedstat import SchedSample, sched_sample
 from .commander.battery import FcBattery
 from .commander.commander import Commander
-from .control.allocators import ALLOCATOR_IDS
+from .config import FcConfig, startup_params
 from .estimation.estimator import FcEstimation
-from .estimation.params import EKF_TYPES
 from .mavlink.gcs import GcsHandler
 from .mavlink.links import GcsLink, GcsLinks, StepBuilders
+from .mavlink.reporter import GcsReporter
 from .mavlink.sensor_streams import BARO_FIELDS
 from .mavlink.telemetry import Telemetry
-from .param_table import param_table, param_validator
-from .params import ParamStore
 from .simulator.sim_link import SIM_MESSAGES, actuator_reply
 from .simulator.truth import SimTruth
 from .stages import DECODE, ENCODE, ESTIMATOR, TELEMETRY, StageTimes
 from .topics.status import FcStatus
 
-__all__ = ["FcConfig", "FcConfigError", "FlightController"]
+__all__ = ["FlightController"]
 
 M = mavlink
 _RECONNECT_S = 0.5
@@ -57,46 +52,6 @@ _FRAME_SPIN_S = 0.001  # poll for the next frame while frames follow replies thi
 # With a key, only these may come unsigned (as ArduPilot): a GCS heartbeat feeds the GCS-loss
 # failsafe and a parameter request answers with a burst, so neither is taken from a stranger.
 _UNSIGNED_OK = frozenset({M.MAVLINK_MSG_ID_RADIO_STATUS})
-
-
-class FcConfigError(SitlError):
-    """A startup value the FC refuses (an unknown parameter, or one out of range)."""
-
-    exit_code = 2
-
-
-@dataclass(frozen=True)
-class FcConfig:
-    """Everything `octo fc` takes from its flags."""
-
-    vehicle: Vehicle
-    sim: Endpoint
-    outputs: tuple[Endpoint, ...]  # udpout: stream there, answer whoever replies
-    inputs: tuple[Endpoint, ...] = ()  # udpin: listen, answer whoever sends
-    system_id: int = 1
-    component_id: int = M.MAV_COMP_ID_AUTOPILOT1
-    allocator: str | None = None  # initial CA_METHOD (None: the default)
-    estimator: str | None = None  # initial EKF_TYPE name, "ekf" or "truth" (None: the default)
-    params: tuple[tuple[str, float], ...] = ()  # other initial parameter values
-    signing_key: bytes | None = field(default=None, repr=False)  # never printed
-
-
-class _Reporter:
-    """STATUSTEXT and ACKs to the GCS links, STATUSTEXT mirrored to the log."""
-
-    def __init__(self, log: TextIO) -> None:
-        self.log = log
-        self.gcs: GcsHandler | None = None
-
-    def say(self, severity: int, text: str) -> None:
-        self.log.write(f"octo fc: {text}\n")
-        self.log.flush()
-        if self.gcs is not None:
-            self.gcs.say(severity, text)
-
-    def ack(self, command: int, result: int, progress: int = 0) -> None:
-        if self.gcs is not None:
-            self.gcs.ack(command, result, progress)
 
 
 class FlightController:
@@ -111,17 +66,8 @@ class FlightController:
             signing_key=config.signing_key,
             unsigned_ok=_UNSIGNED_OK,
         )
-        self.reporter = _Reporter(log)
-        self.params = ParamStore(param_table(config.vehicle), param_validator(config.vehicle))
-        if config.allocator is not None:
-            self.params.values["CA_METHOD"] = float(ALLOCATOR_IDS[config.allocator])
-        initial = list(config.params)
-        if config.estimator is not None:
-            initial.append(("EKF_TYPE", float(EKF_TYPES[config.estimator])))
-        for name, value in initial:
-            reason = self.params.assign(name, value)
-            if reason is not None:
-                raise FcConfigError(f"--param {name}={value:g}: {reason}")
+        self.reporter = GcsReporter(log)
+        self.params = startup_params(config)
         sockets = [UdpLink(local_bind_for(out), out, self.codec) for out in config.outputs] + [
             UdpLink(inp, None, self.codec) for inp in config.inputs
         ]
