@@ -1,4 +1,6 @@
-"""Messages from ground stations and offboard APIs: parameters, commands, missions, setpoints.
+"""Messages from ground stations and offboard APIs, each handed to the part that answers it
+(parameters, commands, missions, offboard setpoints and sticks); the link's own (HEARTBEAT,
+PING, TIMESYNC, FTP) answered here, with STATUSTEXT and COMMAND_ACK for all of them.
 
 Hostile input never stops the FC: a message for another system is ignored, one with unusable
 content is dropped and counted (FcStatus.rejected), a request is refused with a reason. Notes
@@ -8,32 +10,27 @@ summary covers the rest, so a flood of bad messages is never answered by a flood
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
 from ...link import mavlink
 from ..commander.commander import Commander
 from ..params import ParamStore
-from .commands import handle_command
+from .command_receiver import CommandReceiver
 from .ftp import FtpServer
 from .links import Origin
 from .mission_transfer import MissionTransfer
 from .param_protocol import ParamProtocol
+from .setpoint_input import SetpointInput
 from .telemetry import Telemetry
 
 __all__ = ["GcsHandler"]
 
 M = mavlink
 _FTP_PAYLOAD_BYTES = 251
-_POSITION_IGNORED = 0b111  # x, y, z ignore bits of SET_POSITION_TARGET_LOCAL_NED
-_YAW_IGNORED = 1 << 10
 _STATUSTEXT_BYTES = 50
 NOTE_S = 10.0  # at most one STATUSTEXT per kind of dropped message in this much wall time
-_MAX_TARGET_M = 10_000.0  # no offboard position target is farther from home than this
 
 
 class GcsHandler:
@@ -59,16 +56,12 @@ class GcsHandler:
         self.ftp = FtpServer(telemetry.metadata.files)
         self.dispatch: dict[int, Callable[[Any, float, Origin], None]] = {
             M.MAVLINK_MSG_ID_HEARTBEAT: self._heartbeat,
-            M.MAVLINK_MSG_ID_COMMAND_LONG: self._command_long,
-            M.MAVLINK_MSG_ID_COMMAND_INT: self._command_int,
-            M.MAVLINK_MSG_ID_SET_MODE: self._set_mode,
-            M.MAVLINK_MSG_ID_MANUAL_CONTROL: self._manual_control,
             M.MAVLINK_MSG_ID_TIMESYNC: self._timesync,
             M.MAVLINK_MSG_ID_PING: self._ping,
-            M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET: self._attitude_target,
-            M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED: self._position_target,
             M.MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL: self._ftp,
             **ParamProtocol(commander, params, self.say, self._drop, self._broadcast).handlers(),
+            **CommandReceiver(commander, telemetry, self.say, self.ack).handlers(),
+            **SetpointInput(commander, system_id, self._drop).handlers(),
             **MissionTransfer(commander, self.say, self._drop).handlers(),
         }
 
@@ -154,72 +147,3 @@ class GcsHandler:
                     0, msg.get_srcSystem(), msg.get_srcComponent(), payload
                 )
             )
-
-    # -- commands -----------------------------------------------------------------------
-    def _command_long(self, msg: Any, wall: float, origin: Origin) -> None:
-        params = [
-            msg.param1,
-            msg.param2,
-            msg.param3,
-            msg.param4,
-            msg.param5,
-            msg.param6,
-            msg.param7,
-        ]
-        self._command(msg.command, params, wall, origin)
-
-    def _command_int(self, msg: Any, wall: float, origin: Origin) -> None:
-        params = [msg.param1, msg.param2, msg.param3, msg.param4, msg.x, msg.y, msg.z]
-        self._command(msg.command, [float(p) for p in params], wall, origin, msg.frame)
-
-    def _command(
-        self,
-        command: int,
-        params: list[float],
-        wall: float,
-        origin: Origin,
-        frame: int | None = None,
-    ) -> None:
-        result = handle_command(self.cmd, command, params, wall, self.tel, origin.streams, frame)
-        self.ack(command, result.result)
-        if result.reason is not None:
-            self.say(M.MAV_SEVERITY_WARNING, result.reason)
-        for reply in result.reply:
-            origin.send(reply)
-
-    def _set_mode(self, msg: Any, wall: float, origin: Origin) -> None:
-        """SET_MODE as PX4's receiver takes it: the DO_SET_MODE it stands for, decoded there;
-        SET_MODE has no ACK, so a refusal is only said. Its custom mode is always read."""
-        main, sub = (msg.custom_mode >> 16) & 0xFF, (msg.custom_mode >> 24) & 0xFF
-        base = msg.base_mode | M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
-        params = [float(base), float(main), float(sub), *[math.nan] * 4]
-        result = handle_command(
-            self.cmd, M.MAV_CMD_DO_SET_MODE, params, wall, self.tel, origin.streams
-        )
-        if result.reason is not None:
-            self.say(M.MAV_SEVERITY_WARNING, f"Mode change refused: {result.reason}")
-
-    def _manual_control(self, msg: Any, wall: float, origin: Origin) -> None:
-        """MANUAL_CONTROL for this vehicle (a joystick, QGC's virtual one, MAVSDK)."""
-        if msg.target not in (0, self.system_id):
-            return
-        self.cmd.manual_control(msg.x, msg.y, msg.z, msg.r, wall)
-
-    # -- offboard setpoints ------------------------------------------------------------------
-    def _attitude_target(self, msg: Any, wall: float, origin: Origin) -> None:
-        q = np.array(msg.q, dtype=float)
-        if not np.all(np.isfinite(q)) or not 0.5 <= np.linalg.norm(q) <= 2.0:
-            self._drop(msg, wall, "attitude quaternion not finite or far from unit length")
-            return
-        self.cmd.offboard_attitude(q, wall)
-
-    def _position_target(self, msg: Any, wall: float, origin: Origin) -> None:
-        if msg.coordinate_frame != M.MAV_FRAME_LOCAL_NED or msg.type_mask & _POSITION_IGNORED:
-            self._drop(msg, wall, "position targets: LOCAL_NED x, y, z only")
-            return
-        pos = np.array([msg.x, msg.y, msg.z], dtype=float)
-        if not np.all(np.isfinite(pos)) or np.max(np.abs(pos)) > _MAX_TARGET_M:
-            self._drop(msg, wall, f"position not finite or beyond {_MAX_TARGET_M:g} m")
-            return
-        yaw = None if msg.type_mask & _YAW_IGNORED or not math.isfinite(msg.yaw) else msg.yaw
-        self.cmd.offboard_position(pos, yaw, wall)
