@@ -74,7 +74,7 @@ class FlightController:
         self.links = GcsLinks(sockets, self.codec)
         self.commander = Commander(config.vehicle, self.params, self.reporter)
         self.stages = StageTimes()
-        self.commander.lap = self.stages.lap
+        self.commander.time_stages(self.stages.lap)
         self.truth = SimTruth()
         self.estimation = FcEstimation(config.vehicle, self.params, self.reporter, DEFAULT_HOME)
         self.status = FcStatus()

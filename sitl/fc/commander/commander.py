@@ -55,7 +55,7 @@ class Commander(FlightModes):
         self._setpoint: Setpoint | None = None
         self._output: FlightOutput | None = None
         self._throttle = np.zeros(ROTOR_COUNT)
-        self.lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
+        self._lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
         self.snapshot = self._snapshot(stepped=False)
 
     # -- what others read -----------------------------------------------------------------
@@ -68,6 +68,10 @@ class Commander(FlightModes):
     def failsafe(self) -> str | None:
         """Why the simulator is lost (None: it is not)."""
         return self._failsafe
+
+    def time_stages(self, lap: StageLap) -> None:
+        """Tell `lap` the end of each FlightCore stage from now on (the process's stage timer)."""
+        self._lap = lap
 
     # -- parameters -------------------------------------------------------------------------
     def param_specs(self) -> list[ParamSpec]:
@@ -116,7 +120,7 @@ class Commander(FlightModes):
             else:
                 flies_as = self._mode
         self._setpoint = self.setpoints.next(flies_as, est, self.profile, flight_s)
-        self._output = self.core.step(flight_s, est, self._setpoint, self.lap)
+        self._output = self.core.step(flight_s, est, self._setpoint, self._lap)
         self._throttle = self._output.motors.throttle
         self._after_step(est)
         return True
