@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from sitl.fc.commander.commander import Commander
+from sitl.fc.mavlink.mission_items import item_from_message
 from sitl.fc.navigator.mission import MissionState
-from sitl.fc.navigator.mission_items import PROFILE_COMMAND, MissionItemError, item_from_message
+from sitl.fc.navigator.mission_items import PROFILE_COMMAND, MissionItemError
 from sitl.fc.param_table import param_table
 from sitl.fc.params import ParamStore
 from sitl.fc.topics.modes import FlightMode

@@ -16,6 +16,7 @@ from firmware_model.rotation import rot_to_euler
 
 from ...errors import SitlError
 from ...link import mavlink
+from ..navigator.mission_items import AMSL_FRAMES, RELATIVE_FRAMES
 from .command_context import CommandContext
 
 __all__ = ["GuidedCommandError", "change_speed", "condition_yaw", "reposition_target"]
@@ -25,8 +26,6 @@ _INT32_MAX = 2**31 - 1
 _MAX_SPEED_MPS = 5.0  # MPC_XY_CRUISE's maximum
 _MAX_RANGE_M = 1000.0  # farther from home is no flight this test vehicle makes
 _MIN_HEIGHT_M = 0.5  # above home: lower would be a landing
-_AMSL_FRAMES = (M.MAV_FRAME_GLOBAL, M.MAV_FRAME_GLOBAL_INT)
-_RELATIVE_FRAMES = (M.MAV_FRAME_GLOBAL_RELATIVE_ALT, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
 
 
 class GuidedCommandError(SitlError):
@@ -49,7 +48,7 @@ def reposition_target(c: CommandContext) -> tuple[np.ndarray, float | None, floa
     home, est = status.home, c.cmd.snapshot.estimate
     if home is None or est is None:
         raise GuidedCommandError("DO_REPOSITION: no home position yet")
-    if frame is not None and frame not in (*_AMSL_FRAMES, *_RELATIVE_FRAMES):
+    if frame is not None and frame not in AMSL_FRAMES | RELATIVE_FRAMES:
         raise GuidedCommandError(f"DO_REPOSITION: frame {frame} is not a global frame")
     speed = p[0] if math.isfinite(p[0]) and p[0] > 0.0 else None
     if speed is not None and speed > _MAX_SPEED_MPS:
@@ -66,7 +65,7 @@ def reposition_target(c: CommandContext) -> tuple[np.ndarray, float | None, floa
         raise GuidedCommandError("DO_REPOSITION altitude (param7) must be finite or NaN")
     if math.isnan(alt):
         alt = here_alt
-    elif frame in _RELATIVE_FRAMES:  # above home, whose AMSL altitude is home's point
+    elif frame in RELATIVE_FRAMES:  # above home, whose AMSL altitude is home's point
         alt += home.to_global(*status.home_local_m)[2]
     north, east, down = home.to_local(
         here_lat if lat is None else lat, here_lon if lon is None else lon, alt

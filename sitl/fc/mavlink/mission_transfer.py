@@ -15,8 +15,9 @@ from typing import Any
 
 from ...link import mavlink
 from ..commander.commander import Commander
-from ..navigator.mission_items import MissionItem, MissionItemError, item_from_message, item_message
+from ..navigator.mission_items import MissionItem, MissionItemError
 from .links import Origin
+from .mission_items import item_from_message, item_message
 
 __all__ = ["MAX_MISSION_ITEMS", "MissionTransfer"]
 

@@ -1,15 +1,15 @@
-"""Mission items as this FC stores and flies them, checked one by one as they are uploaded.
+"""Mission items as this FC stores and flies them, and what an item must hold to be flown.
 
 An item that cannot be flown is refused with the MAV_MISSION_RESULT that names what is wrong
 and a reason (sent as STATUSTEXT), so a planner learns at upload, not in the air. Positions are
 global (latitude, longitude, altitude above home or AMSL); DO and condition items carry none.
+The wire forms (MISSION_ITEM_INT in and out) are fc/mavlink/mission_items.py's.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 from firmware_model import AXES, TrapezoidProfile
 
@@ -17,12 +17,16 @@ from ...errors import SitlError
 from ...link import mavlink
 
 __all__ = [
+    "AMSL_FRAMES",
+    "MAX_ALT_M",
     "NAV_COMMANDS",
+    "POSITIONED",
     "PROFILE_COMMAND",
+    "RELATIVE_FRAMES",
+    "SUPPORTED",
     "MissionItem",
     "MissionItemError",
-    "item_from_message",
-    "item_message",
+    "check_params",
     "profile_item",
 ]
 
@@ -39,15 +43,15 @@ NAV_COMMANDS = frozenset(
     }
 )
 """The commands that move the vehicle to (or at) a place."""
-_POSITIONED = frozenset(
+POSITIONED = frozenset(
     {M.MAV_CMD_NAV_WAYPOINT, M.MAV_CMD_NAV_LOITER_TIME, M.MAV_CMD_NAV_LAND, M.MAV_CMD_NAV_TAKEOFF}
 )
-_SUPPORTED = NAV_COMMANDS | {M.MAV_CMD_NAV_DELAY, M.MAV_CMD_DO_CHANGE_SPEED, PROFILE_COMMAND}
-_RELATIVE = frozenset({M.MAV_FRAME_GLOBAL_RELATIVE_ALT, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT})
-_AMSL = frozenset({M.MAV_FRAME_GLOBAL, M.MAV_FRAME_GLOBAL_INT})
+SUPPORTED = NAV_COMMANDS | {M.MAV_CMD_NAV_DELAY, M.MAV_CMD_DO_CHANGE_SPEED, PROFILE_COMMAND}
+RELATIVE_FRAMES = frozenset({M.MAV_FRAME_GLOBAL_RELATIVE_ALT, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT})
+AMSL_FRAMES = frozenset({M.MAV_FRAME_GLOBAL, M.MAV_FRAME_GLOBAL_INT})
 _MAX_HOLD_S = 3600.0
 _MAX_SPEED_MPS = 5.0  # MPC_XY_CRUISE's maximum
-_MAX_ALT_M = 10_000.0
+MAX_ALT_M = 10_000.0
 
 
 class MissionItemError(SitlError):
@@ -75,7 +79,7 @@ class MissionItem:
     @property
     def relative_alt(self) -> bool:
         """The altitude is above home (else AMSL)."""
-        return self.frame in _RELATIVE
+        return self.frame in RELATIVE_FRAMES
 
     @property
     def has_position(self) -> bool:
@@ -83,40 +87,9 @@ class MissionItem:
         return math.isfinite(self.lat_deg) and not (self.lat_deg == 0.0 and self.lon_deg == 0.0)
 
 
-def item_from_message(msg: Any, expected_seq: int) -> MissionItem:
-    """A MISSION_ITEM_INT (or a float MISSION_ITEM) checked for flying, else MissionItemError."""
-    if msg.seq != expected_seq:
-        raise MissionItemError(
-            M.MAV_MISSION_INVALID_SEQUENCE, f"mission item {msg.seq} sent, {expected_seq} asked"
-        )
-    command, frame = int(msg.command), int(msg.frame)
-    where = f"item {msg.seq}"
-    if command not in _SUPPORTED:
-        raise MissionItemError(M.MAV_MISSION_UNSUPPORTED, f"{where}: command {command} unsupported")
-    params = (float(msg.param1), float(msg.param2), float(msg.param3), float(msg.param4))
-    integer = msg.get_msgId() == M.MAVLINK_MSG_ID_MISSION_ITEM_INT
-    lat, lon, alt = math.nan, math.nan, float(msg.z)
-    if command in _POSITIONED:
-        if frame not in _RELATIVE | _AMSL:
-            raise MissionItemError(
-                M.MAV_MISSION_UNSUPPORTED_FRAME, f"{where}: frame {frame} is not a global frame"
-            )
-        scale = 1e-7 if integer else 1.0  # MISSION_ITEM_INT: degrees × 1e7 in every global frame
-        lat, lon = float(msg.x) * scale, float(msg.y) * scale
-        if not (math.isfinite(lat) or math.isfinite(lon)):
-            lat = lon = math.nan
-        elif not -90.0 <= lat <= 90.0:
-            raise MissionItemError(M.MAV_MISSION_INVALID_PARAM5_X, f"{where}: latitude {lat:g}")
-        elif not -180.0 <= lon <= 180.0:
-            raise MissionItemError(M.MAV_MISSION_INVALID_PARAM6_Y, f"{where}: longitude {lon:g}")
-        if math.isfinite(alt) and abs(alt) > _MAX_ALT_M:
-            raise MissionItemError(M.MAV_MISSION_INVALID_PARAM7, f"{where}: altitude {alt:g} m")
-    _check_params(command, params, alt, where)
-    return MissionItem(int(msg.seq), command, frame, params, lat, lon, alt, bool(msg.autocontinue))
-
-
-def _check_params(command: int, p: tuple[float, float, float, float], z: float, where: str) -> None:
-    """The params each command reads are in range (NaN where a default is allowed)."""
+def check_params(command: int, p: tuple[float, float, float, float], z: float, where: str) -> None:
+    """The params each command reads are in range (NaN where a default is allowed), else
+    MissionItemError; `where` names the item in the reason."""
     if command in (M.MAV_CMD_NAV_WAYPOINT, M.MAV_CMD_NAV_LOITER_TIME, M.MAV_CMD_NAV_DELAY):
         hold = p[0]
         if math.isfinite(hold) and not 0.0 <= hold <= _MAX_HOLD_S:
@@ -129,7 +102,7 @@ def _check_params(command: int, p: tuple[float, float, float, float], z: float, 
             )
     if command == M.MAV_CMD_NAV_WAYPOINT and math.isfinite(p[1]) and p[1] < 0.0:
         raise MissionItemError(M.MAV_MISSION_INVALID_PARAM2, f"{where}: acceptance radius < 0")
-    if command in _POSITIONED and command != M.MAV_CMD_NAV_LAND and math.isinf(p[3]):
+    if command in POSITIONED and command != M.MAV_CMD_NAV_LAND and math.isinf(p[3]):
         raise MissionItemError(M.MAV_MISSION_INVALID_PARAM4, f"{where}: yaw must be finite or NaN")
     if command == M.MAV_CMD_DO_CHANGE_SPEED:
         speed = p[1]
@@ -164,24 +137,3 @@ def _check_profile(p: tuple[float, float, float, float], z: float, where: str) -
 def profile_item(p: tuple[float, float, float, float], z: float) -> TrapezoidProfile:
     """The trapezoid a USER_1 item asks for (params as `_check_profile` reads them)."""
     return TrapezoidProfile(AXES[int(p[0])], math.radians(p[1]), p[2], p[3], z)
-
-
-def item_message(item: MissionItem, target: tuple[int, int], current: int) -> Any:
-    """MISSION_ITEM_INT of a stored item, for a download, in the frame it was uploaded in."""
-    x = y = 0
-    if math.isfinite(item.lat_deg):
-        x, y = round(item.lat_deg * 1e7), round(item.lon_deg * 1e7)
-    return M.MAVLink_mission_item_int_message(
-        target[0],
-        target[1],
-        item.seq,
-        item.frame,
-        item.command,
-        int(item.seq == current),
-        int(item.autocontinue),
-        *item.params,
-        x,
-        y,
-        item.alt_m,
-        M.MAV_MISSION_TYPE_MISSION,
-    )
