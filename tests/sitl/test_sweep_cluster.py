@@ -19,6 +19,8 @@ from sitl.sweep.store import ResultStore
 from .octo_cli import octo
 from .sweep_helpers import untimed, write_spec
 
+pytestmark = pytest.mark.processes
+
 distributed = pytest.importorskip("distributed")
 
 _START_TIMEOUT_S = 60.0
@@ -97,7 +99,9 @@ def test_a_cluster_nobody_listens_on_is_one_line(tmp_path, command):
     address = f"tcp://127.0.0.1:{_free_tcp_port()}"
     args = {"sweep": [str(write_spec(tmp_path))], "paper": ["--seeds", "1"], "train-nn": []}
     out = str(tmp_path / "out")
-    done = octo(command, *args[command], "--out", out, "--cluster", address)
+    done = octo(
+        command, *args[command], "--out", out, "--cluster", address, "--cluster-timeout", "1"
+    )
     assert done.returncode == 1, done.stderr
     assert "cannot reach the Dask scheduler" in done.stderr.splitlines()[-1]
 
