@@ -11,7 +11,7 @@ import octogcs.dialect
 from firmware_model import ALLOCATORS
 from octogcs.dialect import octo
 from octogcs.dialect._generate import generate_unformatted
-from sitl.fc.params import ALLOCATOR_IDS, ALLOCATOR_NAMES, default_allocator
+from sitl.fc.control.allocators import ALLOCATOR_IDS, ALLOCATOR_NAMES, default_allocator
 from sitl.link import mavlink
 
 _XML = Path(octogcs.dialect.__file__).with_name("octo.xml")
