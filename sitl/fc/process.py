@@ -39,6 +39,7 @@ from .mavlink.telemetry import Telemetry
 from .simulator.sim_link import SIM_MESSAGES, actuator_reply
 from .simulator.truth import SimTruth
 from .stages import DECODE, ENCODE, ESTIMATOR, TELEMETRY, StageTimes
+from .topics.home import HomePosition
 from .topics.status import FcStatus
 
 __all__ = ["FlightController"]
@@ -224,8 +225,7 @@ class FlightController:
         self._run_frames = 0
         self._sched_from = None
         self.stages.reset()
-        self.status.home = None
-        self.commander.simulator_connected()
+        self.commander.simulator_connected(keep_home=False)
         self.reporter.say(M.MAV_SEVERITY_INFO, f"Simulator connected ({self.config.sim})")
 
     def _drop_sim_if_closed(self) -> None:
@@ -281,25 +281,24 @@ class FlightController:
         """Home is where the vehicle is when its position is first known: at the first 3D fix
         with truth, once the estimator is ready to fly with the EKF (its origin is the FC's)."""
         gps = self.status.gps
-        if self.status.home is not None:
+        if self.commander.home() is not None:
             return
         north, east, down = (float(v) for v in est.pos_ned_m)
         if self.estimation.active:
             if not self.estimation.ready:
                 return
-            self.status.home = self.estimation.origin
+            origin = self.estimation.origin
         else:
             if gps is None or gps.fix_type < 3:
                 return
-            self.status.home = origin_from_fix(
+            origin = origin_from_fix(
                 gps.lat / 1e7, gps.lon / 1e7, gps.alt / 1000.0, north, east, down
             )
-        self.status.home_local_m = (north, east, down)
-        self.commander.home_found(self.status.home_local_m, self.status.home)
+        self.commander.home_found(HomePosition(origin, (north, east, down)))
         self.reporter.say(M.MAV_SEVERITY_INFO, "Home position set")
-        origin = self.telemetry.gps_global_origin()
-        if origin is not None:  # as PX4 when its EKF sets the origin
-            self.links.broadcast(origin)
+        gps_origin = self.telemetry.gps_global_origin()
+        if gps_origin is not None:  # as PX4 when its EKF sets the origin
+            self.links.broadcast(gps_origin)
 
     def _on_frame(self, sensor: Any, wall: float) -> None:
         """One HIL_SENSOR closes a frame: estimate, control, reply, then telemetry."""
@@ -316,13 +315,13 @@ class FlightController:
         )
         if self._silent:
             self._silent = False
-            self.commander.simulator_resumed(home_known=self.status.home is not None)
+            self.commander.simulator_resumed()
             self.reporter.say(M.MAV_SEVERITY_INFO, "Simulator data resumed")
         if time_us == self._last_frame_us:  # a resent frame: same answer, no second step
             self.sim.send(self._actuator)
             return
-        if time_us < self._last_frame_us:
-            self.commander.simulator_connected()
+        if time_us < self._last_frame_us:  # the physics restarted on this stream
+            self.commander.simulator_connected(keep_home=True)
         self._last_frame_us = time_us
         self.status.sensor = sensor
         if sensor.fields_updated & BARO_FIELDS == BARO_FIELDS:

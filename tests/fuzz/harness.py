@@ -11,6 +11,7 @@ import numpy as np
 from firmware_model import Vehicle, VehicleEstimate
 from sitl.fc import FcConfig, FlightController
 from sitl.fc.mavlink.streams import LinkStreams
+from sitl.fc.topics.home import HomePosition
 from sitl.geo import DEFAULT_HOME
 from sitl.link import Codec, Endpoint, mavlink
 
@@ -63,9 +64,9 @@ class InProcessFc:
     def make_ready(self) -> None:
         """Simulator data and a home: ready to arm, as after the first frames of a run."""
         fc = self.fc
-        fc.status.home = DEFAULT_HOME
+        fc.commander.home_found(HomePosition(DEFAULT_HOME, (0.0, 0.0, 0.0)))
         fc.status.sim_fresh = True
-        fc.commander.simulator_resumed(home_known=True)
+        fc.commander.simulator_resumed()
         fc.commander.on_estimate(fc.commander.snapshot.time_s, level_estimate())
 
     def handle(self, msg: Any) -> list[Any]:

@@ -49,7 +49,7 @@ def _hostile_fields():
 def _flying(fc: InProcessFc) -> float:
     """Armed and taking off from the ground; returns the sim time reached."""
     cmd = fc.fc.commander
-    cmd.simulator_connected()  # a new run: landed, disarmed
+    cmd.simulator_connected(keep_home=True)  # a new run: landed, disarmed
     fc.make_ready()
     assert cmd.arm() is None
     assert cmd.takeoff(2.0) is None
@@ -78,7 +78,7 @@ def test_hostile_estimates_never_raise_and_every_stream_still_packs(fc, armed_st
         assert throttle.shape == (8,)
         msgs = [build() for build in fc.fc.telemetry.builders.values()]
         assert fc.packs([m for m in msgs if m is not None])
-    cmd.simulator_connected()
+    cmd.simulator_connected(keep_home=True)
     survived("fc-sim", len(states))
 
 
@@ -92,7 +92,7 @@ def test_an_infinite_unit_tilt_while_flying_does_not_raise(fc, tilt):
         )
         assert np.array_equal(throttle, held)  # the sample is skipped: the motors hold
     finally:
-        fc.fc.commander.simulator_connected()
+        fc.fc.commander.simulator_connected(keep_home=True)
 
 
 @settings(max_examples=examples(20))

@@ -1,5 +1,5 @@
-"""What the Commander tests drive it with: a reporter that keeps what is said, a level
-estimate, and a vehicle that follows its setpoint exactly."""
+"""What the Commander tests drive it with: a reporter that keeps what is said, home at the
+local origin, a level estimate, and a vehicle that follows its setpoint exactly."""
 
 from __future__ import annotations
 
@@ -9,7 +9,11 @@ from typing import Any
 import numpy as np
 
 from firmware_model import UNIT_COUNT, VehicleEstimate
+from sitl.fc.topics.home import HomePosition
 from sitl.fc.topics.modes import FlightMode
+from sitl.geo import DEFAULT_HOME
+
+HOME = HomePosition(DEFAULT_HOME, (0.0, 0.0, 0.0))  # found where the vehicle stands
 
 
 class Said:

@@ -12,7 +12,7 @@ from sitl.fc.param_table import param_table
 from sitl.fc.params import ParamStore
 from sitl.fc.topics.modes import FlightMode
 
-from .commander_helpers import Said, level_at
+from .commander_helpers import HOME, Said, level_at
 
 
 @pytest.fixture
@@ -20,7 +20,7 @@ def flying(vehicle):
     """A commander hovering in LOITER at 2 m with a GCS last heard at wall time 0."""
     said = Said()
     cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), said)
-    cmd.home_found()
+    cmd.home_found(HOME)
     cmd.on_estimate(0.0, level_at(0.0))
     assert cmd.arm() is None and cmd.takeoff(2.0) is None
     cmd.on_estimate(0.004, level_at(0.1))  # below the climb setpoint: lifting off

@@ -14,12 +14,12 @@ from sitl.fc.param_table import param_table
 from sitl.fc.params import ParamStore
 from sitl.link import mavlink
 
-from .commander_helpers import Said, level_at
+from .commander_helpers import HOME, Said, level_at
 
 
 def test_a_frames_snapshot_is_frozen_and_later_frames_replace_it(vehicle):
     cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), Said())
-    cmd.home_found()
+    cmd.home_found(HOME)
     cmd.on_estimate(0.0, level_at(0.0))
     idle = cmd.snapshot
     assert not idle.stepped and idle.output is None

@@ -10,7 +10,6 @@ import pytest
 from sitl.fc.commander.battery import FcBattery
 from sitl.fc.mavlink.telemetry import Telemetry
 from sitl.fc.topics.status import FcStatus
-from sitl.geo import DEFAULT_HOME
 from sitl.link import Codec
 
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)
@@ -21,7 +20,7 @@ FLOAT32_MAX = 3.4028234663852886e38
 @pytest.fixture
 def telemetry(flying):  # noqa: F811
     cmd, said = flying
-    status = FcStatus(home=DEFAULT_HOME)
+    status = FcStatus()
     status.motor_thrust_n = np.full(8, 9.0)
     return cmd, Telemetry(cmd, status, 1, FcBattery(cmd.params, said))
 

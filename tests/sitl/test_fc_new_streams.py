@@ -11,6 +11,7 @@ import pytest
 
 from sitl.fc.mavlink.sensor_streams import gps_raw_int
 from sitl.fc.mavlink.streams import LinkStreams
+from sitl.fc.topics.home import HomePosition
 from sitl.geo import DEFAULT_HOME
 from sitl.link import mavlink
 
@@ -45,7 +46,7 @@ def test_vfr_hud_has_ground_speed_heading_climb_and_altitude_amsl(fc):
 
 
 def test_altitude_is_amsl_local_and_above_home(fc):
-    fc.fc.status.home_local_m = (0.0, 0.0, -0.5)
+    fc.fc.commander.home_found(HomePosition(DEFAULT_HOME, (0.0, 0.0, -0.5)))
     alt = _build(fc, M.MAVLINK_MSG_ID_ALTITUDE)
     assert alt.altitude_amsl == pytest.approx(DEFAULT_HOME.alt_m + 3.0)
     assert alt.altitude_local == pytest.approx(3.0)
@@ -97,7 +98,7 @@ def test_gps_global_origin_is_the_local_frames_origin(fc):
     origin = _build(fc, M.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN)
     assert origin.latitude == round(DEFAULT_HOME.lat_deg * 1e7)
     assert origin.altitude == round(DEFAULT_HOME.alt_m * 1000)
-    fc.fc.status.home = None
+    fc.fc.commander.simulator_connected(keep_home=False)  # a new run: home not found yet
     assert _build(fc, M.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN) is None
 
 

@@ -24,7 +24,7 @@ NAN = math.nan
 @pytest.fixture
 def guided(flying):  # noqa: F811
     cmd, said = flying
-    status = FcStatus(home=DEFAULT_HOME)
+    status = FcStatus()
     tel = Telemetry(cmd, status, 1, FcBattery(cmd.params, said))
     return cmd, tel
 

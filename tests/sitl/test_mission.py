@@ -18,7 +18,7 @@ from sitl.fc.topics.modes import FlightMode
 from sitl.geo import DEFAULT_HOME
 from sitl.link import mavlink
 
-from .commander_helpers import Said, follow_setpoints, level_at
+from .commander_helpers import HOME, Said, follow_setpoints, level_at
 
 M = mavlink
 _REL = M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
@@ -50,7 +50,7 @@ def ground(vehicle):
     said = Said()
     cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), said)
     cmd.params.values.update(MIS_TAKEOFF_ALT=2.0, MPC_TKO_SPEED=1.0, MPC_XY_CRUISE=2.0)
-    cmd.home_found((0.0, 0.0, 0.0), DEFAULT_HOME)
+    cmd.home_found(HOME)
     cmd.on_estimate(0.0, level_at(0.0))
     return cmd, said
 

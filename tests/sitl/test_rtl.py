@@ -11,7 +11,7 @@ from sitl.fc.param_table import param_table
 from sitl.fc.params import ParamStore
 from sitl.fc.topics.modes import FlightMode
 
-from .commander_helpers import Said, follow_setpoints, level_at
+from .commander_helpers import HOME, Said, follow_setpoints, level_at
 from .test_commander_failsafes import flying  # noqa: F401 (a fixture)
 
 
@@ -43,7 +43,7 @@ def test_rtl_above_the_return_altitude_keeps_its_height(flying):  # noqa: F811
 
 def test_guided_commands_refused_on_the_ground(vehicle):
     cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), Said())
-    cmd.home_found()
+    cmd.home_found(HOME)
     cmd.on_estimate(0.0, level_at(0.0))
     assert cmd.return_to_launch() == "not flying"
     assert cmd.reposition(np.zeros(3), None) == "not flying"

@@ -25,10 +25,10 @@ from firmware_model import (
 )
 from firmware_model.rotation import quat_to_rot
 
-from ...geo import GeoOrigin
 from ...link import mavlink
 from ..navigator.mission import MissionEnd
 from ..params import ParamSpec, ParamStore
+from ..topics.home import HomePosition
 from ..topics.modes import FlightMode
 from ..topics.reporter import SEV_CRITICAL, SEV_INFO, Reporter
 from ..topics.snapshot import ControlSnapshot
@@ -296,14 +296,13 @@ class Commander(FlightModes):
         do: a rebuilt estimator (new EKF2_* parameters) or a GPS outage fails it until aided."""
         self._estimator_fit = fit
 
-    def home_found(
-        self,
-        home_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
-        origin: GeoOrigin | None = None,
-    ) -> None:
-        """Home is set (at `home_ned_m` in the local frame, `origin` its geodetic frame): a
-        pre-arm check passes."""
-        self._home.found(home_ned_m, origin)
+    def home_found(self, position: HomePosition) -> None:
+        """Home is found (the process finds it at the first usable fix): a pre-arm check passes."""
+        self._home.found(position)
+
+    def home(self) -> HomePosition | None:
+        """Where the run's home was found (None: not yet); it stays while the simulator is lost."""
+        return self._home.position
 
     def simulator_lost(self, why: str) -> None:
         """The physics link is gone: nothing left to fly; disarm and wait for a new run."""
@@ -313,16 +312,19 @@ class Commander(FlightModes):
             self._landed = True
             self.disarm(force=True)
         self._estimates.last = None
-        self._home.known = False
+        self._home.lost()
         self.snapshot = self._snapshot(stepped=False)
 
-    def simulator_resumed(self, home_known: bool) -> None:
+    def simulator_resumed(self) -> None:
         """Frames again after a silence, in the same run: the failsafe ends; home stays."""
         self._failsafe = None
-        self._home.known = home_known
+        self._home.resumed()
 
-    def simulator_connected(self) -> None:
-        """A new physics run: start from a clean, landed, disarmed state."""
+    def simulator_connected(self, *, keep_home: bool) -> None:
+        """A new physics run: start from a clean, landed, disarmed state. Home is found anew
+        on a new connection; `keep_home` where the same stream's clock restarted."""
+        if not keep_home:
+            self._home.forget()
         self._failsafe = None
         self._armed = False
         self._landed = True

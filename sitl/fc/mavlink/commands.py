@@ -71,7 +71,8 @@ def _takeoff(c: CommandContext) -> CommandResult:
     if math.isnan(altitude) or altitude == 0.0:
         return _from(c.cmd.takeoff(None))
     c.finite(6, "takeoff altitude")
-    home_alt = c.tel.status.home.alt_m if c.tel.status.home is not None else 0.0
+    home = c.cmd.home()
+    home_alt = home.origin.alt_m if home is not None else 0.0
     height = altitude - home_alt if altitude > home_alt else altitude
     if height < 0.0:
         return _denied(f"takeoff altitude {altitude:g} m is below home")

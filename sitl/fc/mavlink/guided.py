@@ -44,9 +44,9 @@ def _coordinate(value: float, scale: float, what: str, limit: float) -> float | 
 
 def reposition_target(c: CommandContext) -> tuple[np.ndarray, float | None, float | None]:
     """The local NED target, speed (None: cruise) and heading (None: keep) of DO_REPOSITION."""
-    p, frame, status = c.params, c.frame, c.tel.status
-    home, est = status.home, c.cmd.snapshot.estimate
-    if home is None or est is None:
+    p, frame, found = c.params, c.frame, c.cmd.home()
+    est = c.cmd.snapshot.estimate
+    if found is None or est is None:
         raise GuidedCommandError("DO_REPOSITION: no home position yet")
     if frame is not None and frame not in AMSL_FRAMES | RELATIVE_FRAMES:
         raise GuidedCommandError(f"DO_REPOSITION: frame {frame} is not a global frame")
@@ -59,6 +59,7 @@ def reposition_target(c: CommandContext) -> tuple[np.ndarray, float | None, floa
     scale = 1.0 if frame is None else 1e7
     lat = _coordinate(p[4], scale, "latitude", 90.0)
     lon = _coordinate(p[5], scale, "longitude", 180.0)
+    home = found.origin
     here_lat, here_lon, here_alt = home.to_global(*(float(v) for v in est.pos_ned_m))
     alt = p[6]
     if math.isinf(alt):
@@ -66,12 +67,12 @@ def reposition_target(c: CommandContext) -> tuple[np.ndarray, float | None, floa
     if math.isnan(alt):
         alt = here_alt
     elif frame in RELATIVE_FRAMES:  # above home, whose AMSL altitude is home's point
-        alt += home.to_global(*status.home_local_m)[2]
+        alt += home.to_global(*found.ned_m)[2]
     north, east, down = home.to_local(
         here_lat if lat is None else lat, here_lon if lon is None else lon, alt
     )
     target = np.array([north, east, down])
-    home_ned = np.array(status.home_local_m)
+    home_ned = np.array(found.ned_m)
     if float(np.linalg.norm(target[:2] - home_ned[:2])) > _MAX_RANGE_M:
         raise GuidedCommandError(f"DO_REPOSITION target is more than {_MAX_RANGE_M:g} m from home")
     height_m = float(home_ned[2]) - down

@@ -88,10 +88,10 @@ class Telemetry:
 
     def _global(self) -> tuple[float, float, float] | None:
         """Latitude, longitude and AMSL altitude of the estimate (None: no home, not finite)."""
-        est, home = self.cmd.snapshot.estimate, self.status.home
+        est, home = self.cmd.snapshot.estimate, self.cmd.home()
         if est is None or home is None:  # the commander keeps only finite estimates
             return None
-        where = home.to_global(*(float(v) for v in est.pos_ned_m))
+        where = home.origin.to_global(*(float(v) for v in est.pos_ned_m))
         return where if finite(where) else None
 
     # -- state and health ------------------------------------------------------------------
@@ -153,18 +153,18 @@ class Telemetry:
 
     def global_position(self) -> Any | None:
         """GLOBAL_POSITION_INT, once the estimate has a place on the globe."""
-        where, est = self._global(), self.cmd.snapshot.estimate
-        if where is None or est is None:
+        where, est, home = self._global(), self.cmd.snapshot.estimate, self.cmd.home()
+        if where is None or est is None or home is None:
             return None
-        home_down_m = self.status.home_local_m[2]
+        home_down_m = home.ned_m[2]
         return state_streams.global_position(est, where, home_down_m, self._time_boot_ms)
 
     def home_position(self) -> Any | None:
         """HOME_POSITION: where the run's home was found."""
-        home = self.status.home
+        home = self.cmd.home()
         if home is None:
             return None
-        return state_streams.home_position(home, self.status.home_local_m, self._time_us)
+        return state_streams.home_position(home.origin, home.ned_m, self._time_us)
 
     def vfr_hud(self) -> Any | None:
         """VFR_HUD, once the estimate has a place on the globe (its altitude is AMSL)."""
@@ -175,11 +175,10 @@ class Telemetry:
 
     def altitude(self) -> Any | None:
         """ALTITUDE, once home is known."""
-        est, home = self.cmd.snapshot.estimate, self.status.home
+        est, home = self.cmd.snapshot.estimate, self.cmd.home()
         if est is None or home is None or self._global() is None:
             return None
-        home_down_m = self.status.home_local_m[2]
-        return state_streams.altitude(est, self._time_us, home, home_down_m)
+        return state_streams.altitude(est, self._time_us, home.origin, home.ned_m[2])
 
     def odometry(self) -> Any | None:
         """ODOMETRY of the estimate."""
@@ -188,8 +187,8 @@ class Telemetry:
 
     def gps_global_origin(self) -> Any | None:
         """GPS_GLOBAL_ORIGIN, once the local frame has its geodetic origin (with home)."""
-        home = self.status.home
-        return None if home is None else state_streams.gps_global_origin(home, self._time_us)
+        home = self.cmd.home()
+        return None if home is None else state_streams.gps_global_origin(home.origin, self._time_us)
 
     # -- the raw sensors ----------------------------------------------------------------------
     def gps_raw(self) -> Any | None:

@@ -1,4 +1,4 @@
-"""Link facts the FC process keeps for telemetry: simulator freshness, home, the raw GPS fix
+"""Link facts the FC process keeps for telemetry: simulator freshness, the raw GPS fix
 and sensor samples, the estimator's health, message counts."""
 
 from __future__ import annotations
@@ -10,8 +10,6 @@ import numpy as np
 
 from firmware_model import ROTOR_COUNT, EstimatorStatus
 
-from ...geo import GeoOrigin
-
 __all__ = ["FcStatus"]
 
 
@@ -20,8 +18,6 @@ class FcStatus:
     """Link facts telemetry reports besides the commander's state."""
 
     sim_fresh: bool = False
-    home: GeoOrigin | None = None  # geodetic point of local (0, 0, 0)
-    home_local_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     dropped: int = 0  # every message dropped on any link (the FC process sums it)
     rejected: int = 0  # of those, well-framed GCS messages dropped for their content
     received: int = 0  # messages decoded on the GCS links
