@@ -33,6 +33,7 @@ from .config import FcConfig, startup_params
 from .estimation.estimator import FcEstimation
 from .mavlink.gcs import GcsHandler
 from .mavlink.links import GcsLink, GcsLinks, StepBuilders
+from .mavlink.progress_streams import event_messages
 from .mavlink.reporter import GcsReporter
 from .mavlink.sensor_streams import BARO_FIELDS
 from .mavlink.telemetry import Telemetry
@@ -172,7 +173,7 @@ class FlightController:
         summary = self.telemetry.drop_summary(wall)
         if summary is not None:
             self.links.broadcast(summary)
-        for msg in self.commander.take_gcs_messages():  # mission progress, as it happens
+        for msg in event_messages(self.commander.take_events()):  # as they happen
             self.links.broadcast(msg)
         self.links.send_due(wall, self.telemetry.builders)
         self._flush(wall)

@@ -10,6 +10,7 @@ import pytest
 
 from sitl.fc.commander.commander import Commander
 from sitl.fc.mavlink.mission_items import item_from_message
+from sitl.fc.mavlink.progress_streams import event_messages, mission_current
 from sitl.fc.navigator.mission import MissionState
 from sitl.fc.navigator.mission_items import PROFILE_COMMAND, MissionItemError
 from sitl.fc.param_table import param_table
@@ -72,9 +73,9 @@ def test_a_mission_started_on_the_ground_climbs_then_flies_its_waypoints_in_orde
     climb = [p for p in points if p[2] > -1.9]
     assert all(abs(p[0]) < 1e-9 for p in climb)  # straight up to MIS_TAKEOFF_ALT first
     assert np.allclose(points[-1], [4.0, 3.0, -3.0], atol=0.02)  # 1e-7 deg: 1 cm
-    assert cmd.mission.reached == [0, 1]
+    assert cmd.take_events().reached == (0, 1)
     assert cmd.mode is FlightMode.LOITER and "Mission finished: holding" in said.texts
-    assert cmd.mission.state is MissionState.COMPLETE
+    assert cmd.mission_progress().state is MissionState.COMPLETE
     at_first = [k for k, p in enumerate(points) if np.allclose(p, [4.0, 0.0, -3.0], atol=0.02)]
     assert len(at_first) * 0.004 == pytest.approx(1.0, abs=0.04)  # held 1 s (±2 cm: ±3 steps)
 
@@ -82,15 +83,16 @@ def test_a_mission_started_on_the_ground_climbs_then_flies_its_waypoints_in_orde
 def test_reached_and_current_go_out_once_each(ground):
     cmd, _ = ground
     cmd.replace_mission(_mission(_wp(0, 2.0, 0.0, 2.0), _wp(1, 2.0, 2.0, 2.0)))
-    first = [m for m in cmd.take_gcs_messages() if m.get_type().startswith("MISSION")]
+    first = [m for m in event_messages(cmd.take_events()) if m.get_type().startswith("MISSION")]
     assert [(m.get_type(), m.seq, m.total) for m in first] == [("MISSION_CURRENT", 0, 2)]
     _fly_from_ground(cmd, 10.0)
-    sent = cmd.take_gcs_messages()
+    sent = event_messages(cmd.take_events())
     reached = [m.seq for m in sent if m.get_type() == "MISSION_ITEM_REACHED"]
     assert reached == [0, 1]
     current = [m for m in sent if m.get_type() == "MISSION_CURRENT"][-1]
     assert current.mission_state == M.MISSION_STATE_COMPLETE
-    assert [m for m in cmd.take_gcs_messages() if m.get_type().startswith("MISSION")] == []
+    again = event_messages(cmd.take_events())
+    assert [m for m in again if m.get_type().startswith("MISSION")] == []
 
 
 def test_a_land_item_flies_over_its_point_then_lands_and_disarms(ground):
@@ -111,7 +113,7 @@ def test_a_return_item_hands_over_to_rtl(ground):
     trace = _fly_from_ground(cmd, 40.0)
     assert FlightMode.RTL in {mode for mode, _ in trace}
     assert not cmd.armed and np.linalg.norm(trace[-1][1][:2]) < 1e-9
-    assert cmd.mission.reached == [0, 1]
+    assert cmd.take_events().reached == (0, 1)
 
 
 def test_change_speed_and_profile_items_act_where_the_vehicle_is(ground):
@@ -124,20 +126,20 @@ def test_change_speed_and_profile_items_act_where_the_vehicle_is(ground):
     assert "Profile pitch: hold" in said.texts
     glide = [pos[0] for mode, pos in trace if 0.0 < pos[0] < 1.0]
     assert len(glide) * 0.004 == pytest.approx(2.0, abs=0.05)  # 1 m at 0.5 m/s, after the profile
-    assert cmd.mission.reached == [0, 3]
+    assert cmd.take_events().reached == (0, 3)
 
 
 def test_another_mode_pauses_the_mission_and_auto_mission_resumes_its_item(ground):
     cmd, _ = ground
     cmd.replace_mission(_mission(_wp(0, 0.0, 0.0, 2.0), _wp(1, 20.0, 0.0, 2.0)))
     _fly_from_ground(cmd, 5.0)
-    assert cmd.mission.current == 1
+    assert cmd.mission_progress().seq == 1
     assert cmd.set_mode(FlightMode.LOITER, 0.0) is None
-    paused = cmd.mission.current_message(in_mission_mode=False)
+    paused = mission_current(cmd.mission_progress())
     assert (paused.seq, paused.mission_state, paused.mission_mode) == (1, M.MISSION_STATE_PAUSED, 2)
     assert cmd.set_mode(FlightMode.MISSION, 0.0) is None
     follow_setpoints(cmd, 15.0, 6.0)
-    assert cmd.mission.reached == [0, 1]
+    assert cmd.take_events().reached == (0, 1)
 
 
 def test_missions_that_cannot_fly_are_refused_with_why(ground):

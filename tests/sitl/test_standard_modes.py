@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 
+from sitl.fc.mavlink.progress_streams import current_mode, event_messages
 from sitl.fc.topics.modes import FlightMode
 from sitl.link import mavlink
 
@@ -49,10 +50,10 @@ def test_set_standard_mode_switches_and_current_mode_follows(fc):
     cmd = fc.fc.commander
     sent = _command(fc, M.MAV_CMD_DO_SET_STANDARD_MODE, M.MAV_STANDARD_MODE_ORBIT)
     assert _of(sent, "COMMAND_ACK")[0].result == M.MAV_RESULT_DENIED
-    assert cmd.take_gcs_messages()[-1].get_type() == "CURRENT_MODE"  # the first report
-    assert cmd.take_gcs_messages() == []  # nothing changed since
+    assert event_messages(cmd.take_events())[-1].get_type() == "CURRENT_MODE"  # the first
+    assert event_messages(cmd.take_events()) == []  # nothing changed since
     assert cmd.arm() is None and cmd.takeoff(2.0) is None
-    (now,) = _of(cmd.take_gcs_messages(), "CURRENT_MODE")
+    (now,) = _of(event_messages(cmd.take_events()), "CURRENT_MODE")
     assert now.standard_mode == M.MAV_STANDARD_MODE_TAKEOFF
     assert now.intended_custom_mode == FlightMode.POSCTL.custom_mode  # a takeoff, not a choice
 
@@ -61,7 +62,7 @@ def test_a_failsafe_mode_differs_from_the_intended_one(flying):  # noqa: F811
     cmd, _ = flying
     assert cmd.set_mode(FlightMode.LOITER, 0.0) is None  # the pilot's choice
     assert cmd.land() is None  # what a failsafe does
-    current = cmd.current_mode()
+    current = current_mode(cmd.report_mode())
     assert (current.standard_mode, current.intended_custom_mode) == (
         M.MAV_STANDARD_MODE_LAND,
         FlightMode.LOITER.custom_mode,

@@ -32,6 +32,7 @@ from ..topics.home import HomePosition
 from ..topics.modes import FlightMode
 from ..topics.reporter import SEV_CRITICAL, SEV_INFO, Reporter
 from ..topics.snapshot import ControlSnapshot
+from .events import CommanderEvents, ModeReport
 from .flight_modes import FlightModes
 from .injection import FailureInjection
 
@@ -49,7 +50,7 @@ class Commander(FlightModes):
     def __init__(self, vehicle: Vehicle, params: ParamStore, reporter: Reporter) -> None:
         super().__init__(vehicle, params, reporter)
         self.failures = FailureInjection(reporter)
-        self._reported: tuple[FlightMode, FlightMode] | None = None  # in the last CURRENT_MODE
+        self._reported: ModeReport | None = None  # in the last CURRENT_MODE
         self._failsafe: str | None = None  # why the simulator is lost
         self._estimator_fit = True  # the estimate is fit to fly on (EKF2_REQ_GPS_H met)
         self._setpoint: Setpoint | None = None
@@ -238,26 +239,19 @@ class Commander(FlightModes):
         self.snapshot = self._snapshot(stepped=False)
         return None
 
-    def current_mode(self) -> Any:
-        """CURRENT_MODE: the mode flown and the one the user last asked for."""
-        self._reported = (self._mode, self._intended)
-        mode, intended = self._mode, self._intended
-        return mavlink.MAVLink_current_mode_message(
-            mode.standard_mode, mode.custom_mode, intended.custom_mode
-        )
+    def report_mode(self) -> ModeReport:
+        """The mode flown and the one the user last asked for, reported now (so no change
+        event follows until one of them changes)."""
+        self._reported = ModeReport(self._mode, self._intended)
+        return self._reported
 
-    def take_gcs_messages(self) -> list[Any]:
-        """For every GCS link, as they happen: MISSION_ITEM_REACHED, and MISSION_CURRENT and
-        CURRENT_MODE when they changed."""
-        mission = self.mission
-        msgs: list[Any] = [mavlink.MAVLink_mission_item_reached_message(s) for s in mission.reached]
-        mission.reached.clear()
-        if mission.changed:
-            mission.changed = False
-            msgs.append(self.mission_current())
-        if self._reported != (self._mode, self._intended):
-            msgs.append(self.current_mode())
-        return msgs
+    def take_events(self) -> CommanderEvents:
+        """For every GCS link, as they happen: items reached, and the mission's progress and
+        the modes when they changed."""
+        reached = self.mission.take_reached()
+        progress = self.mission_progress() if self.mission.take_changed() else None
+        changed = self._reported != ModeReport(self._mode, self._intended)
+        return CommanderEvents(reached, progress, self.report_mode() if changed else None)
 
     # -- offboard, profile, failsafes, failures ------------------------------------------------
     def offboard_position(self, pos_ned_m: np.ndarray, yaw_rad: float | None, wall: float) -> None:

@@ -7,15 +7,13 @@ mode flies to is the navigator's (setpoints, RTL, mission, offboard, sticks, pro
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from firmware_model import FlightCore, TrapezoidProfile, Vehicle
 
 from ..control.core_params import CoreParams
 from ..navigator.manual import ManualSticks
-from ..navigator.mission import MissionRun
+from ..navigator.mission import MissionProgress, MissionRun
 from ..navigator.mission_items import MissionItem
 from ..navigator.offboard import OffboardTargets
 from ..navigator.profile_run import ProfileRun
@@ -192,9 +190,9 @@ class FlightModes:
         """Fly from item `seq` next; why not, or None."""
         return self.mission.set_current(seq)
 
-    def mission_current(self) -> Any:
-        """MISSION_CURRENT: the item, the count, the state, and whether AUTO.MISSION flies it."""
-        return self.mission.current_message(self._mode is FlightMode.MISSION)
+    def mission_progress(self) -> MissionProgress:
+        """Where the mission stands, and whether AUTO.MISSION flies it."""
+        return self.mission.progress(self._mode is FlightMode.MISSION)
 
     def reposition(self, target_ned_m: np.ndarray, speed_mps: float | None) -> str | None:
         """DO_REPOSITION: glide to the target in LOITER and hold there (PX4's "go to")."""

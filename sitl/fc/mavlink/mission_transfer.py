@@ -18,6 +18,7 @@ from ..commander.commander import Commander
 from ..navigator.mission_items import MissionItem, MissionItemError
 from .links import Origin
 from .mission_items import item_from_message, item_message
+from .progress_streams import mission_current
 
 __all__ = ["MAX_MISSION_ITEMS", "MissionTransfer"]
 
@@ -209,7 +210,7 @@ class MissionTransfer:
         if reason is not None:
             self.say(M.MAV_SEVERITY_WARNING, f"Mission: {reason}")
             return
-        origin.send(self.cmd.mission_current())
+        origin.send(mission_current(self.cmd.mission_progress()))
 
     def _ack_received(self, msg: Any, wall: float, origin: Origin) -> None:
         """A peer's MISSION_ACK: a download is over, or the peer gave up an upload."""

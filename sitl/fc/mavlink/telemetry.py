@@ -16,7 +16,7 @@ from ...link import Outgoing, mavlink
 from ..commander.battery import FcBattery
 from ..commander.commander import Commander
 from ..topics.status import FcStatus
-from . import control_streams, sensor_streams, state_streams, status_streams
+from . import control_streams, progress_streams, sensor_streams, state_streams, status_streams
 from ._fields import finite, usec
 from .battery_streams import battery_status, sys_status_battery
 from .drops import DropWindow
@@ -68,8 +68,8 @@ class Telemetry:
             M.MAVLINK_MSG_ID_HIGHRES_IMU: self.highres_imu,
             M.MAVLINK_MSG_ID_SCALED_PRESSURE: self.scaled_pressure,
             M.MAVLINK_MSG_ID_SYSTEM_TIME: self.system_time,
-            M.MAVLINK_MSG_ID_CURRENT_MODE: self.cmd.current_mode,
-            M.MAVLINK_MSG_ID_MISSION_CURRENT: self.cmd.mission_current,
+            M.MAVLINK_MSG_ID_CURRENT_MODE: self.current_mode,
+            M.MAVLINK_MSG_ID_MISSION_CURRENT: self.mission_current,
             M.MAVLINK_MSG_ID_BATTERY_STATUS: self.battery_status,
         }
 
@@ -113,6 +113,14 @@ class Telemetry:
         """EXTENDED_SYS_STATE: the landed state."""
         cmd = self.cmd
         return status_streams.extended_sys_state(cmd.mode, cmd.armed, cmd.landed)
+
+    def current_mode(self) -> Any:
+        """CURRENT_MODE: the mode flown and the one the user last asked for."""
+        return progress_streams.current_mode(self.cmd.report_mode())
+
+    def mission_current(self) -> Any:
+        """MISSION_CURRENT: where the mission stands."""
+        return progress_streams.mission_current(self.cmd.mission_progress())
 
     def estimator_status(self) -> Any | None:
         """ESTIMATOR_STATUS, while flying on the FC's own estimator."""

@@ -24,7 +24,7 @@ from .mission_items import PROFILE_COMMAND, MissionItem, profile_item
 from .profile_run import ProfileRun
 from .setpoints import Setpoints
 
-__all__ = ["MissionEnd", "MissionRun", "MissionState", "mission_targets"]
+__all__ = ["MissionEnd", "MissionProgress", "MissionRun", "MissionState", "mission_targets"]
 
 M = mavlink
 _MAX_RANGE_M = 1000.0  # no item farther from home: a typo in a coordinate, not a plan
@@ -47,6 +47,17 @@ class MissionEnd(enum.Enum):
     HOLD = "hold"
     LAND = "land"
     RETURN = "return"
+
+
+@dataclass(frozen=True)
+class MissionProgress:
+    """MISSION_CURRENT's facts: the item flown next (or now), the count, the state, and
+    whether AUTO.MISSION flies it."""
+
+    seq: int
+    count: int
+    state: MissionState
+    flown: bool  # in AUTO.MISSION now
 
 
 @dataclass
@@ -103,8 +114,8 @@ class MissionRun:
         self._targets: list[np.ndarray | None] = []
         self._leg: _Leg | None = None
         self._climbing = False  # the climb to MIS_TAKEOFF_ALT before a mission started landed
-        self.reached: list[int] = []  # MISSION_ITEM_REACHED to send
-        self.changed = False  # the current item or the state changed: MISSION_CURRENT to send
+        self._reached: list[int] = []  # items reached since the last take
+        self._changed = False  # the current item or the state changed since the last take
 
     # -- the store ------------------------------------------------------------------------
     def replace(self, items: tuple[MissionItem, ...]) -> None:
@@ -122,17 +133,26 @@ class MissionRun:
         self._leg = None
         if self.state is MissionState.COMPLETE:
             self.state = MissionState.NOT_STARTED
-        self.changed = True
+        self._changed = True
         return None
 
-    def current_message(self, in_mission_mode: bool) -> object:
-        """MISSION_CURRENT: the item, the count, the state, and whether AUTO.MISSION flies it."""
+    def progress(self, in_mission_mode: bool) -> MissionProgress:
+        """Where the mission stands; ACTIVE reads PAUSED while another mode flies."""
         state = self.state
         if state is MissionState.ACTIVE and not in_mission_mode:
             state = MissionState.PAUSED  # another mode took over; AUTO.MISSION resumes the item
-        return M.MAVLink_mission_current_message(
-            self.current, len(self.items), int(state), 1 if in_mission_mode else 2
-        )
+        return MissionProgress(self.current, len(self.items), state, in_mission_mode)
+
+    def take_reached(self) -> tuple[int, ...]:
+        """The items reached since the last take, in order."""
+        reached = tuple(self._reached)
+        self._reached.clear()
+        return reached
+
+    def take_changed(self) -> bool:
+        """Whether the current item or the state changed since the last take."""
+        changed, self._changed = self._changed, False
+        return changed
 
     # -- flying -----------------------------------------------------------------------------
     def start(self, origin: GeoOrigin | None, home_ned_m: np.ndarray, landed: bool) -> str | None:
@@ -150,7 +170,7 @@ class MissionRun:
         self.state = MissionState.ACTIVE
         self._leg = None
         self._climbing = landed and self.items[self.current].command != M.MAV_CMD_NAV_TAKEOFF
-        self.changed = True
+        self._changed = True
         return None
 
     @property
@@ -177,7 +197,7 @@ class MissionRun:
             if not self._arrived(est, flight_s):
                 return None
             self._leg = None
-            self.changed = True
+            self._changed = True
             if self._command() == M.MAV_CMD_NAV_LAND:
                 self.state = MissionState.COMPLETE
                 return MissionEnd.LAND
@@ -219,7 +239,7 @@ class MissionRun:
         elif command == M.MAV_CMD_NAV_RETURN_TO_LAUNCH:
             self._reach()
             self.state = MissionState.COMPLETE
-            self.changed = True
+            self._changed = True
             return MissionEnd.RETURN
         elif command == M.MAV_CMD_DO_CHANGE_SPEED:
             speed = item.params[1]
@@ -271,4 +291,4 @@ class MissionRun:
         return leg.hold_until_s is None or flight_s >= leg.hold_until_s
 
     def _reach(self) -> None:
-        self.reached.append(self.current)
+        self._reached.append(self.current)
