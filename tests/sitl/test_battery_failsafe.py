@@ -22,10 +22,10 @@ def _drain_to(battery: FcBattery, cmd, soc: float) -> None:
     battery.on_reading(_reading(24.3), hours * 3600.0, cmd)
 
 
-def test_critical_with_land_action_says_px4s_words_and_lands(flying):  # noqa: F811
+def test_critical_with_land_action_says_px4s_words_and_lands(flying, fc_params):  # noqa: F811
     cmd, said = flying
-    cmd.params.values["COM_LOW_BAT_ACT"] = 2.0
-    battery = FcBattery(cmd.params, cmd.report)
+    fc_params.values["COM_LOW_BAT_ACT"] = 2.0
+    battery = FcBattery(fc_params, said)
     _drain_to(battery, cmd, 0.10)
     assert battery.warning is BatteryWarning.LOW and said.texts == ["Low battery level"]
     assert cmd.mode is FlightMode.LOITER
@@ -35,18 +35,18 @@ def test_critical_with_land_action_says_px4s_words_and_lands(flying):  # noqa: F
     assert cmd.mode is FlightMode.LAND
 
 
-def test_warn_action_only_warns(flying):  # noqa: F811
+def test_warn_action_only_warns(flying, fc_params):  # noqa: F811
     cmd, said = flying
-    battery = FcBattery(cmd.params, cmd.report)
+    battery = FcBattery(fc_params, said)
     _drain_to(battery, cmd, 0.06)
     assert battery.warning is BatteryWarning.CRITICAL
     assert said.texts == ["Low battery level"] and cmd.mode is FlightMode.LOITER
 
 
-def test_warning_only_rises_while_armed(flying):  # noqa: F811
-    cmd, _ = flying
-    battery = FcBattery(cmd.params, cmd.report)
+def test_warning_only_rises_while_armed(flying, fc_params):  # noqa: F811
+    cmd, said = flying
+    battery = FcBattery(fc_params, said)
     _drain_to(battery, cmd, 0.10)
-    cmd.params.values["BAT_LOW_THR"] = 0.05
+    fc_params.values["BAT_LOW_THR"] = 0.05
     battery.on_reading(_reading(24.3), 1.0, cmd)
     assert battery.warning is BatteryWarning.LOW

@@ -30,7 +30,7 @@ def test_a_frames_snapshot_is_frozen_and_later_frames_replace_it(vehicle):
     cmd.on_estimate(0.004, level_at(0.1))
     flying = cmd.snapshot
     assert flying.stepped and flying.output is not None and flying.setpoint is not None
-    assert flying.allocator_id == ALLOCATOR_IDS[cmd.core_params.allocator_name]
+    assert flying.allocator_id == ALLOCATOR_IDS[cmd.allocator_name]
     assert flying.profile_phase == mavlink.OCTO_PROFILE_NONE
     assert (idle.time_s, idle.output) == (0.0, None)  # the earlier frame's record is unchanged
     cmd.on_estimate(0.008, level_at(float("nan")))  # a lost sample: the motors hold

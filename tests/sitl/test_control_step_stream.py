@@ -18,11 +18,11 @@ FLOAT32_MAX = 3.4028234663852886e38
 
 
 @pytest.fixture
-def telemetry(flying):  # noqa: F811
+def telemetry(flying, fc_params):  # noqa: F811
     cmd, said = flying
     status = FcStatus()
     status.motor_thrust_n = np.full(8, 9.0)
-    return cmd, Telemetry(cmd, status, 1, FcBattery(cmd.params, said))
+    return cmd, Telemetry(cmd, status, 1, FcBattery(fc_params, said))
 
 
 def test_the_step_streams_fields_are_the_messages(telemetry):

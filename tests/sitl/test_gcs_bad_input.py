@@ -86,7 +86,7 @@ def test_a_flood_of_bad_setpoints_is_counted_each_and_noted_once(fc):
     assert fc.fc.gcs.rejected == 200
     notes = [m for m in sent if m.get_type() == "STATUSTEXT" and m.chunk_seq == 0]
     assert len(notes) == 2
-    offboard = fc.fc.commander.offboard
+    offboard = fc.fc.commander.offboard_target()
     assert offboard.pos_ned_m is None and offboard.R_wb is None
 
 

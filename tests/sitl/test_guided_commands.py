@@ -22,10 +22,9 @@ NAN = math.nan
 
 
 @pytest.fixture
-def guided(flying):  # noqa: F811
+def guided(flying, fc_params):  # noqa: F811
     cmd, said = flying
-    status = FcStatus()
-    tel = Telemetry(cmd, status, 1, FcBattery(cmd.params, said))
+    tel = Telemetry(cmd, FcStatus(), 1, FcBattery(fc_params, said))
     return cmd, tel
 
 
@@ -39,8 +38,8 @@ def test_reposition_global_int_glides_to_the_point_in_loiter(guided):
     params = [-1, M.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE, 0, 1.0, lat * 1e7, lon * 1e7, alt]
     result = _run(cmd, tel, M.MAV_CMD_DO_REPOSITION, params, M.MAV_FRAME_GLOBAL_INT)
     assert result.result == M.MAV_RESULT_ACCEPTED and cmd.mode is FlightMode.LOITER
-    assert np.allclose(cmd.setpoints._glide_to_m, [5.0, -3.0, -4.0], atol=0.02)
-    assert cmd.setpoints.hold_yaw_rad == 1.0  # radians, as PX4 reads param4
+    assert np.allclose(cmd.guidance().glide_to_m, [5.0, -3.0, -4.0], atol=0.02)
+    assert cmd.guidance().hold_yaw_rad == 1.0  # radians, as PX4 reads param4
 
 
 def test_reposition_relative_altitude_only_keeps_the_place(guided):
@@ -48,7 +47,7 @@ def test_reposition_relative_altitude_only_keeps_the_place(guided):
     params = [-1, 0, 0, NAN, 2**31 - 1, 2**31 - 1, 6.0]
     result = _run(cmd, tel, M.MAV_CMD_DO_REPOSITION, params, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
     assert result.result == M.MAV_RESULT_ACCEPTED
-    assert np.allclose(cmd.setpoints._glide_to_m, [0.0, 0.0, -6.0], atol=0.02)
+    assert np.allclose(cmd.guidance().glide_to_m, [0.0, 0.0, -6.0], atol=0.02)
 
 
 @pytest.mark.parametrize(
@@ -67,12 +66,12 @@ def test_reposition_out_of_range_is_denied_with_a_reason(guided, params, frame, 
     assert result.result == M.MAV_RESULT_DENIED and why in result.reason
 
 
-def test_change_speed_and_its_refusals(guided):
+def test_change_speed_and_its_refusals(guided, fc_params):
     cmd, tel = guided
     assert _run(cmd, tel, M.MAV_CMD_DO_CHANGE_SPEED, [1, 1.5, -1, 0, 0, 0, 0]).result == 0
-    assert cmd.setpoints.cruise_mps == 1.5
+    assert cmd.guidance().cruise_mps == 1.5
     assert _run(cmd, tel, M.MAV_CMD_DO_CHANGE_SPEED, [1, -2, -1, 0, 0, 0, 0]).result == 0
-    assert cmd.setpoints.cruise_mps == cmd.params["MPC_XY_CRUISE"]
+    assert cmd.guidance().cruise_mps == fc_params["MPC_XY_CRUISE"]
     for params, why in (
         ([1, 40, -1, 0, 0, 0, 0], "speed must be"),
         ([2, 1, 0, 0, 0, 0, 0], "type"),
@@ -84,9 +83,9 @@ def test_change_speed_and_its_refusals(guided):
 def test_condition_yaw_absolute_relative_and_refused(guided):
     cmd, tel = guided
     assert _run(cmd, tel, M.MAV_CMD_CONDITION_YAW, [90, 0, 1, 0, 0, 0, 0]).result == 0
-    assert cmd.setpoints.hold_yaw_rad == pytest.approx(math.pi / 2)
+    assert cmd.guidance().hold_yaw_rad == pytest.approx(math.pi / 2)
     assert _run(cmd, tel, M.MAV_CMD_CONDITION_YAW, [30, 0, -1, 1, 0, 0, 0]).result == 0
-    assert cmd.setpoints.hold_yaw_rad == pytest.approx(math.radians(-30))  # from heading 0
+    assert cmd.guidance().hold_yaw_rad == pytest.approx(math.radians(-30))  # from heading 0
     result = _run(cmd, tel, M.MAV_CMD_CONDITION_YAW, [400, 0, 1, 0, 0, 0, 0])
     assert result.result == M.MAV_RESULT_DENIED and "0..360" in result.reason
 

@@ -13,8 +13,6 @@ from sitl.fc.mavlink.mission_items import item_from_message
 from sitl.fc.mavlink.progress_streams import event_messages, mission_current
 from sitl.fc.navigator.mission import MissionState
 from sitl.fc.navigator.mission_items import PROFILE_COMMAND, MissionItemError
-from sitl.fc.param_table import param_table
-from sitl.fc.params import ParamStore
 from sitl.fc.topics.modes import FlightMode
 from sitl.geo import DEFAULT_HOME
 from sitl.link import mavlink
@@ -46,11 +44,11 @@ def _wp(seq, north, east, height, hold_s=0.0, radius_m=0.0):
 
 
 @pytest.fixture
-def ground(vehicle):
+def ground(vehicle, fc_params):
     """A disarmed commander on the ground at home, home known with its geodetic frame."""
     said = Said()
-    cmd = Commander(vehicle, ParamStore(param_table(vehicle), lambda spec, v: None), said)
-    cmd.params.values.update(MIS_TAKEOFF_ALT=2.0, MPC_TKO_SPEED=1.0, MPC_XY_CRUISE=2.0)
+    cmd = Commander(vehicle, fc_params, said)
+    fc_params.values.update(MIS_TAKEOFF_ALT=2.0, MPC_TKO_SPEED=1.0, MPC_XY_CRUISE=2.0)
     cmd.home_found(HOME)
     cmd.on_estimate(0.0, level_at(0.0))
     return cmd, said
@@ -122,7 +120,7 @@ def test_change_speed_and_profile_items_act_where_the_vehicle_is(ground):
     profile = _msg(2, PROFILE_COMMAND, (1.0, 10.0, 0.5, 0.5, 0.0), frame=M.MAV_FRAME_MISSION, z=0.5)
     cmd.replace_mission(_mission(_wp(0, 0.0, 0.0, 2.0), speed, profile, _wp(3, 1.0, 0.0, 2.0)))
     trace = _fly_from_ground(cmd, 12.0)
-    assert cmd.setpoints.cruise_mps == 0.5
+    assert cmd.guidance().cruise_mps == 0.5
     assert "Profile pitch: hold" in said.texts
     glide = [pos[0] for mode, pos in trace if 0.0 < pos[0] < 1.0]
     assert len(glide) * 0.004 == pytest.approx(2.0, abs=0.05)  # 1 m at 0.5 m/s, after the profile

@@ -58,10 +58,10 @@ def _upload(fc: InProcessFc, items) -> list:
 def test_an_upload_is_stored_only_when_its_last_item_is_in(fc):
     sent = _send(fc, M.MAVLink_mission_count_message(1, 1, 2, _TYPE))
     sent = _send(fc, _wp(0))
-    assert _of(sent, "MISSION_REQUEST_INT")[0].seq == 1 and fc.fc.commander.mission.items == ()
+    assert _of(sent, "MISSION_REQUEST_INT")[0].seq == 1 and fc.fc.commander.mission_items() == ()
     (ack,) = _of(_send(fc, _wp(1, 4.0)), "MISSION_ACK")
     assert ack.type == M.MAV_MISSION_ACCEPTED
-    assert [item.seq for item in fc.fc.commander.mission.items] == [0, 1]
+    assert [item.seq for item in fc.fc.commander.mission_items()] == [0, 1]
 
 
 def test_a_repeated_item_is_asked_past_and_a_repeated_count_restarts(fc):
@@ -93,7 +93,7 @@ def test_a_refused_item_ends_the_upload_and_keeps_the_old_mission(fc):
     (ack,) = _of(sent, "MISSION_ACK")
     assert ack.type == M.MAV_MISSION_UNSUPPORTED
     assert any("command 34 unsupported" in m.text for m in _of(sent, "STATUSTEXT"))
-    (kept,) = fc.fc.commander.mission.items
+    (kept,) = fc.fc.commander.mission_items()
     assert kept.lat_deg == pytest.approx(DEFAULT_HOME.to_global(2.0, 0.0, 0.0)[0])
 
 
@@ -135,10 +135,10 @@ def test_set_current_is_answered_by_mission_current(fc):
         ),
         "COMMAND_ACK",
     )
-    assert ack[0].result == M.MAV_RESULT_ACCEPTED and fc.fc.commander.mission.current == 0
+    assert ack[0].result == M.MAV_RESULT_ACCEPTED and fc.fc.commander.mission_seq() == 0
 
 
 def test_clear_empties_the_mission(fc):
     _upload(fc, [_wp(0)])
     (ack,) = _of(_send(fc, M.MAVLink_mission_clear_all_message(1, 1, _TYPE)), "MISSION_ACK")
-    assert ack.type == M.MAV_MISSION_ACCEPTED and fc.fc.commander.mission.items == ()
+    assert ack.type == M.MAV_MISSION_ACCEPTED and fc.fc.commander.mission_items() == ()

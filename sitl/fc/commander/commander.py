@@ -27,6 +27,9 @@ from firmware_model.rotation import quat_to_rot
 
 from ...link import mavlink
 from ..navigator.mission import MissionEnd
+from ..navigator.offboard import OffboardTarget
+from ..navigator.rtl import RtlPhase
+from ..navigator.setpoints import Guidance
 from ..params import ParamSpec, ParamStore
 from ..topics.home import HomePosition
 from ..topics.modes import FlightMode
@@ -49,7 +52,7 @@ class Commander(FlightModes):
 
     def __init__(self, vehicle: Vehicle, params: ParamStore, reporter: Reporter) -> None:
         super().__init__(vehicle, params, reporter)
-        self.failures = FailureInjection(reporter)
+        self._failures = FailureInjection(reporter)
         self._reported: ModeReport | None = None  # in the last CURRENT_MODE
         self._failsafe: str | None = None  # why the simulator is lost
         self._estimator_fit = True  # the estimate is fit to fly on (EKF2_REQ_GPS_H met)
@@ -57,18 +60,45 @@ class Commander(FlightModes):
         self._output: FlightOutput | None = None
         self._throttle = np.zeros(ROTOR_COUNT)
         self._lap: StageLap | None = None  # told the end of each FlightCore stage (timing)
-        self.snapshot = self._snapshot(stepped=False)
+        self._last = self._snapshot(stepped=False)
 
     # -- what others read -----------------------------------------------------------------
     @property
     def sim_time_s(self) -> float:
         """Sim time of the last sensor frame."""
-        return self.clock.time_s
+        return self._clock.time_s
+
+    @property
+    def snapshot(self) -> ControlSnapshot:
+        """The last sensor frame's control step, frozen (telemetry reads it)."""
+        return self._last
 
     @property
     def failsafe(self) -> str | None:
         """Why the simulator is lost (None: it is not)."""
         return self._failsafe
+
+    @property
+    def gcs_lost(self) -> bool:
+        """The GCS heartbeat is older than COM_DL_LOSS_T (its failsafe has acted)."""
+        return self._failsafes.gcs_lost
+
+    @property
+    def allocator_name(self) -> str:
+        """The allocator CA_METHOD names now."""
+        return self._core_params.allocator_name
+
+    def guidance(self) -> Guidance:
+        """What guided moves fly to now: the glide's target, the heading, the cruise speed."""
+        return self._setpoints.guidance()
+
+    def rtl_phase(self) -> RtlPhase:
+        """Where RTL is (the last started): climbing, or returning above home."""
+        return self._rtl.phase
+
+    def offboard_target(self) -> OffboardTarget:
+        """The offboard targets taken."""
+        return self._offboard.target()
 
     def time_stages(self, lap: StageLap) -> None:
         """Tell `lap` the end of each FlightCore stage from now on (the process's stage timer)."""
@@ -77,15 +107,15 @@ class Commander(FlightModes):
     # -- parameters -------------------------------------------------------------------------
     def param_specs(self) -> list[ParamSpec]:
         """The parameter table, in PARAM_VALUE order (for the metadata files)."""
-        return self.params.specs
+        return self._params.specs
 
     def param_changed(self, name: str) -> None:
         """Apply a parameter: the allocator switches live, the rest on the next arming."""
-        self.core_params.changed(name)
+        self._core_params.changed(name)
 
     def refuse_param(self, name: str) -> str | None:
         """Why a parameter cannot change now (None: it can)."""
-        return self.core_params.refusal(name, self._armed)
+        return self._core_params.refusal(name, self._armed)
 
     # -- control, once per sensor frame -----------------------------------------------------
     def on_estimate(self, time_s: float, est: VehicleEstimate) -> np.ndarray:
@@ -94,11 +124,11 @@ class Commander(FlightModes):
         A non-finite estimate is a lost sample: the last throttles hold (as a sample hold
         would) and the controller never sees it, so one bad frame cannot poison its state.
         """
-        self.clock.tick(time_s)
+        self._clock.tick(time_s)
         stepped = False
-        if self._estimates.accept(est) and self.clock.control_due(self.params["CTRL_RATE_HZ"]):
+        if self._estimates.accept(est) and self._clock.control_due(self._params["CTRL_RATE_HZ"]):
             stepped = self._control_step(est)
-        self.snapshot = self._snapshot(stepped)
+        self._last = self._snapshot(stepped)
         return self._throttle
 
     def _control_step(self, est: VehicleEstimate) -> bool:
@@ -108,20 +138,20 @@ class Commander(FlightModes):
             return False
         if self._landed and self._mode not in (FlightMode.TAKEOFF, FlightMode.MISSION):
             # A unit that is out stays still on the ground too: its lone rotor would turn it.
-            self._idle(IDLE_THROTTLE * self.failures.rotors_running())
+            self._idle(IDLE_THROTTLE * self._failures.rotors_running())
             return False
-        if self.clock.start_flight():
-            self.profile.start(self.clock.flight_s())
-        flight_s = self.clock.flight_s()
+        if self._clock.start_flight():
+            self._profile.start(self._clock.flight_s())
+        flight_s = self._clock.flight_s()
         flies_as = self._mode
         if flies_as is FlightMode.MISSION:
             self._fly_mission(est, flight_s)
             if self._mode is FlightMode.MISSION:
-                flies_as = FlightMode.TAKEOFF if self.mission.taking_off else FlightMode.LOITER
+                flies_as = FlightMode.TAKEOFF if self._mission.taking_off else FlightMode.LOITER
             else:
                 flies_as = self._mode
-        self._setpoint = self.setpoints.next(flies_as, est, self.profile, flight_s)
-        self._output = self.core.step(flight_s, est, self._setpoint, self._lap)
+        self._setpoint = self._setpoints.next(flies_as, est, self._profile, flight_s)
+        self._output = self._core.step(flight_s, est, self._setpoint, self._lap)
         self._throttle = self._output.motors.throttle
         self._after_step(est)
         return True
@@ -132,12 +162,12 @@ class Commander(FlightModes):
 
     def _fly_mission(self, est: VehicleEstimate, flight_s: float) -> None:
         """The mission's step before the control step: where it stands, and how it ends."""
-        end = self.mission.step(est, flight_s, self._landed)
+        end = self._mission.step(est, flight_s, self._landed)
         if end is MissionEnd.HOLD:
-            self.report.say(SEV_INFO, "Mission finished: holding")
+            self._report.say(SEV_INFO, "Mission finished: holding")
             self.hold()
         elif end is MissionEnd.LAND:
-            self.report.say(SEV_INFO, "Mission: landing")
+            self._report.say(SEV_INFO, "Mission: landing")
             self.land()
         elif end is MissionEnd.RETURN:
             self.return_to_launch()
@@ -145,40 +175,40 @@ class Commander(FlightModes):
     def _after_step(self, est: VehicleEstimate) -> None:
         """Mode transitions the step's estimate brings: lift-off, takeoff height, touchdown."""
         if self._mode is FlightMode.MISSION:
-            climbing = self.mission.taking_off
-            if self._landed and (not climbing or self.setpoints.lifting_off(est)):
+            climbing = self._mission.taking_off
+            if self._landed and (not climbing or self._setpoints.lifting_off(est)):
                 self._landed = False
         elif self._mode is FlightMode.TAKEOFF:
-            if self.setpoints.takeoff_reached(est):
+            if self._setpoints.takeoff_reached(est):
                 self._mode = FlightMode.LOITER
-                self.report.say(SEV_INFO, "Takeoff complete: holding")
-            elif self.setpoints.lifting_off(est):
+                self._report.say(SEV_INFO, "Takeoff complete: holding")
+            elif self._setpoints.lifting_off(est):
                 self._landed = False
-        elif self._mode is FlightMode.RTL and self.rtl.over_home(est):
-            self.report.say(SEV_INFO, "RTL: landing at home")
+        elif self._mode is FlightMode.RTL and self._rtl.over_home(est):
+            self._report.say(SEV_INFO, "RTL: landing at home")
             self.land(self._home.ned_m)
         elif self._mode is FlightMode.LAND:
             if abs(float(est.vel_ned_mps[2])) < _TOUCHDOWN_SPEED_MPS:
-                if self.clock.time_s - self._touchdown_s >= _TOUCHDOWN_HOLD_S:
+                if self._clock.time_s - self._touchdown_s >= _TOUCHDOWN_HOLD_S:
                     self._landed = True
-                    self.report.say(SEV_INFO, "Landed: disarming")
+                    self._report.say(SEV_INFO, "Landed: disarming")
                     self.disarm(force=True)
                     return
             else:
-                self._touchdown_s = self.clock.time_s
-        self.profile.track(self.clock.flight_s())
+                self._touchdown_s = self._clock.time_s
+        self._profile.track(self._clock.flight_s())
 
     def _snapshot(self, stepped: bool) -> ControlSnapshot:
         return ControlSnapshot(
-            time_s=self.clock.time_s,
+            time_s=self._clock.time_s,
             estimate=self._estimates.last,
             setpoint=self._setpoint,
             output=self._output,
             throttle=self._throttle,
             stepped=stepped,
-            allocator_id=self.core_params.allocator_id,
-            profile_phase=self.profile.phase_id(self.clock.flight_s()),
-            motor_limit_n=self.core.vehicle.motor_limit_n,
+            allocator_id=self._core_params.allocator_id,
+            profile_phase=self._profile.phase_id(self._clock.flight_s()),
+            motor_limit_n=self._core.vehicle.motor_limit_n,
         )
 
     # -- arming and modes -------------------------------------------------------------------
@@ -198,7 +228,7 @@ class Commander(FlightModes):
             return f"vehicle tilted {math.degrees(tilt):.0f} deg (max 30)"
         if self._mode in (FlightMode.TAKEOFF, FlightMode.LAND):
             return f"cannot arm in {self._mode.name}"
-        if self._mode is FlightMode.OFFBOARD and not self.offboard.fresh(None, entering=True):
+        if self._mode is FlightMode.OFFBOARD and not self._offboard.fresh(None, entering=True):
             return "offboard setpoints not streaming"
         return None
 
@@ -210,17 +240,17 @@ class Commander(FlightModes):
         if reason is not None:
             return reason
         if self._mode is FlightMode.MISSION:
-            reason = self.mission.start(self._home.origin, self._home.ned_m, landed=True)
+            reason = self._mission.start(self._home.origin, self._home.ned_m, landed=True)
             if reason is not None:
                 return f"mission: {reason}"
-        self.core_params.for_flight(self.failures.unit_health())
+        self._core_params.for_flight(self._failures.unit_health())
         self._armed = True
-        self.clock.arm()
-        self.setpoints.hold_here(self._estimates.last)
+        self._clock.arm()
+        self._setpoints.hold_here(self._estimates.last)
         if self._mode is FlightMode.OFFBOARD:
             self._landed = False  # offboard flies from the first step; the client is in charge
-        self.report.say(SEV_INFO, f"Armed in {self._mode.name} ({self.core_params.allocator_name})")
-        self.core_params.say_notice()
+        self._report.say(SEV_INFO, f"Armed in {self._mode.name} ({self.allocator_name})")
+        self._core_params.say_notice()
         return None
 
     def disarm(self, force: bool = False) -> str | None:
@@ -231,12 +261,12 @@ class Commander(FlightModes):
             return "in the air: land first, or force-disarm (param2 = 21196)"
         self._armed = False
         self._throttle = np.zeros(ROTOR_COUNT)
-        self.failsafes.cancel_landing()
-        self.profile.end(mavlink.MAV_RESULT_FAILED, "disarmed")
+        self._failsafes.cancel_landing()
+        self._profile.end(mavlink.MAV_RESULT_FAILED, "disarmed")
         self._mode = FlightMode.POSCTL
         self._intended = FlightMode.POSCTL
-        self.report.say(SEV_INFO, "Disarmed")
-        self.snapshot = self._snapshot(stepped=False)
+        self._report.say(SEV_INFO, "Disarmed")
+        self._last = self._snapshot(stepped=False)
         return None
 
     def report_mode(self) -> ModeReport:
@@ -248,41 +278,41 @@ class Commander(FlightModes):
     def take_events(self) -> CommanderEvents:
         """For every GCS link, as they happen: items reached, and the mission's progress and
         the modes when they changed."""
-        reached = self.mission.take_reached()
-        progress = self.mission_progress() if self.mission.take_changed() else None
+        reached = self._mission.take_reached()
+        progress = self.mission_progress() if self._mission.take_changed() else None
         changed = self._reported != ModeReport(self._mode, self._intended)
         return CommanderEvents(reached, progress, self.report_mode() if changed else None)
 
     # -- offboard, profile, failsafes, failures ------------------------------------------------
     def offboard_position(self, pos_ned_m: np.ndarray, yaw_rad: float | None, wall: float) -> None:
         """SET_POSITION_TARGET_LOCAL_NED: the offboard position (and heading) target."""
-        self.offboard.set_position(pos_ned_m, yaw_rad, wall)
+        self._offboard.set_position(pos_ned_m, yaw_rad, wall)
 
     def manual_control(self, x: float, y: float, z: float, r: float, wall: float) -> None:
         """MANUAL_CONTROL: the sticks POSCTL flies by (see `manual`)."""
-        self.manual.on_input(x, y, z, r, wall)
+        self._manual.on_input(x, y, z, r, wall)
 
     def offboard_attitude(self, q_wb: np.ndarray, wall: float) -> None:
         """SET_ATTITUDE_TARGET: the attitude setpoint; position keeps holding."""
-        self.offboard.set_attitude(q_wb, wall)
+        self._offboard.set_attitude(q_wb, wall)
 
     def wall_tick(self, wall_now: float, gcs_heard_wall: float | None) -> None:
         """Link-loss checks in wall time, and a failsafe's landing when its hold is over."""
-        self.failsafes.tick(wall_now, gcs_heard_wall, self)
+        self._failsafes.tick(wall_now, gcs_heard_wall, self)
 
     def inject_motor_failure(self, motors: list[int], failed: bool) -> None:
         """MAV_CMD_INJECT_FAILURE for motors (0-based): forwarded to the simulator, where the
         rotor stops, and taken as the health flag (a unit with a failed rotor is shut down)."""
-        self.core.set_unit_health(self.failures.inject_motors(motors, failed))
+        self._core.set_unit_health(self._failures.inject_motors(motors, failed))
 
     def inject_gps_failure(self, failed: bool) -> None:
         """MAV_CMD_INJECT_FAILURE for the GPS: forwarded to the simulator, which stops (or
         resumes) its fixes; the estimator dead-reckons on the IMU in between."""
-        self.failures.inject_gps(failed)
+        self._failures.inject_gps(failed)
 
     def take_sim_messages(self) -> list[Any]:
         """MAVLink messages for the simulator, to send ahead of this frame's reply."""
-        return self.failures.take_outbox()
+        return self._failures.take_outbox()
 
     # -- the simulator's lifecycle --------------------------------------------------------------
     def estimator_fit(self, fit: bool) -> None:
@@ -301,13 +331,13 @@ class Commander(FlightModes):
     def simulator_lost(self, why: str) -> None:
         """The physics link is gone: nothing left to fly; disarm and wait for a new run."""
         self._failsafe = f"simulator lost ({why})"
-        self.report.say(SEV_CRITICAL, f"Failsafe: simulator lost ({why}); waiting for a new run")
+        self._report.say(SEV_CRITICAL, f"Failsafe: simulator lost ({why}); waiting for a new run")
         if self._armed:
             self._landed = True
             self.disarm(force=True)
         self._estimates.last = None
         self._home.lost()
-        self.snapshot = self._snapshot(stepped=False)
+        self._last = self._snapshot(stepped=False)
 
     def simulator_resumed(self) -> None:
         """Frames again after a silence, in the same run: the failsafe ends; home stays."""
@@ -324,8 +354,8 @@ class Commander(FlightModes):
         self._landed = True
         self._mode = FlightMode.POSCTL
         self._intended = FlightMode.POSCTL
-        self.failures.clear()
-        self.core.set_unit_health(self.failures.unit_health())
-        self.failsafes.restart()
-        self.clock.restart()
-        self.core.reset()
+        self._failures.clear()
+        self._core.set_unit_health(self._failures.unit_health())
+        self._failsafes.restart()
+        self._clock.restart()
+        self._core.reset()

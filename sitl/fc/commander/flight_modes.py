@@ -34,17 +34,17 @@ class FlightModes:
     """The mode, arming and landed state, and every move between modes."""
 
     def __init__(self, vehicle: Vehicle, params: ParamStore, reporter: Reporter) -> None:
-        self.params = params
-        self.report = reporter
-        self.core_params = CoreParams(vehicle, params, reporter)
-        self.clock = FlightClock()
-        self.offboard = OffboardTargets(params)
-        self.manual = ManualSticks(params)
-        self.setpoints = Setpoints(params, self.offboard, self.manual)
-        self.rtl = ReturnToLaunch(params, self.setpoints)
-        self.profile = ProfileRun(reporter)
-        self.mission = MissionRun(params, self.setpoints, self.profile)
-        self.failsafes = LinkFailsafes(params, self.offboard, self.manual, reporter)
+        self._params = params
+        self._report = reporter
+        self._core_params = CoreParams(vehicle, params, reporter)
+        self._clock = FlightClock()
+        self._offboard = OffboardTargets(params)
+        self._manual = ManualSticks(params)
+        self._setpoints = Setpoints(params, self._offboard, self._manual)
+        self._rtl = ReturnToLaunch(params, self._setpoints)
+        self._profile = ProfileRun(reporter)
+        self._mission = MissionRun(params, self._setpoints, self._profile)
+        self._failsafes = LinkFailsafes(params, self._offboard, self._manual, reporter)
         self._armed = False
         self._landed = True
         self._mode = FlightMode.POSCTL
@@ -69,9 +69,9 @@ class FlightModes:
         return self._mode
 
     @property
-    def core(self) -> FlightCore:
+    def _core(self) -> FlightCore:
         """The FlightCore flying now (rebuilt on arming when a parameter asks for it)."""
-        return self.core_params.core
+        return self._core_params.core
 
     def set_mode(self, mode: FlightMode, wall_now: float) -> str | None:
         """Switch flight mode; returns why not, or None. A pilot's mode change ends a
@@ -84,8 +84,8 @@ class FlightModes:
     def _switch(self, mode: FlightMode, wall_now: float) -> str | None:
         if mode is self._mode:
             return None
-        self.failsafes.cancel_landing()
-        if mode is FlightMode.OFFBOARD and not self.offboard.fresh(wall_now, entering=True):
+        self._failsafes.cancel_landing()
+        if mode is FlightMode.OFFBOARD and not self._offboard.fresh(wall_now, entering=True):
             return "offboard needs setpoints streaming at >= 2 Hz first"
         if mode is FlightMode.TAKEOFF:
             return self.takeoff(None)
@@ -95,7 +95,7 @@ class FlightModes:
             return self.return_to_launch()
         if mode is FlightMode.MISSION:
             return self.start_mission()
-        self.setpoints.hold_here(self._estimates.last)
+        self._setpoints.hold_here(self._estimates.last)
         self._mode = mode
         return None
 
@@ -107,28 +107,28 @@ class FlightModes:
             return "already flying"
         if self._estimates.last is None:
             return "no simulator data"
-        height = self.params["MIS_TAKEOFF_ALT"] if height_m is None else height_m
+        height = self._params["MIS_TAKEOFF_ALT"] if height_m is None else height_m
         if not 0.5 <= height <= 100.0:
             return f"takeoff height {height:g} m outside [0.5, 100] m"
-        self.setpoints.start_takeoff(self._estimates.last, height)
+        self._setpoints.start_takeoff(self._estimates.last, height)
         self._mode = FlightMode.TAKEOFF
-        self.core.reset()
-        self.report.say(SEV_INFO, f"Taking off to {height:.1f} m")
+        self._core.reset()
+        self._report.say(SEV_INFO, f"Taking off to {height:.1f} m")
         return None
 
     def land(self, above_ned_m: np.ndarray | None = None) -> str | None:
         """Descend where the vehicle is (or onto `above_ned_m`) and disarm on touchdown."""
         if not self._armed or self._landed:
             return "not flying"
-        self.setpoints.start_landing(self._estimates.last, above_ned_m)
-        self._touchdown_s = self.clock.time_s
+        self._setpoints.start_landing(self._estimates.last, above_ned_m)
+        self._touchdown_s = self._clock.time_s
         self._mode = FlightMode.LAND
-        self.report.say(SEV_INFO, "Landing")
+        self._report.say(SEV_INFO, "Landing")
         return None
 
     def hold(self) -> None:
         """Hold where the vehicle is, in LOITER (a failsafe's first action)."""
-        self.setpoints.hold_here(self._estimates.last)
+        self._setpoints.hold_here(self._estimates.last)
         self._mode = FlightMode.LOITER
 
     def _flying(self) -> str | None:
@@ -146,25 +146,25 @@ class FlightModes:
             return reason
         if not self._home.known:
             return "no home position"
-        self.failsafes.cancel_landing()
-        height_m = self.rtl.start(self._estimates.last, self._home.ned_m)
+        self._failsafes.cancel_landing()
+        height_m = self._rtl.start(self._estimates.last, self._home.ned_m)
         self._mode = FlightMode.RTL
-        self.report.say(SEV_INFO, f"RTL: return at {height_m:.1f} m above home")
+        self._report.say(SEV_INFO, f"RTL: return at {height_m:.1f} m above home")
         return None
 
     def start_mission(self) -> str | None:
         """AUTO.MISSION: fly the uploaded mission from its current item (disarmed: from arming)."""
-        if not self.mission.items:
+        if not self._mission.items:
             return "no mission uploaded"
         if self._armed:
             if self._mode in (FlightMode.TAKEOFF, FlightMode.LAND):
                 return f"not while in {self._mode.name}"
-            reason = self.mission.start(self._home.origin, self._home.ned_m, self._landed)
+            reason = self._mission.start(self._home.origin, self._home.ned_m, self._landed)
             if reason is not None:
                 return reason
-            self.failsafes.cancel_landing()
-            self.setpoints.hold_here(self._estimates.last)
-            self.report.say(SEV_INFO, f"Mission started at item {self.mission.current}")
+            self._failsafes.cancel_landing()
+            self._setpoints.hold_here(self._estimates.last)
+            self._report.say(SEV_INFO, f"Mission started at item {self._mission.current}")
         self._mode = FlightMode.MISSION
         return None
 
@@ -176,39 +176,39 @@ class FlightModes:
 
     def replace_mission(self, items: tuple[MissionItem, ...]) -> None:
         """A new (or cleared) mission, flown from its first item."""
-        self.mission.replace(items)
+        self._mission.replace(items)
 
     def mission_items(self) -> tuple[MissionItem, ...]:
         """The stored mission."""
-        return self.mission.items
+        return self._mission.items
 
     def mission_seq(self) -> int:
         """The item flown next (or now)."""
-        return self.mission.current
+        return self._mission.current
 
     def set_mission_current(self, seq: int) -> str | None:
         """Fly from item `seq` next; why not, or None."""
-        return self.mission.set_current(seq)
+        return self._mission.set_current(seq)
 
     def mission_progress(self) -> MissionProgress:
         """Where the mission stands, and whether AUTO.MISSION flies it."""
-        return self.mission.progress(self._mode is FlightMode.MISSION)
+        return self._mission.progress(self._mode is FlightMode.MISSION)
 
     def reposition(self, target_ned_m: np.ndarray, speed_mps: float | None) -> str | None:
         """DO_REPOSITION: glide to the target in LOITER and hold there (PX4's "go to")."""
         reason = self._flying()
         if reason is not None or self._estimates.last is None:
             return reason
-        self.failsafes.cancel_landing()
-        self.setpoints.hold_here(self._estimates.last)
-        self.setpoints.glide_to(target_ned_m, speed_mps or self.setpoints.cruise_mps)
+        self._failsafes.cancel_landing()
+        self._setpoints.hold_here(self._estimates.last)
+        self._setpoints.glide_to(target_ned_m, speed_mps or self._setpoints.cruise_mps)
         self._mode = FlightMode.LOITER
         return None
 
     def change_speed(self, speed_mps: float | None) -> None:
         """DO_CHANGE_SPEED: the speed of guided moves from now on (None: MPC_XY_CRUISE)."""
-        self.setpoints.speed_mps = speed_mps
-        self.setpoints.set_glide_speed(self.setpoints.cruise_mps)
+        self._setpoints.speed_mps = speed_mps
+        self._setpoints.set_glide_speed(self._setpoints.cruise_mps)
 
     def face(self, yaw_rad: float) -> str | None:
         """CONDITION_YAW: turn to a heading (not in OFFBOARD, where the client sets it)."""
@@ -216,7 +216,7 @@ class FlightModes:
         if reason is None and self._mode is FlightMode.OFFBOARD:
             reason = "the offboard client sets the heading"
         if reason is None:
-            self.setpoints.hold_yaw_rad = yaw_rad
+            self._setpoints.hold_yaw_rad = yaw_rad
         return reason
 
     def queue_profile(self, profile: TrapezoidProfile, delay_s: float) -> str | None:
@@ -227,5 +227,5 @@ class FlightModes:
             return f"not while in {self._mode.name}"
         if self._armed and self._landed:
             return "take off first"
-        self.profile.queue(profile, delay_s, self.clock.flight_s() if self._armed else None)
+        self._profile.queue(profile, delay_s, self._clock.flight_s() if self._armed else None)
         return None

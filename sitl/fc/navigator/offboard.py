@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -10,9 +11,18 @@ from firmware_model.rotation import quat_to_rot
 
 from ..params import ParamStore
 
-__all__ = ["OffboardTargets"]
+__all__ = ["OffboardTarget", "OffboardTargets"]
 
 _MIN_SETPOINT_RATE_HZ = 2.0
+
+
+@dataclass(frozen=True)
+class OffboardTarget:
+    """The offboard targets taken (None: none, or ended)."""
+
+    pos_ned_m: np.ndarray | None
+    yaw_rad: float | None
+    R_wb: np.ndarray | None  # the attitude target's rotation, body to world
 
 
 class OffboardTargets:
@@ -24,6 +34,13 @@ class OffboardTargets:
         self.yaw_rad: float | None = None
         self.R_wb: np.ndarray | None = None
         self._wall: float | None = None  # monotonic time of the last target
+
+    def target(self) -> OffboardTarget:
+        """The targets taken, as of now."""
+        pos, rot = self.pos_ned_m, self.R_wb
+        return OffboardTarget(
+            None if pos is None else pos.copy(), self.yaw_rad, None if rot is None else rot.copy()
+        )
 
     def fresh(self, wall_now: float | None, entering: bool = False) -> bool:
         """Targets streaming: to enter, one in the last 0.5 s (2 Hz); then within COM_OF_LOSS_T.

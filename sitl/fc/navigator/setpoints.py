@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -15,10 +16,19 @@ from .manual import ManualSticks
 from .offboard import OffboardTargets
 from .profile_run import ProfileRun
 
-__all__ = ["Setpoints"]
+__all__ = ["Guidance", "Setpoints"]
 
 _ARRIVED_M = 0.1  # takeoff height reached
 _LIFTOFF_M = 0.05  # the climb setpoint this far above the vehicle: it is lifting off
+
+
+@dataclass(frozen=True)
+class Guidance:
+    """What guided moves fly to now: the glide's target, the heading held, the cruise speed."""
+
+    glide_to_m: np.ndarray | None  # where the held point is gliding (None: no glide yet)
+    hold_yaw_rad: float
+    cruise_mps: float
 
 
 class Setpoints:
@@ -43,6 +53,11 @@ class Setpoints:
     def cruise_mps(self) -> float:
         """The speed of guided moves: DO_CHANGE_SPEED's, else MPC_XY_CRUISE."""
         return self.params["MPC_XY_CRUISE"] if self.speed_mps is None else self.speed_mps
+
+    def guidance(self) -> Guidance:
+        """The glide's target, the heading held and the cruise speed, as of now."""
+        target = None if self._glide_to_m is None else self._glide_to_m.copy()
+        return Guidance(target, self.hold_yaw_rad, self.cruise_mps)
 
     def glide_to(self, target_ned_m: np.ndarray, speed_mps: float) -> None:
         """Move the held point to `target_ned_m` in a straight line at `speed_mps`."""
