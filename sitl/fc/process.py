@@ -37,7 +37,7 @@ from .mavlink.progress_streams import event_messages
 from .mavlink.reporter import GcsReporter
 from .mavlink.sensor_streams import BARO_FIELDS
 from .mavlink.telemetry import Telemetry
-from .simulator.sim_link import SIM_MESSAGES, actuator_reply
+from .simulator.sim_link import SIM_MESSAGES, actuator_reply, failure_command
 from .simulator.truth import SimTruth
 from .stages import DECODE, ENCODE, ESTIMATOR, TELEMETRY, StageTimes
 from .topics.home import HomePosition
@@ -343,9 +343,9 @@ class FlightController:
         self._actuator = actuator_reply(
             self.sim.codec, time_us, throttle.tolist(), self.commander.armed
         )
-        outbox = self.commander.take_sim_messages()
-        if outbox:  # an injected failure reaches the physics ahead of this frame's reply
-            self.sim.send(b"".join(self.sim.codec.pack(m) for m in outbox))
+        orders = self.commander.take_failure_orders()
+        if orders:  # an injected failure reaches the physics ahead of this frame's reply
+            self.sim.send(b"".join(self.sim.codec.pack(failure_command(o)) for o in orders))
         self.sim.send(self._actuator)
         stages.lap(ENCODE)  # the reply, encoded and sent
         self._replied_wall = time.monotonic()

@@ -2,16 +2,16 @@
 `flight_modes`.
 
 Pure of I/O: the process feeds it estimates and GCS requests; it reports through `Reporter`,
-queues what the simulator must hear (`take_sim_messages`) and leaves each sensor frame's
-result as a frozen `ControlSnapshot` for telemetry. Setpoints, the profile run, the link-loss
-failsafes, motor failures and the parameters' FlightCore each live in a module of their own.
-Control runs in sim time; link-loss timeouts and the failsafe hold-then-act delay in wall time.
+hands on frozen records (the snapshot of each sensor frame, the events for the GCS links, the
+failure orders for the simulator) that fc/mavlink and the simulator link turn into messages.
+Setpoints, the profile run, the link-loss failsafes, motor failures and the parameters'
+FlightCore each live in a module of their own. Control runs in sim time; link-loss timeouts
+and the failsafe hold-then-act delay in wall time.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 
@@ -31,6 +31,7 @@ from ..navigator.offboard import OffboardTarget
 from ..navigator.rtl import RtlPhase
 from ..navigator.setpoints import Guidance
 from ..params import ParamSpec, ParamStore
+from ..topics.failures import FailureOrder
 from ..topics.home import HomePosition
 from ..topics.modes import FlightMode
 from ..topics.reporter import SEV_CRITICAL, SEV_INFO, Reporter
@@ -310,8 +311,8 @@ class Commander(FlightModes):
         resumes) its fixes; the estimator dead-reckons on the IMU in between."""
         self._failures.inject_gps(failed)
 
-    def take_sim_messages(self) -> list[Any]:
-        """MAVLink messages for the simulator, to send ahead of this frame's reply."""
+    def take_failure_orders(self) -> tuple[FailureOrder, ...]:
+        """Injected failures for the simulator, to send ahead of this frame's reply."""
         return self._failures.take_outbox()
 
     # -- the simulator's lifecycle --------------------------------------------------------------

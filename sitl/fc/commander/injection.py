@@ -1,15 +1,14 @@
 """Injected failures (MAV_CMD_INJECT_FAILURE): motors off and the units that shut down, or the
-GPS receiver silenced; each forwarded to the simulator, where it happens."""
+GPS receiver silenced; each handed on as an order for the simulator, where it happens."""
 
 from __future__ import annotations
-
-from typing import Any
 
 import numpy as np
 
 from firmware_model import ROTOR_COUNT, UNIT_COUNT
 
 from ...link import mavlink
+from ..topics.failures import FailureOrder
 from ..topics.reporter import SEV_CRITICAL, SEV_INFO, Reporter
 
 __all__ = ["FailureInjection"]
@@ -18,13 +17,13 @@ _ROTORS_PER_UNIT = ROTOR_COUNT // UNIT_COUNT
 
 
 class FailureInjection:
-    """What has been failed on purpose, and the messages that tell the simulator (where the
+    """What has been failed on purpose, and the orders that tell the simulator (where the
     rotor stops, or the receiver goes quiet), queued for its next frame."""
 
     def __init__(self, report: Reporter) -> None:
         self.report = report
         self._off: set[int] = set()  # 0-based motor indices
-        self._outbox: list[Any] = []
+        self._outbox: list[FailureOrder] = []
 
     def inject_motors(self, motors: list[int], failed: bool) -> tuple[bool, ...]:
         """Fail (or restore) `motors` (0-based); returns the unit health that follows."""
@@ -54,12 +53,7 @@ class FailureInjection:
         )
 
     def _forward(self, unit: int, failed: bool, instance: int) -> None:
-        kind = mavlink.FAILURE_TYPE_OFF if failed else mavlink.FAILURE_TYPE_OK
-        self._outbox.append(
-            mavlink.MAVLink_command_long_message(
-                0, 0, mavlink.MAV_CMD_INJECT_FAILURE, 0, unit, kind, instance, 0, 0, 0, 0
-            )
-        )
+        self._outbox.append(FailureOrder(unit, failed, instance))
 
     def unit_health(self) -> tuple[bool, ...]:
         """A unit is healthy while none of its rotors has failed (its hinge needs both)."""
@@ -72,9 +66,10 @@ class FailureInjection:
         """1.0 for each rotor of a healthy unit, 0.0 for both rotors of a unit shut down."""
         return np.repeat(np.array(self.unit_health(), dtype=float), _ROTORS_PER_UNIT)
 
-    def take_outbox(self) -> list[Any]:
-        """The messages for the simulator since the last call, in order."""
-        outbox, self._outbox = self._outbox, []
+    def take_outbox(self) -> tuple[FailureOrder, ...]:
+        """The orders for the simulator since the last call, in order."""
+        outbox = tuple(self._outbox)
+        self._outbox.clear()
         return outbox
 
     def clear(self) -> None:
