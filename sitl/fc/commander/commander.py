@@ -81,7 +81,7 @@ class Commander(FlightModes):
 
     @property
     def gcs_lost(self) -> bool:
-        """The GCS heartbeat is older than COM_DL_LOSS_T (its failsafe has acted)."""
+        """The GCS link counts as lost: no heartbeat for COM_DL_LOSS_T at the last wall tick."""
         return self._failsafes.gcs_lost
 
     @property
