@@ -26,10 +26,12 @@ def until(predicate: Callable[[], Any], timeout_s: float, what: str) -> Any:
 
 @contextlib.contextmanager
 def mavsdk_system(
-    world: World | None = None, fc_args: tuple[str, ...] = (), speed: str = "max"
+    world: World | None = None, fc_args: tuple[str, ...] = (), speed: str = "2"
 ) -> Iterator[Any]:
-    """Physics at `speed` (as fast as it goes unless the test's input is paced) and FC
-    streaming to MAVSDK; both stopped on the way out."""
+    """Physics at `speed` and FC streaming to MAVSDK; both stopped on the way out. Paced by
+    default: MAVSDK reads the last value streamed, and the FC paces its streams on wall time,
+    so at `max` a reading taken in motion is many sim seconds old. A test that reads only
+    steady states may fly at `max`."""
     port = free_udp_port()
     processes = SitlProcesses(
         ["--speed", speed], ["--udp-out", f"127.0.0.1:{port}", *fc_args], world=world

@@ -24,8 +24,7 @@ def _stream(manual: ManualControl, sticks: list[float], stop: threading.Event) -
 
 
 def test_forward_stick_flies_forward_and_its_loss_holds():
-    # Paced: the sticks stream on wall time, as a pilot's do, and fly for seconds of it.
-    with mavsdk_system(fc_args=("--param", "NAV_RCL_ACT=1"), speed="2") as system:
+    with mavsdk_system(fc_args=("--param", "NAV_RCL_ACT=1")) as system:
         telemetry, action, manual = Telemetry(system), Action(system), ManualControl(system)
         until(lambda: telemetry.health().is_armable, 30, "armable")
         action.arm()

@@ -37,7 +37,8 @@ def _ned(telemetry: Telemetry) -> tuple[float, float, float]:
 
 
 def test_mission_of_two_waypoints_then_rtl_flies_and_lands_at_home():
-    with mavsdk_system() as system:
+    # Every check reads a steady state (the upload, the progress at the end, the landed spot).
+    with mavsdk_system(speed="max") as system:
         telemetry, action, mission = Telemetry(system), Action(system), Mission(system)
         until(lambda: telemetry.health().is_armable, 30, "armable")
         action.set_return_to_launch_altitude(4.0)

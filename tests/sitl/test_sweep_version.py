@@ -3,6 +3,7 @@ of it, so a sweep resumes across the two."""
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -20,12 +21,25 @@ _PRINT_VERSION = (
 )
 
 
+def _copy_of_the_checkout(root: Path, into: Path) -> Path:
+    """What a wheel is built from, copied: setuptools builds in the source tree's `build/`,
+    which keeps files deleted since the last build and which another test run may share."""
+    for name in ("pyproject.toml", "README.md"):
+        (into / name).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(root / name, into / name)
+    for package in ("firmware_model", "sitl", "octogcs"):
+        shutil.copytree(
+            root / package, into / package, ignore=shutil.ignore_patterns("__pycache__")
+        )
+    return into
+
+
 @pytest.mark.timeout(300)
 def test_a_wheel_of_this_checkout_has_its_code_version(tmp_path):
-    root = Path(__file__).parents[2]
+    source = _copy_of_the_checkout(Path(__file__).parents[2], tmp_path / "source")
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-         str(root), "-w", str(tmp_path / "wheel")],
+         str(source), "-w", str(tmp_path / "wheel")],
         check=True, capture_output=True, timeout=240,
     )  # fmt: skip
     (wheel,) = (tmp_path / "wheel").glob("*.whl")
