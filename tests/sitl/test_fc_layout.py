@@ -1,5 +1,5 @@
 """sitl/fc's layout, read from its modules' imports: each package imports only the ones below
-it (DESIGN.md, "sitl/fc as a flight stack"), no circle, no import hidden in a function, and
+it (docs/developers.md, "Rules the packages keep"), no circle, no import hidden in a function, and
 no hand-written module over 400 lines."""
 
 from __future__ import annotations
