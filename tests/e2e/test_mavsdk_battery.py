@@ -19,11 +19,12 @@ pytestmark = [pytest.mark.processes, pytest.mark.timeout(150)]
 
 
 def _small_pack_world(tmp_path: Path):
-    """The ideal world (truth estimate: no GPS wait) with the outdoor pack cut to 0.4 Ah."""
+    """The ideal world (truth estimate: no GPS wait) with the outdoor pack cut to 0.2 Ah: at
+    the hover's 40 A it reaches critical in about 17 s of flight."""
     ideal = Path(load_world("ideal").source).read_text()
     outdoor = Path(load_world("outdoor").source).read_text()
     pack = outdoor[outdoor.index("[battery]") :]
-    pack = re.sub(r"capacity_mah = [0-9.]+", "capacity_mah = 400.0", pack)
+    pack = re.sub(r"capacity_mah = [0-9.]+", "capacity_mah = 200.0", pack)
     path = tmp_path / "small_pack.toml"
     path.write_text(ideal[: ideal.index("[battery]")] + pack)
     return load_world(str(path))
@@ -31,7 +32,7 @@ def _small_pack_world(tmp_path: Path):
 
 def test_battery_falls_over_a_flight_and_critical_lands(tmp_path):
     world = _small_pack_world(tmp_path)
-    fc_args = ("--param", "BAT1_CAPACITY=400", "--param", "COM_LOW_BAT_ACT=2")
+    fc_args = ("--param", "BAT1_CAPACITY=200", "--param", "COM_LOW_BAT_ACT=2")
     with mavsdk_system(world, fc_args) as system:
         telemetry, action = Telemetry(system), Action(system)
         until(lambda: telemetry.health().is_armable, 30, "armable")

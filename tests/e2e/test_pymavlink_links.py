@@ -27,7 +27,7 @@ pytestmark = [pytest.mark.processes, pytest.mark.timeout(300)]
 M = octo
 HOVER_SIM_S = 60.0  # the bar: a hovering minute
 _RECEIVE_BUFFER_BYTES = 4 << 20  # net.core.rmem_max here (the kernel clamps a larger ask to it)
-_SPEED = "2"  # sim seconds per wall second: the minute takes 30 s of wall time here
+_SPEED = "4"  # sim seconds per wall second: the minute takes 15 s of wall time here
 ATTITUDE = M.MAVLINK_MSG_ID_ATTITUDE
 STEP = M.MAVLINK_MSG_ID_OCTO_CONTROL_STEP
 

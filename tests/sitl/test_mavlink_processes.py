@@ -139,6 +139,10 @@ def test_fc_survives_stalled_and_restarted_physics_and_still_answers(tmp_path):
                 finally:
                     os.killpg(physics, signal.SIGCONT)
                 client.wait(_statustext("Simulator data resumed"), 3, "resume")
+            # Back to the default: the kills below close the socket (seen at once), and a
+            # 0.3 s bound would call a loaded host's hiccup in a new run a stall.
+            value = client.set_param("COM_SIM_LOSS_T", 2.0, M.MAV_PARAM_TYPE_REAL32).param_value
+            assert value == pytest.approx(2.0)
             arm = client.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1)
             assert arm.result == M.MAV_RESULT_ACCEPTED, client.statustext[-3:]
             for _ in range(4):
