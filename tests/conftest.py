@@ -17,8 +17,9 @@ from sitl.vehicle_file import load_vehicle
 
 from .sitl.octo_cli import SHARED_DIR_ENV
 
-# The `processes` marker and its guard; the fuzz totals, added up over xdist workers.
-pytest_plugins = ["tests.process_guard", "tests.fuzz.tally"]
+# The `processes` marker and its guard; the fuzz totals, added up over xdist workers; pytester,
+# which tests the guard.
+pytest_plugins = ["tests.process_guard", "tests.fuzz.tally", "pytester"]
 
 
 @pytest.fixture(scope="session", autouse=True)

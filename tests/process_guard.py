@@ -1,7 +1,7 @@
 """The `processes` marker, enforced: a test that starts a process without it fails.
 
-`make check` runs `-m "not processes"`, the tests that need no process, in seconds; this
-plugin keeps that tier honest. Every start of a child (`subprocess.Popen`, and
+`make check` runs `-m "not processes"`, the tests that need no process; this plugin keeps
+that tier honest. Every start of a child (`subprocess.Popen`, and
 `multiprocessing`'s `Process.start`, which pools use) while a test runs, its fixtures'
 setup and teardown included, is checked against the running test's markers.
 """
