@@ -11,7 +11,8 @@ import pytest
 pytestmark = pytest.mark.processes
 
 FULL = os.environ.get("OCTO_PAPER") == "full"  # `make paper`: every flight of the default run
-ROLL35 = ("fd", "ns", "mm", "mmx", "mn") if FULL else ("fd", "mn")
+EVERY = ("fd", "ns", "mm", "mmx", "mn")  # the paper's allocators: pitch45 flies them all
+ROLL35 = EVERY if FULL else ("fd", "mn")
 
 
 def test_octo_paper_reproduces_every_claim(tmp_path):
@@ -33,11 +34,10 @@ def test_octo_paper_reproduces_every_claim(tmp_path):
         line for line in report.splitlines() if line.startswith(("| pitch45 |", "| roll35 |"))
     ]
     flown = {tuple(cell.strip() for cell in line.split("|")[1:3]) for line in flights}
-    every = ("fd", "ns", "mm", "mmx", "mn")
-    assert flown == {("pitch45", a) for a in every} | {("roll35", a) for a in ROLL35}, flown
+    assert flown == {("pitch45", a) for a in EVERY} | {("roll35", a) for a in ROLL35}, flown
     assert len(list((out / "figures").glob("*.png"))) == len(flown)
     assert "## Table 1" in report and "## Table 2" in report
     motor_out = report[report.index("## Motor failure") :]
     rows = [line for line in motor_out.splitlines() if line.startswith("| ") and "kgf" not in line]
     allocators = {line.split("|")[2].strip() for line in rows}
-    assert set(every) <= allocators, rows
+    assert set(EVERY) <= allocators, rows

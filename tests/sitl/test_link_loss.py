@@ -123,7 +123,8 @@ def test_gcs_back_before_the_landing_cancels_it_and_keeps_holding(flying):
     assert echo == pytest.approx(_CANCEL_ACT_S)
     _take_off(client, gcs)
     gcs.beating = False
-    gcs.wait(_text("GCS link lost: holding, landing in 2 s"), 10, "the GCS-loss failsafe")
+    lost = f"GCS link lost: holding, landing in {_CANCEL_ACT_S:g} s"
+    gcs.wait(_text(lost), 10, "the GCS-loss failsafe")
     gcs.beating = True
     gcs.wait(_text("GCS link regained: holding, landing cancelled"), 3, "the link regained")
     heartbeat = gcs.wait(_mode(FlightMode.LOITER), 2, "LOITER")

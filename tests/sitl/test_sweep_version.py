@@ -24,8 +24,8 @@ _PRINT_VERSION = (
 def _copy_of_the_checkout(root: Path, into: Path) -> Path:
     """What a wheel is built from, copied: setuptools builds in the source tree's `build/`,
     which keeps files deleted since the last build and which another test run may share."""
+    into.mkdir(parents=True)
     for name in ("pyproject.toml", "README.md"):
-        (into / name).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(root / name, into / name)
     for package in ("firmware_model", "sitl", "octogcs"):
         shutil.copytree(
